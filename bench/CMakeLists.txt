@@ -1,0 +1,1 @@
+# The frame-time harness and the Google Benchmark micro-benchmarks land with the bench/ issue.

@@ -1,0 +1,10 @@
+file(GLOB RASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(RASTER_SOURCES)
+  add_library(sightline_raster STATIC ${RASTER_SOURCES})
+  target_link_libraries(sightline_raster PUBLIC sightline::core PRIVATE sightline_warnings)
+else()
+  # No algorithms have landed here yet: an interface target keeps the layout and the links.
+  add_library(sightline_raster INTERFACE)
+  target_link_libraries(sightline_raster INTERFACE sightline::core)
+endif()
+add_library(sightline::raster ALIAS sightline_raster)

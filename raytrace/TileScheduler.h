@@ -1,0 +1,33 @@
+// Splits the image into square tiles and runs them on a oneTBB arena of a chosen size. Each
+// pixel is written by exactly one tile and depends on nothing else, so the image is the same
+// for any thread count and tile size.
+#pragma once
+
+#include <tbb/task_arena.h>
+
+#include <functional>
+#include <memory>
+
+namespace sightline {
+
+struct Tile {
+    int x0, y0, x1, y1; // half-open pixel ranges [x0, x1) × [y0, y1)
+};
+
+class TileScheduler {
+public:
+    // threads ≤ 0: every hardware thread.
+    TileScheduler(int threads, int tileSize);
+
+    int threads() const { return m_threads; }
+    int tileSize() const { return m_tileSize; }
+    // Calls `body` once per tile, in parallel.
+    void run(int width, int height, const std::function<void(const Tile&)>& body);
+
+private:
+    int m_threads;
+    int m_tileSize;
+    std::unique_ptr<tbb::task_arena> m_arena;
+};
+
+} // namespace sightline
