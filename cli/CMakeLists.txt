@@ -11,4 +11,6 @@ add_custom_command(
 add_executable(sightline ${CLI_SOURCES} ${DEFAULT_SCENE_HEADER})
 target_include_directories(sightline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(sightline PRIVATE sightline::core sightline::raytrace sightline::raster
-                      sightline::hsr CLI11::CLI11 sightline_warnings)
+                      sightline::hsr sightline::bench CLI11::CLI11 nlohmann_json::nlohmann_json
+                      TBB::tbb sightline_warnings)
+target_compile_definitions(sightline PRIVATE SIGHTLINE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -10,6 +10,7 @@ namespace sightline {
 // Registers the subcommand; sets `run` to what executes it (returns the exit status).
 void addRenderCommand(CLI::App& app, std::function<int()>& run);
 void addInfoCommand(CLI::App& app, std::function<int()>& run);
+void addBenchCommand(CLI::App& app, std::function<int()>& run);
 
 // Prints `--method list`.
 void printMethodList();

@@ -1,15 +1,15 @@
 #include "cli/Methods.h"
 
-#include "raytrace/PrimaryCaster.h"
+#include "raytrace/WhittedRenderer.h"
 
 namespace sightline {
 
 const std::vector<MethodInfo>& methods() {
     static const std::vector<MethodInfo> list = {
         {"raytrace",
-         "ray caster, native intersector: primary rays, ambient + Lambert (the Whitted tracer "
-         "replaces it)",
-         [] { return std::make_unique<PrimaryCaster>(); }},
+         "Whitted ray tracer, native intersector (--rt-path fast: BVH; seed: the notes' #36 "
+         "method)",
+         [] { return std::make_unique<WhittedRenderer>(); }},
     };
     return list;
 }

@@ -20,6 +20,7 @@ struct RenderOptions {
     std::string scene;
     std::string output;
     std::string method = "raytrace";
+    std::string rtPath = "fast";
     int width = 0;
     int height = 0;
     int threads = 0;
@@ -92,6 +93,7 @@ int runRender(const RenderOptions& o) {
     settings.threads = o.threads;
     settings.tileSize = o.tile;
     settings.maxDepth = scene.maxDepth;
+    settings.rtPath = o.rtPath;
     std::unique_ptr<Renderer> renderer = method->create();
     renderer->setScene(scene, settings);
 
@@ -143,6 +145,8 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("scene", o->scene, "scene file (default: the built-in scenes/whitted.json)");
     cmd->add_option("-o,--output", o->output, "EXR file to write (default: SCENE-STEM.exr)");
     cmd->add_option("--method", o->method, "visible-surface method, or 'list'");
+    cmd->add_option("--rt-path", o->rtPath, "ray tracer's intersection path: fast (BVH) or seed")
+        ->check(CLI::IsMember({"fast", "seed"}));
     cmd->add_option("--width", o->width, "image width, overrides the scene")
         ->check(CLI::Range(1, 16384));
     cmd->add_option("--height", o->height, "image height, overrides the scene")

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
     std::function<int()> run;
     sightline::addRenderCommand(app, run);
     sightline::addInfoCommand(app, run);
+    sightline::addBenchCommand(app, run);
 
     try {
         app.parse(argc, argv);

@@ -16,6 +16,8 @@ struct RenderSettings {
     int threads = 0;   // 0: all hardware threads
     int tileSize = 16; // pixels per tile edge, for tiled methods
     int maxDepth = -1; // < 0: the scene's max_depth
+    // Ray tracer only: "fast" (BVH) or "seed" (the notes' #36 method step by step).
+    std::string rtPath = "fast";
 };
 
 // What one frame cost. Rays are counted by the ray tracers; zero for raster methods.

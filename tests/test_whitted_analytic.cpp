@@ -1,5 +1,5 @@
-// The first ray caster against analytic pixel values: a sphere lit from the eye.
-#include "raytrace/PrimaryCaster.h"
+// The Whitted tracer against analytic pixel values.
+#include "raytrace/WhittedRenderer.h"
 
 #include <gtest/gtest.h>
 
@@ -29,10 +29,10 @@ Scene litSphereScene() {
 
 } // namespace
 
-TEST(PrimaryCaster, CentrePixelOfSphereLitFromTheEye) {
+TEST(WhittedAnalytic, CentrePixelOfSphereLitFromTheEye) {
     const Scene scene = litSphereScene();
-    PrimaryCaster caster;
-    caster.setScene(scene, RenderSettings{1, 8, -1});
+    WhittedRenderer caster;
+    caster.setScene(scene, RenderSettings{1, 8, -1, "fast"});
     const Camera camera(scene.camera, scene.width, scene.height);
     Framebuffer fb(scene.width, scene.height);
     FrameStats stats;
@@ -55,12 +55,12 @@ TEST(PrimaryCaster, CentrePixelOfSphereLitFromTheEye) {
     EXPECT_EQ(stats.primaryRays, 33u * 33u);
 }
 
-TEST(PrimaryCaster, LambertFalloffAwayFromTheCentre) {
+TEST(WhittedAnalytic, LambertFalloffAwayFromTheCentre) {
     // Off-centre hits: the intensity is ka·C + kd·C·(n·L) with n·L computed from the exact
     // ray–sphere intersection in double.
     const Scene scene = litSphereScene();
-    PrimaryCaster caster;
-    caster.setScene(scene, RenderSettings{2, 5, -1});
+    WhittedRenderer caster;
+    caster.setScene(scene, RenderSettings{2, 5, -1, "fast"});
     const Camera camera(scene.camera, scene.width, scene.height);
     Framebuffer fb(scene.width, scene.height);
     FrameStats stats;
@@ -83,12 +83,12 @@ TEST(PrimaryCaster, LambertFalloffAwayFromTheCentre) {
     EXPECT_GT(hits, 100);
 }
 
-TEST(PrimaryCaster, SameImageForAnyThreadCountAndTileSize) {
+TEST(WhittedAnalytic, SameImageForAnyThreadCountAndTileSize) {
     const Scene scene = litSphereScene();
     const Camera camera(scene.camera, scene.width, scene.height);
     auto render = [&](int threads, int tile) {
-        PrimaryCaster caster;
-        caster.setScene(scene, RenderSettings{threads, tile, -1});
+        WhittedRenderer caster;
+        caster.setScene(scene, RenderSettings{threads, tile, -1, "fast"});
         Framebuffer fb(scene.width, scene.height);
         FrameStats stats;
         caster.renderFrame(camera, fb, stats);

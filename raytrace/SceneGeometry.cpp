@@ -1,0 +1,384 @@
+#include "raytrace/SceneGeometry.h"
+
+#include "raytrace/Quadratic.h"
+
+#include <algorithm>
+
+namespace sightline {
+
+namespace {
+
+// Möller–Trumbore: t and the barycentrics (u, v) of the hit; false on a miss or a parallel ray.
+bool intersectTriangle(const Vec3f& o, const Vec3f& d, const Vec3f& p0, const Vec3f& e1,
+                       const Vec3f& e2, float& t, float& u, float& v) {
+    const Vec3f pvec = glm::cross(d, e2);
+    const float det = glm::dot(e1, pvec);
+    if (det == 0.0f) {
+        return false;
+    }
+    const float invDet = 1.0f / det;
+    const Vec3f tvec = o - p0;
+    u = glm::dot(tvec, pvec) * invDet;
+    if (u < 0.0f || u > 1.0f) {
+        return false;
+    }
+    const Vec3f qvec = glm::cross(tvec, e1);
+    v = glm::dot(d, qvec) * invDet;
+    if (v < 0.0f || u + v > 1.0f) {
+        return false;
+    }
+    t = glm::dot(e2, qvec) * invDet;
+    return true;
+}
+
+// Slab test; the (min − o)·(1/d) products are NaN only when o lies on a slab plane of a
+// parallel ray, and std::max/min's argument order drops a NaN in favour of the running value.
+bool intersectSlabs(const Vec3f& o, const Vec3f& d, const Vec3f& lo, const Vec3f& hi, float& tNear,
+                    float& tFar) {
+    tNear = -kInfinity;
+    tFar = kInfinity;
+    for (int a = 0; a < 3; ++a) {
+        const float inv = 1.0f / d[a];
+        float t0 = (lo[a] - o[a]) * inv;
+        float t1 = (hi[a] - o[a]) * inv;
+        if (t0 > t1) {
+            std::swap(t0, t1);
+        }
+        tNear = t0 > tNear ? t0 : tNear;
+        tFar = t1 < tFar ? t1 : tFar;
+    }
+    return tNear <= tFar;
+}
+
+bool insideBox(const Vec3f& p, const Vec3f& lo, const Vec3f& hi, float slack) {
+    for (int a = 0; a < 3; ++a) {
+        const float s = slack * std::max(1.0f, std::max(std::abs(lo[a]), std::abs(hi[a])));
+        if (p[a] < lo[a] - s || p[a] > hi[a] + s) {
+            return false;
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+void MeshAccel::build(const TriangleMesh& mesh) {
+    std::vector<BoxF> boxes(mesh.triangles.size());
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+        for (std::uint32_t v : mesh.triangles[i]) {
+            boxes[i].expand(mesh.positions[v]);
+        }
+    }
+    bvh.build(boxes, 4);
+    // Store the triangles in leaf order so a leaf reads contiguous memory.
+    triangles.resize(mesh.triangles.size());
+    for (std::size_t k = 0; k < bvh.order().size(); ++k) {
+        const auto& tri = mesh.triangles[bvh.order()[k]];
+        const Vec3f p0 = mesh.positions[tri[0]];
+        triangles[k] = {p0, mesh.positions[tri[1]] - p0, mesh.positions[tri[2]] - p0,
+                        bvh.order()[k]};
+    }
+}
+
+void SceneGeometry::build(const Scene& scene) {
+    m_objects.clear();
+    m_meshAccels.clear();
+    m_objects.reserve(scene.objects.size());
+    std::vector<std::pair<const TriangleMesh*, const MeshAccel*>> built;
+    for (const SceneObject& so : scene.objects) {
+        Object o;
+        o.kind = so.kind();
+        o.identity = so.renderFromObject.isIdentity();
+        const Mat4d inv = so.renderFromObject.inverseMatrix();
+        o.objectFromRender.linear = Mat3f(Mat3d(inv));
+        o.objectFromRender.offset = Vec3f(Vec3d(inv[3]));
+        o.renderFromObject.linear = Mat3f(Mat3d(so.renderFromObject.matrix()));
+        o.renderFromObject.offset = Vec3f(Vec3d(so.renderFromObject.matrix()[3]));
+        o.normalToRender = Mat3f(glm::transpose(Mat3d(inv)));
+        o.transmit = float(scene.materials[std::size_t(so.material)].transmit);
+        const Box3d wb = so.worldBounds();
+        o.worldBounds = {Vec3f(wb.min), Vec3f(wb.max)};
+        if (const auto* p = std::get_if<PlaneShape>(&so.shape)) {
+            // Planes are intersected in world space: move the plane, not every ray.
+            const Vec3d n = glm::normalize(so.renderFromObject.normal(p->normal));
+            const Vec3d onPlane = so.renderFromObject.point(p->normal * p->offset);
+            o.a = Vec3f(n);
+            o.scalar = float(glm::dot(n, onPlane));
+            o.identity = true;
+        } else if (const auto* s = std::get_if<SphereShape>(&so.shape)) {
+            o.a = Vec3f(s->center);
+            o.scalar = float(s->radius * s->radius);
+            o.b = Vec3f(float(s->radius));
+        } else if (const auto* b = std::get_if<BoxShape>(&so.shape)) {
+            o.a = Vec3f(b->box.min);
+            o.b = Vec3f(b->box.max);
+        } else if (const auto* q = std::get_if<QuadricShape>(&so.shape)) {
+            o.a = Vec3f(q->bounds.min);
+            o.b = Vec3f(q->bounds.max);
+            for (int i = 0; i < 10; ++i) {
+                o.q[i] = float(q->coefficients[i]);
+            }
+        } else if (const auto* m = std::get_if<MeshShape>(&so.shape)) {
+            o.mesh = m->mesh.get();
+            // Objects that share a mesh share its BVH.
+            const auto it = std::find_if(built.begin(), built.end(),
+                                         [&](const auto& e) { return e.first == o.mesh; });
+            if (it != built.end()) {
+                o.accel = it->second;
+            } else {
+                m_meshAccels.push_back(std::make_unique<MeshAccel>());
+                m_meshAccels.back()->build(*o.mesh);
+                o.accel = m_meshAccels.back().get();
+                built.emplace_back(o.mesh, o.accel);
+            }
+        }
+        m_objects.push_back(o);
+    }
+}
+
+bool SceneGeometry::intersectMesh(const Object& o, const Ray& r, Interval range, float& t,
+                                  std::int32_t& triangle) const {
+    const MeshAccel& accel = *o.accel;
+    std::int32_t best = -1;
+    const bool found = accel.bvh.traverse<false>(r, range, [&](std::uint32_t k, float& tMax) {
+        const MeshAccel::Triangle& tri = accel.triangles[k];
+        float tt, u, v;
+        if (intersectTriangle(r.origin, r.direction, tri.p0, tri.e1, tri.e2, tt, u, v) &&
+            tt > range.min && tt < tMax) {
+            tMax = tt;
+            best = std::int32_t(k);
+            return true;
+        }
+        return false;
+    });
+    if (found) {
+        const MeshAccel::Triangle& tri = accel.triangles[std::size_t(best)];
+        float u, v;
+        intersectTriangle(r.origin, r.direction, tri.p0, tri.e1, tri.e2, t, u, v);
+        triangle = best;
+    }
+    return found;
+}
+
+bool SceneGeometry::intersectObject(std::size_t index, const Ray& worldRay, Interval range,
+                                    float& t, std::int32_t& triangle) const {
+    const Object& o = m_objects[index];
+    if (o.kind == ShapeKind::Plane) {
+        const float denom = glm::dot(o.a, worldRay.direction);
+        if (denom == 0.0f) {
+            return false;
+        }
+        t = (o.scalar - glm::dot(o.a, worldRay.origin)) / denom;
+        return range.surrounds(t);
+    }
+    // Affine maps keep the ray parameter, so t found in object space is the world t.
+    const Ray r = toObject(o, worldRay);
+    const Vec3f& ro = r.origin;
+    const Vec3f& rd = r.direction;
+    switch (o.kind) {
+    case ShapeKind::Sphere: {
+        // |o + t d − c|² = r²; b is halved (b' = oc·d) to save the factors of 2 and 4.
+        const Vec3f oc = ro - o.a;
+        const float a = glm::dot(rd, rd);
+        const float bh = glm::dot(oc, rd);
+        // Distance² from the centre to the ray's line, computed without cancellation
+        // (|oc − (oc·d̂) d̂|², Ray Tracing Gems ch. 7) so grazing rays keep their precision.
+        const Vec3f perp = oc - (bh / a) * rd;
+        const float disc = a * (o.scalar - glm::dot(perp, perp));
+        if (disc < 0.0f) {
+            return false;
+        }
+        const float root = std::sqrt(disc);
+        const float q = bh < 0.0f ? -bh + root : -bh - root;
+        float t0 = q / a, t1 = q != 0.0f ? (glm::dot(oc, oc) - o.scalar) / q : t0;
+        if (t0 > t1) {
+            std::swap(t0, t1);
+        }
+        t = range.surrounds(t0) ? t0 : t1;
+        return range.surrounds(t);
+    }
+    case ShapeKind::Box: {
+        float tNear, tFar;
+        if (!intersectSlabs(ro, rd, o.a, o.b, tNear, tFar)) {
+            return false;
+        }
+        t = range.surrounds(tNear) ? tNear : tFar;
+        return range.surrounds(t);
+    }
+    case ShapeKind::Quadric: {
+        const float* q = o.q;
+        const float a = q[0] * rd.x * rd.x + q[1] * rd.y * rd.y + q[2] * rd.z * rd.z +
+                        q[3] * rd.y * rd.z + q[4] * rd.x * rd.z + q[5] * rd.x * rd.y;
+        const float b = 2.0f * (q[0] * ro.x * rd.x + q[1] * ro.y * rd.y + q[2] * ro.z * rd.z) +
+                        q[3] * (ro.y * rd.z + ro.z * rd.y) + q[4] * (ro.x * rd.z + ro.z * rd.x) +
+                        q[5] * (ro.x * rd.y + ro.y * rd.x) + q[6] * rd.x + q[7] * rd.y +
+                        q[8] * rd.z;
+        const float c = q[0] * ro.x * ro.x + q[1] * ro.y * ro.y + q[2] * ro.z * ro.z +
+                        q[3] * ro.y * ro.z + q[4] * ro.x * ro.z + q[5] * ro.x * ro.y + q[6] * ro.x +
+                        q[7] * ro.y + q[8] * ro.z + q[9];
+        float t0, t1;
+        if (!solveQuadratic(a, b, c, t0, t1)) {
+            return false;
+        }
+        // The surface is clipped by its bounds box: the nearer root may be cut away.
+        for (float root : {t0, t1}) {
+            if (range.surrounds(root) && insideBox(ro + root * rd, o.a, o.b, 1e-6f)) {
+                t = root;
+                return true;
+            }
+        }
+        return false;
+    }
+    case ShapeKind::Mesh:
+        return intersectMesh(o, r, range, t, triangle);
+    case ShapeKind::Plane:
+        break;
+    }
+    return false;
+}
+
+Vec3f SceneGeometry::refineOnSurface(const Object& o, Vec3f p, std::int32_t triangle) const {
+    switch (o.kind) {
+    case ShapeKind::Sphere: {
+        const Vec3f rel = p - o.a;
+        const float len = glm::length(rel);
+        return len > 0.0f ? o.a + rel * (o.b.x / len) : p;
+    }
+    case ShapeKind::Box: {
+        // Snap the coordinate of the face that was hit onto the face's plane.
+        const Vec3f c = 0.5f * (o.a + o.b), h = 0.5f * (o.b - o.a);
+        const Vec3f rel = (p - c) / h;
+        int axis = 0;
+        for (int a = 1; a < 3; ++a) {
+            if (std::abs(rel[a]) > std::abs(rel[axis])) {
+                axis = a;
+            }
+        }
+        p[axis] = rel[axis] < 0 ? o.a[axis] : o.b[axis];
+        return p;
+    }
+    case ShapeKind::Quadric: {
+        // Two Newton steps along the gradient: p ← p − Q(p)·∇Q / |∇Q|².
+        const float* q = o.q;
+        for (int step = 0; step < 2; ++step) {
+            const float value = q[0] * p.x * p.x + q[1] * p.y * p.y + q[2] * p.z * p.z +
+                                q[3] * p.y * p.z + q[4] * p.x * p.z + q[5] * p.x * p.y +
+                                q[6] * p.x + q[7] * p.y + q[8] * p.z + q[9];
+            const Vec3f g{2 * q[0] * p.x + q[4] * p.z + q[5] * p.y + q[6],
+                          2 * q[1] * p.y + q[3] * p.z + q[5] * p.x + q[7],
+                          2 * q[2] * p.z + q[3] * p.y + q[4] * p.x + q[8]};
+            const float g2 = glm::dot(g, g);
+            if (!(g2 > 0.0f)) {
+                break; // a cone's apex: no direction to move in
+            }
+            p -= (value / g2) * g;
+        }
+        return p;
+    }
+    case ShapeKind::Mesh: {
+        // The barycentric point on the triangle's plane.
+        const MeshAccel::Triangle& tri = o.accel->triangles[std::size_t(triangle)];
+        const Vec3f n = glm::cross(tri.e1, tri.e2);
+        const float n2 = glm::dot(n, n);
+        return n2 > 0.0f ? p - (glm::dot(p - tri.p0, n) / n2) * n : p;
+    }
+    case ShapeKind::Plane:
+        break;
+    }
+    return p;
+}
+
+void SceneGeometry::objectNormals(const Object& o, const Vec3f& p, std::int32_t triangle,
+                                  const Ray& objectRay, Vec3f& shading, Vec3f& geometric) const {
+    switch (o.kind) {
+    case ShapeKind::Sphere:
+        shading = geometric = p - o.a;
+        return;
+    case ShapeKind::Box: {
+        // The face whose slab the point is nearest, relative to the box's half-extent.
+        const Vec3f c = 0.5f * (o.a + o.b), h = 0.5f * (o.b - o.a);
+        const Vec3f rel = (p - c) / h;
+        int axis = 0;
+        for (int a = 1; a < 3; ++a) {
+            if (std::abs(rel[a]) > std::abs(rel[axis])) {
+                axis = a;
+            }
+        }
+        Vec3f n(0.0f);
+        n[axis] = rel[axis] < 0 ? -1.0f : 1.0f;
+        shading = geometric = n;
+        return;
+    }
+    case ShapeKind::Quadric: {
+        const float* q = o.q;
+        shading = geometric = {2 * q[0] * p.x + q[4] * p.z + q[5] * p.y + q[6],
+                               2 * q[1] * p.y + q[3] * p.z + q[5] * p.x + q[7],
+                               2 * q[2] * p.z + q[3] * p.y + q[4] * p.x + q[8]};
+        return;
+    }
+    case ShapeKind::Mesh: {
+        const MeshAccel::Triangle& tri = o.accel->triangles[std::size_t(triangle)];
+        geometric = glm::cross(tri.e1, tri.e2);
+        shading = geometric;
+        if (!o.mesh->normals.empty()) {
+            float t, u, v;
+            intersectTriangle(objectRay.origin, objectRay.direction, tri.p0, tri.e1, tri.e2, t, u,
+                              v);
+            const auto& idx = o.mesh->triangles[tri.index];
+            const auto& n = o.mesh->normals;
+            shading = (1.0f - u - v) * n[idx[0]] + u * n[idx[1]] + v * n[idx[2]];
+        }
+        return;
+    }
+    case ShapeKind::Plane:
+        break;
+    }
+    shading = geometric = o.a;
+}
+
+namespace {
+
+Vec3f normalizedOr(const Vec3f& n, const Vec3f& fallback) {
+    const float len = glm::length(n);
+    return len > 0.0f && std::isfinite(len) ? n / len : fallback;
+}
+
+} // namespace
+
+HitRecord SceneGeometry::hitRecord(const Ray& ray, const NearestHit& hit) const {
+    const Object& o = m_objects[std::size_t(hit.object)];
+    HitRecord rec;
+    rec.t = hit.t;
+    rec.object = std::uint32_t(hit.object);
+    Vec3f shading, geometric;
+    if (o.kind == ShapeKind::Plane) {
+        shading = geometric = o.a;
+        // Project o + t·d back onto the plane: its error grows with t, the projection's does not.
+        const Vec3f p = ray.at(hit.t);
+        rec.position = p - (glm::dot(o.a, p) - o.scalar) * o.a;
+    } else {
+        const Ray r = toObject(o, ray);
+        // Re-project the point onto the analytic surface (pbrt): the error of o + t·d grows
+        // with t, the re-projected point's only with its own magnitude, so spawned rays stay
+        // outside the surface at any distance from their origin.
+        const Vec3f p = refineOnSurface(o, r.at(hit.t), hit.triangle);
+        objectNormals(o, p, hit.triangle, r, shading, geometric);
+        rec.position = o.identity ? p : o.renderFromObject.point(p);
+        shading = o.normalToRender * shading;
+        geometric = o.normalToRender * geometric;
+    }
+    // A zero gradient (a cone's apex) has no normal: face the ray instead of producing NaN.
+    geometric = normalizedOr(geometric, -ray.direction);
+    shading = normalizedOr(shading, geometric);
+    rec.entering = glm::dot(geometric, ray.direction) < 0.0f;
+    if (!rec.entering) {
+        geometric = -geometric;
+    }
+    // Interpolated normals can face away from the ray at silhouettes: keep them on the
+    // geometric normal's side.
+    rec.normal = glm::dot(shading, geometric) < 0.0f ? -shading : shading;
+    rec.geometricNormal = geometric;
+    return rec;
+}
+
+} // namespace sightline

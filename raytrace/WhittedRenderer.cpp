@@ -1,0 +1,148 @@
+#include "raytrace/WhittedRenderer.h"
+
+#include "raytrace/FastIntersector.h"
+#include "raytrace/Optics.h"
+#include "raytrace/SeedIntersector.h"
+#include "raytrace/SpawnOffset.h"
+
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+
+namespace sightline {
+
+void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
+    m_scene = &scene;
+    m_geometry.build(scene);
+    if (settings.rtPath == "fast") {
+        m_intersector = std::make_unique<FastIntersector>();
+    } else if (settings.rtPath == "seed") {
+        m_intersector = std::make_unique<SeedIntersector>();
+    } else {
+        throw std::invalid_argument("unknown ray-tracing path '" + settings.rtPath +
+                                    "' (expected fast or seed)");
+    }
+    m_intersector->build(scene, m_geometry);
+    m_tiles = std::make_unique<TileScheduler>(settings.threads, settings.tileSize);
+    m_maxDepth = settings.maxDepth >= 0 ? settings.maxDepth : scene.maxDepth;
+
+    m_materials.clear();
+    for (const Material& m : scene.materials) {
+        m_materials.push_back({Vec3f(m.color), float(m.ka), float(m.kd), float(m.ks),
+                               float(m.shininess), float(m.reflect), float(m.transmit),
+                               float(m.ior), m.pattern ? &*m.pattern : nullptr});
+    }
+    m_objectMaterial.clear();
+    for (const SceneObject& o : scene.objects) {
+        m_objectMaterial.push_back(&m_materials[std::size_t(o.material)]);
+    }
+    m_lights.clear();
+    for (const PointLight& l : scene.lights) {
+        m_lights.push_back({Vec3f(l.position), Vec3f(l.color)});
+    }
+    m_ambient = Vec3f(scene.ambient);
+    m_background = Vec3f(scene.background);
+}
+
+Vec3f WhittedRenderer::trace(const Ray& ray, int depth, float weight, RayCounts& counts) const {
+    NearestHit nearest;
+    if (!m_intersector->intersect(ray, Interval::positive(), nearest)) {
+        return m_background;
+    }
+    return shade(ray, m_geometry.hitRecord(ray, nearest), depth, weight, counts);
+}
+
+Vec3f WhittedRenderer::shade(const Ray& ray, const HitRecord& hit, int depth, float weight,
+                             RayCounts& counts) const {
+    const MaterialF& m = *m_objectMaterial[hit.object];
+    const Vec3f& n = hit.normal;
+    const Vec3f c =
+        m.pattern ? Vec3f(m.pattern->at(Vec3d(hit.position), Vec3d(hit.geometricNormal))) : m.color;
+    // #37: I = Ia·ka·C + Σ Il·(kd·C·(n·L) + ks·(R·V)^n), each light only where visible.
+    Vec3f radiance = m_ambient * (m.ka * c);
+    const Vec3f view = -ray.direction;
+    const Vec3f shadowOrigin = offsetRayOrigin(hit.position, hit.geometricNormal);
+    for (const LightF& light : m_lights) {
+        Vec3f toLight = light.position - shadowOrigin;
+        const float distance = glm::length(toLight);
+        toLight /= distance;
+        const float cosTheta = glm::dot(n, toLight);
+        // A light behind the surface (by either normal) cannot light it.
+        if (cosTheta <= 0.0f || glm::dot(hit.geometricNormal, toLight) <= 0.0f) {
+            continue;
+        }
+        ++counts.shadow;
+        const float passed = m_intersector->visibility({shadowOrigin, toLight}, {0.0f, distance});
+        if (passed == 0.0f) {
+            continue;
+        }
+        Vec3f local = m.kd * cosTheta * c;
+        if (m.ks > 0.0f) {
+            const Vec3f r = 2.0f * cosTheta * n - toLight; // #40: R = 2(n·L)n − L
+            const float cosAlpha = glm::dot(r, view);
+            if (cosAlpha > 0.0f) {
+                local += Vec3f(m.ks * std::pow(cosAlpha, m.shininess));
+            }
+        }
+        radiance += passed * light.color * local;
+    }
+    if (depth >= m_maxDepth) {
+        return radiance;
+    }
+
+    // Recursive terms (#36, #42). Total internal reflection sends the transmitted share into
+    // the reflected ray.
+    float reflectWeight = m.reflect;
+    if (m.transmit > 0.0f && m.transmit * weight >= kMinRayWeight) {
+        // Entering: from the outside medium (ior 1) into the object; leaving: back out.
+        const float eta = hit.entering ? 1.0f / m.ior : m.ior;
+        Vec3f dir;
+        if (refract(ray.direction, n, eta, dir)) {
+            ++counts.refraction;
+            const Ray refracted{offsetRayOrigin(hit.position, -hit.geometricNormal), dir};
+            radiance += m.transmit * trace(refracted, depth + 1, weight * m.transmit, counts);
+        } else {
+            reflectWeight += m.transmit;
+        }
+    }
+    if (reflectWeight > 0.0f && reflectWeight * weight >= kMinRayWeight) {
+        ++counts.reflection;
+        const Ray reflected{offsetRayOrigin(hit.position, hit.geometricNormal),
+                            reflect(ray.direction, n)};
+        radiance += reflectWeight * trace(reflected, depth + 1, weight * reflectWeight, counts);
+    }
+    return radiance;
+}
+
+void WhittedRenderer::renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) {
+    const auto start = std::chrono::steady_clock::now();
+    target.clear(m_background);
+    const Vec3f forward(camera.forward());
+    std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0};
+    m_tiles->run(camera.width(), camera.height(), [&](const Tile& tile) {
+        RayCounts counts;
+        for (int y = tile.y0; y < tile.y1; ++y) {
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                const Ray ray = camera.generateRay(x, y);
+                NearestHit nearest;
+                if (!m_intersector->intersect(ray, Interval::positive(), nearest)) {
+                    continue;
+                }
+                const HitRecord hit = m_geometry.hitRecord(ray, nearest);
+                target.setHit(x, y, shade(ray, hit, 0, 1.0f, counts),
+                              hit.t * glm::dot(ray.direction, forward), hit.normal, hit.object + 1);
+            }
+        }
+        shadow += counts.shadow;
+        reflection += counts.reflection;
+        refraction += counts.refraction;
+    });
+    stats.primaryRays = std::uint64_t(camera.width()) * std::uint64_t(camera.height());
+    stats.shadowRays = shadow;
+    stats.reflectionRays = reflection;
+    stats.refractionRays = refraction;
+    stats.wallMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+} // namespace sightline

@@ -1,0 +1,60 @@
+// The Whitted ray tracer (#36 with #37, #40–#42): primary rays per pixel, shadow rays to every
+// point light (transparent occluders pass `transmit`), recursive mirror reflection and Snell
+// refraction up to max_depth, tiles in parallel. The intersection path (fast BVH or the notes'
+// seed method) is chosen per scene; shading is the same for both.
+#pragma once
+
+#include "core/Renderer.h"
+#include "raytrace/Intersector.h"
+#include "raytrace/TileScheduler.h"
+
+#include <memory>
+#include <vector>
+
+namespace sightline {
+
+class WhittedRenderer final : public Renderer {
+public:
+    const char* name() const override { return "raytrace"; }
+    void setScene(const Scene& scene, const RenderSettings& settings) override;
+    void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) override;
+
+    const Intersector& intersector() const { return *m_intersector; }
+    const SceneGeometry& geometry() const { return m_geometry; }
+
+private:
+    // Per-tile ray counts, added to the frame's totals once per tile.
+    struct RayCounts {
+        std::uint64_t shadow = 0, reflection = 0, refraction = 0;
+    };
+    // Shading constants in float, one per scene material.
+    struct MaterialF {
+        Vec3f color;
+        float ka, kd, ks, shininess, reflect, transmit, ior;
+        const CheckerPattern* pattern; // null for a plain colour
+    };
+
+    Vec3f trace(const Ray& ray, int depth, float weight, RayCounts& counts) const;
+    Vec3f shade(const Ray& ray, const HitRecord& hit, int depth, float weight,
+                RayCounts& counts) const;
+
+    const Scene* m_scene = nullptr;
+    SceneGeometry m_geometry;
+    std::unique_ptr<Intersector> m_intersector;
+    std::unique_ptr<TileScheduler> m_tiles;
+    std::vector<MaterialF> m_materials;             // by scene material index
+    std::vector<const MaterialF*> m_objectMaterial; // by object index
+    struct LightF {
+        Vec3f position, color;
+    };
+    std::vector<LightF> m_lights;
+    Vec3f m_ambient{0};
+    Vec3f m_background{0};
+    int m_maxDepth = 5;
+};
+
+// Contributions whose weight along the ray tree falls below this are not traced (Hall's
+// adaptive depth control): they are below what a half-float or 8-bit output can show.
+constexpr float kMinRayWeight = 1.0f / 512.0f;
+
+} // namespace sightline

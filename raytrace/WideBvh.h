@@ -1,0 +1,163 @@
+// An 8-wide BVH: the binary SAH tree collapsed so each node holds up to eight children, whose
+// boxes one ray tests at once with AVX2 (SIMD over the scene's bounds; Wald et al., "Getting Rid
+// of Packets", 2008; Embree's BVH8). A scalar loop stands in on CPUs without AVX2. For the few
+// objects of a Whitted scene the root is the only node; for 10^4–10^5 primitives the tree is a
+// third as deep as the binary one.
+#pragma once
+
+#include "raytrace/Bvh.h"
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
+#include <algorithm>
+
+namespace sightline {
+
+struct alignas(64) WideNode {
+    // Children's boxes, structure of arrays; unused slots are empty boxes (min > max).
+    float minX[8], minY[8], minZ[8];
+    float maxX[8], maxY[8], maxZ[8];
+    std::uint32_t child[8]; // count 0: a node index; count > 0: first primitive in order()
+    std::uint32_t count[8];
+};
+
+class WideBvh {
+public:
+    void build(const std::vector<BoxF>& bounds, int maxLeafSize = 4);
+
+    bool empty() const { return m_nodes.empty() && m_rootLeafCount == 0; }
+    const std::vector<std::uint32_t>& order() const { return m_order; }
+    std::size_t nodeCount() const { return m_nodes.size(); }
+
+    // Front-to-back traversal; `test(primitive, tMax)` returns true when it found a hit
+    // closer than tMax and lowered tMax. With `anyHit` the first hit ends the traversal.
+    template <bool anyHit, typename Test>
+    bool traverse(const Ray& ray, Interval range, Test&& test) const;
+
+private:
+    // Entry distances of the ray into the node's eight boxes (+inf where it misses), within
+    // [tMin, tMax]. Returns a bit mask of the boxes hit.
+    static unsigned intersectChildren(const WideNode& node, const RayTraversal& rt, float tMin,
+                                      float tMax, float* tEntry);
+
+    std::vector<WideNode> m_nodes;
+    std::vector<std::uint32_t> m_order;
+    // A tree that is a single leaf has no node: its primitives are tested directly.
+    std::uint32_t m_rootLeafCount = 0;
+};
+
+inline unsigned WideBvh::intersectChildren(const WideNode& node, const RayTraversal& rt, float tMin,
+                                           float tMax, float* tEntry) {
+    // The near and far planes per axis depend only on the direction's signs.
+    const float* nearX = rt.negative[0] ? node.maxX : node.minX;
+    const float* farX = rt.negative[0] ? node.minX : node.maxX;
+    const float* nearY = rt.negative[1] ? node.maxY : node.minY;
+    const float* farY = rt.negative[1] ? node.minY : node.maxY;
+    const float* nearZ = rt.negative[2] ? node.maxZ : node.minZ;
+    const float* farZ = rt.negative[2] ? node.minZ : node.maxZ;
+    // Robust far distances (Ize 2013): widen by a few ulps of float error.
+    constexpr float kFarScale = 1.0f + 2.0f * 3.0f * 0x1p-24f;
+#if defined(__AVX2__)
+    const __m256 ox = _mm256_set1_ps(rt.origin.x), oy = _mm256_set1_ps(rt.origin.y),
+                 oz = _mm256_set1_ps(rt.origin.z);
+    const __m256 ix = _mm256_set1_ps(rt.invDirection.x), iy = _mm256_set1_ps(rt.invDirection.y),
+                 iz = _mm256_set1_ps(rt.invDirection.z);
+    // (plane − o) · (1/d) per axis; max/min order keeps the running value when a lane is NaN.
+    const __m256 tx0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(nearX), ox), ix);
+    const __m256 ty0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(nearY), oy), iy);
+    const __m256 tz0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(nearZ), oz), iz);
+    const __m256 tx1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(farX), ox), ix);
+    const __m256 ty1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(farY), oy), iy);
+    const __m256 tz1 = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(farZ), oz), iz);
+    const __m256 enter =
+        _mm256_max_ps(_mm256_max_ps(tx0, _mm256_set1_ps(tMin)), _mm256_max_ps(ty0, tz0));
+    const __m256 leave = _mm256_mul_ps(
+        _mm256_min_ps(_mm256_min_ps(tx1, _mm256_set1_ps(tMax)), _mm256_min_ps(ty1, tz1)),
+        _mm256_set1_ps(kFarScale));
+    const __m256 hit = _mm256_cmp_ps(enter, leave, _CMP_LE_OQ);
+    _mm256_storeu_ps(tEntry, enter);
+    return unsigned(_mm256_movemask_ps(hit));
+#else
+    unsigned mask = 0;
+    for (int i = 0; i < 8; ++i) {
+        const float tx0 = (nearX[i] - rt.origin.x) * rt.invDirection.x;
+        const float ty0 = (nearY[i] - rt.origin.y) * rt.invDirection.y;
+        const float tz0 = (nearZ[i] - rt.origin.z) * rt.invDirection.z;
+        const float tx1 = (farX[i] - rt.origin.x) * rt.invDirection.x;
+        const float ty1 = (farY[i] - rt.origin.y) * rt.invDirection.y;
+        const float tz1 = (farZ[i] - rt.origin.z) * rt.invDirection.z;
+        const float enter = std::max(std::max(tx0, tMin), std::max(ty0, tz0));
+        const float leave = std::min(std::min(tx1, tMax), std::min(ty1, tz1)) * kFarScale;
+        tEntry[i] = enter;
+        mask |= enter <= leave ? (1u << i) : 0u;
+    }
+    return mask;
+#endif
+}
+
+template <bool anyHit, typename Test>
+bool WideBvh::traverse(const Ray& ray, Interval range, Test&& test) const {
+    float tMax = range.max;
+    bool found = false;
+    if (m_nodes.empty()) {
+        for (std::uint32_t i = 0; i < m_rootLeafCount; ++i) {
+            if (test(m_order[i], tMax)) {
+                found = true;
+                if constexpr (anyHit) {
+                    return true;
+                }
+            }
+        }
+        return found;
+    }
+    const RayTraversal rt(ray);
+    struct Entry {
+        std::uint32_t node;
+        float t;
+    };
+    Entry stack[128];
+    int top = 0;
+    stack[top++] = {0, range.min};
+    while (top > 0) {
+        const Entry e = stack[--top];
+        if (e.t > tMax) {
+            continue; // everything in it lies behind the nearest hit found since it was pushed
+        }
+        const WideNode& node = m_nodes[e.node];
+        alignas(32) float tEntry[8];
+        unsigned mask = intersectChildren(node, rt, range.min, tMax, tEntry);
+        // Inner children go on the stack farthest first, so the nearest is popped next.
+        Entry inner[8];
+        int innerCount = 0;
+        while (mask) {
+            const int i = __builtin_ctz(mask);
+            mask &= mask - 1;
+            if (node.count[i] == 0) {
+                Entry c{node.child[i], tEntry[i]};
+                int k = innerCount++;
+                while (k > 0 && inner[k - 1].t < c.t) {
+                    inner[k] = inner[k - 1];
+                    --k;
+                }
+                inner[k] = c;
+                continue;
+            }
+            for (std::uint32_t p = 0; p < node.count[i]; ++p) {
+                if (test(m_order[node.child[i] + p], tMax)) {
+                    found = true;
+                    if constexpr (anyHit) {
+                        return true;
+                    }
+                }
+            }
+        }
+        for (int k = 0; k < innerCount; ++k) {
+            stack[top++] = inner[k];
+        }
+    }
+    return found;
+}
+
+} // namespace sightline

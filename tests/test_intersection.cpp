@@ -1,0 +1,254 @@
+// Ray–shape intersection against analytic answers: re-intersection of spawned rays at scales
+// 1e-3..1e4 (pbrt's shapes test), tangent and grazing rays, rays starting inside, rays parallel
+// to faces and planes; and the seed path against the fast path on random rays.
+#include "core/SceneLoader.h"
+#include "raytrace/FastIntersector.h"
+#include "raytrace/SeedIntersector.h"
+#include "raytrace/SpawnOffset.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace sightline;
+
+namespace {
+
+// A scene holding one object and nothing else.
+Scene singleObjectScene(const Shape& shape, const Transform& renderFromObject) {
+    Scene s;
+    s.materials = {Material{}};
+    SceneObject o;
+    o.shape = shape;
+    o.renderFromObject = renderFromObject;
+    s.objects.push_back(o);
+    return s;
+}
+
+struct Prepared {
+    SceneGeometry geometry;
+    FastIntersector fast;
+    SeedIntersector seed;
+
+    explicit Prepared(const Scene& scene) {
+        geometry.build(scene);
+        fast.build(scene, geometry);
+        seed.build(scene, geometry);
+    }
+};
+
+Vec3d randomUnit(std::mt19937& rng) {
+    std::normal_distribution<double> n;
+    for (;;) {
+        const Vec3d v(n(rng), n(rng), n(rng));
+        if (glm::length(v) > 1e-6) {
+            return glm::normalize(v);
+        }
+    }
+}
+
+// A random similarity-plus-stretch transform at scale `scale`: non-uniform scale, rotation,
+// translation by up to a few times the scale.
+Transform randomTransform(std::mt19937& rng, double scale) {
+    std::uniform_real_distribution<double> u(0.5, 2.0), t(-3.0, 3.0), deg(0, 360);
+    return Transform::scale(scale * Vec3d(u(rng), u(rng), u(rng)))
+        .then(Transform::rotate(randomUnit(rng), deg(rng)))
+        .then(Transform::translate(scale * Vec3d(t(rng), t(rng), t(rng))));
+}
+
+std::vector<Shape> convexShapes() {
+    QuadricShape ellipsoid;
+    ellipsoid.coefficients = {1, 1.0 / 4, 1, 0, 0, 0, 0, 0, 0, -1}; // x² + y²/4 + z² = 1
+    ellipsoid.bounds = {{-1.5, -2.5, -1.5}, {1.5, 2.5, 1.5}};
+    return {SphereShape{{0.2, -0.1, 0.3}, 1.0}, BoxShape{{{-1, -0.5, -2}, {1, 0.5, 2}}}, ellipsoid};
+}
+
+const char* shapeName(std::size_t i) {
+    static const char* names[] = {"sphere", "box", "ellipsoid quadric"};
+    return names[i];
+}
+
+} // namespace
+
+TEST(Intersection, SpawnedRaysNeverReHitTheirConvexShape) {
+    // pbrt's shapes_test "reintersect": from a hit on a convex shape, rays leaving into the
+    // outer hemisphere must not hit the shape again, at every scale from 1e-3 to 1e4; rays
+    // spawned into the inner hemisphere must hit it (the far side).
+    std::mt19937 rng(1234);
+    std::uniform_real_distribution<double> logScale(-3, 4);
+    const std::vector<Shape> shapes = convexShapes();
+    for (std::size_t s = 0; s < shapes.size(); ++s) {
+        int hits = 0, outwardFailures = 0, inwardFailures = 0;
+        for (int trial = 0; trial < 1000; ++trial) {
+            const double scale = std::pow(10.0, logScale(rng));
+            const Scene scene = singleObjectScene(shapes[s], randomTransform(rng, scale));
+            const Prepared p(scene);
+            // Aim at a point inside the shape: every shape holds the ball of radius 0.25
+            // around its object-space bounds centre, so every ray must hit.
+            const SceneObject& object = scene.objects[0];
+            const Vec3d inside =
+                object.objectBounds().center() +
+                0.25 * std::uniform_real_distribution<double>(0, 1)(rng) * randomUnit(rng);
+            const Vec3d target = object.renderFromObject.point(inside);
+            const Box3d wb = object.worldBounds();
+            const Vec3d origin = target + randomUnit(rng) * (5.0 * glm::length(wb.extent()));
+            const Ray ray{Vec3f(origin), Vec3f(glm::normalize(target - origin))};
+            NearestHit nearest;
+            if (!p.fast.intersect(ray, Interval::positive(), nearest)) {
+                continue;
+            }
+            ++hits;
+            const HitRecord hit = p.geometry.hitRecord(ray, nearest);
+            for (int k = 0; k < 4; ++k) {
+                Vec3f w = Vec3f(randomUnit(rng));
+                if (glm::dot(w, hit.geometricNormal) < 0) {
+                    w = -w;
+                }
+                const Ray out{offsetRayOrigin(hit.position, hit.geometricNormal), w};
+                NearestHit again;
+                const bool fastAgain = p.fast.intersect(out, Interval::positive(), again);
+                const float tFast = again.t;
+                const bool seedAgain = p.seed.intersect(out, Interval::positive(), again);
+                if (fastAgain || seedAgain) {
+                    if (outwardFailures < 5) {
+                        ADD_FAILURE() << shapeName(s) << " scale " << scale << " fast " << fastAgain
+                                      << " t " << tFast << " seed " << seedAgain << " t " << again.t
+                                      << " cos " << glm::dot(w, hit.geometricNormal);
+                    }
+                    ++outwardFailures;
+                }
+                // Clearly inward (not grazing): must find the far side.
+                if (glm::dot(w, hit.geometricNormal) > 0.1f) {
+                    const Ray in{offsetRayOrigin(hit.position, -hit.geometricNormal), -w};
+                    NearestHit far;
+                    if (!p.fast.intersect(in, Interval::positive(), far)) {
+                        ++inwardFailures;
+                    }
+                }
+            }
+        }
+        EXPECT_EQ(hits, 1000) << shapeName(s);
+        EXPECT_EQ(outwardFailures, 0) << shapeName(s);
+        EXPECT_EQ(inwardFailures, 0) << shapeName(s);
+    }
+}
+
+TEST(Intersection, RayStartingInsideHitsTheFarSide) {
+    {
+        const Prepared p(singleObjectScene(SphereShape{{0, 0, 0}, 2.0}, Transform()));
+        NearestHit hit;
+        ASSERT_TRUE(p.fast.intersect({{0.5f, 0, 0}, {1, 0, 0}}, Interval::positive(), hit));
+        EXPECT_NEAR(hit.t, 1.5f, 1e-6);
+        ASSERT_TRUE(p.seed.intersect({{0.5f, 0, 0}, {1, 0, 0}}, Interval::positive(), hit));
+        EXPECT_NEAR(hit.t, 1.5f, 1e-6);
+        const HitRecord rec = p.geometry.hitRecord({{0.5f, 0, 0}, {1, 0, 0}}, hit);
+        EXPECT_FALSE(rec.entering);
+        EXPECT_NEAR(rec.normal.x, -1.0f, 1e-6); // faces the ray
+    }
+    {
+        const Prepared p(singleObjectScene(BoxShape{{{-1, -1, -1}, {1, 1, 1}}}, Transform()));
+        NearestHit hit;
+        ASSERT_TRUE(p.fast.intersect({{0, 0.25f, 0}, {0, 1, 0}}, Interval::positive(), hit));
+        EXPECT_NEAR(hit.t, 0.75f, 1e-6);
+    }
+}
+
+TEST(Intersection, TangentAndGrazingRaysAreFinite) {
+    const Prepared p(singleObjectScene(SphereShape{{0, 0, 0}, 1.0}, Transform()));
+    // Exactly tangent at (0, 1, 0): a hit there or a miss, never NaN.
+    NearestHit hit;
+    if (p.fast.intersect({{-5, 1, 0}, {1, 0, 0}}, Interval::positive(), hit)) {
+        EXPECT_NEAR(hit.t, 5.0f, 1e-2);
+        const HitRecord rec = p.geometry.hitRecord({{-5, 1, 0}, {1, 0, 0}}, hit);
+        EXPECT_TRUE(isFinite(rec.normal));
+        EXPECT_TRUE(isFinite(rec.position));
+    }
+    // Just inside and just outside the silhouette.
+    EXPECT_TRUE(p.fast.intersect({{-5, 0.999f, 0}, {1, 0, 0}}, Interval::positive(), hit));
+    EXPECT_NEAR(hit.t, 5.0f - std::sqrt(1.0f - 0.999f * 0.999f), 1e-4);
+    EXPECT_FALSE(p.fast.intersect({{-5, 1.001f, 0}, {1, 0, 0}}, Interval::positive(), hit));
+    EXPECT_FALSE(p.seed.intersect({{-5, 1.001f, 0}, {1, 0, 0}}, Interval::positive(), hit));
+}
+
+TEST(Intersection, RaysParallelToBoxFacesAndPlanes) {
+    const Prepared box(singleObjectScene(BoxShape{{{-1, -1, -1}, {1, 1, 1}}}, Transform()));
+    NearestHit hit;
+    // Parallel to the x faces, inside the slab: enters through x = −1.
+    ASSERT_TRUE(box.fast.intersect({{-5, 0.5f, 0}, {1, 0, 0}}, Interval::positive(), hit));
+    EXPECT_FLOAT_EQ(hit.t, 4.0f);
+    // Parallel and outside the y slab: misses.
+    EXPECT_FALSE(box.fast.intersect({{-5, 1.5f, 0}, {1, 0, 0}}, Interval::positive(), hit));
+    EXPECT_FALSE(box.seed.intersect({{-5, 1.5f, 0}, {1, 0, 0}}, Interval::positive(), hit));
+    // Exactly in the plane of a face (y = 1), the slab test's 0·inf case: a hit on the edge
+    // or a miss, but a finite answer.
+    if (box.fast.intersect({{-5, 1, 0}, {1, 0, 0}}, Interval::positive(), hit)) {
+        EXPECT_TRUE(std::isfinite(hit.t));
+    }
+
+    const Prepared plane(singleObjectScene(PlaneShape{{0, 1, 0}, 0}, Transform()));
+    EXPECT_FALSE(plane.fast.intersect({{0, 1, 0}, {1, 0, 0}}, Interval::positive(), hit));
+    EXPECT_FALSE(plane.seed.intersect({{0, 1, 0}, {1, 0, 0}}, Interval::positive(), hit));
+    EXPECT_FALSE(plane.fast.intersect({{0, 0, 0}, {0, 0, 1}}, Interval::positive(), hit));
+    ASSERT_TRUE(plane.fast.intersect({{0, 2, 0}, glm::normalize(Vec3f(1, -1, 0))},
+                                     Interval::positive(), hit));
+    EXPECT_NEAR(hit.t, 2.0f * std::sqrt(2.0f), 1e-5);
+}
+
+TEST(Intersection, ClippedQuadricShowsItsInside) {
+    // The cylinder x² + z² = 1 clipped to |y| ≤ 1, seen from above along the axis: the near
+    // root is the far wall... a ray down the axis never meets the wall; a slanted one hits the
+    // inside of the far wall.
+    QuadricShape cylinder;
+    cylinder.coefficients = {1, 0, 1, 0, 0, 0, 0, 0, 0, -1};
+    cylinder.bounds = {{-1, -1, -1}, {1, 1, 1}};
+    const Prepared p(singleObjectScene(cylinder, Transform()));
+    NearestHit hit;
+    EXPECT_FALSE(p.fast.intersect({{0, 5, 0}, {0, -1, 0}}, Interval::positive(), hit));
+    const Vec3f d = glm::normalize(Vec3f(1, -2, 0));
+    ASSERT_TRUE(p.fast.intersect({{0, 1.5f, 0}, d}, Interval::positive(), hit));
+    // Enters the open top at y = 1 (t = 0.5·√5/2) and meets the wall at x = 1: t = √5/2·... the
+    // wall hit is where x = t·d.x = 1.
+    EXPECT_NEAR(hit.t, 1.0f / d.x, 1e-5);
+    ASSERT_TRUE(p.seed.intersect({{0, 1.5f, 0}, d}, Interval::positive(), hit));
+    EXPECT_NEAR(hit.t, 1.0f / d.x, 1e-5);
+}
+
+TEST(Intersection, SeedAndFastPathsAgreeOnRandomRays) {
+    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json"}) {
+        const std::filesystem::path path = std::filesystem::path(SIGHTLINE_SOURCE_DIR) / file;
+        if (!std::filesystem::exists(path)) {
+            continue;
+        }
+        const Scene scene = loadScene(path);
+        const Prepared p(scene);
+        const Box3d extent = scene.boundedExtent();
+        std::mt19937 rng(99);
+        std::uniform_real_distribution<double> u(0, 1);
+        int compared = 0, mismatches = 0;
+        for (int i = 0; i < 4000; ++i) {
+            const Vec3d target = extent.min + extent.extent() * Vec3d(u(rng), u(rng), u(rng));
+            const Vec3d origin = target + randomUnit(rng) * (2.0 * glm::length(extent.extent()));
+            const Ray ray{Vec3f(origin), Vec3f(glm::normalize(target - origin))};
+            NearestHit a, b;
+            const bool ha = p.fast.intersect(ray, Interval::positive(), a);
+            const bool hb = p.seed.intersect(ray, Interval::positive(), b);
+            ++compared;
+            if (ha == hb && (!ha || (a.object == b.object &&
+                                     std::abs(a.t - b.t) <= 1e-4f * std::max(1.0f, a.t)))) {
+                continue;
+            }
+            // Float and double may disagree only where the answer is ill-conditioned: grazing
+            // rays and hits on a clip edge.
+            const NearestHit& h = ha ? a : b;
+            const HitRecord rec = p.geometry.hitRecord(ray, h);
+            const bool grazing = std::abs(glm::dot(rec.geometricNormal, ray.direction)) < 0.02f;
+            if (!grazing) {
+                ++mismatches;
+                ADD_FAILURE() << file << ": ray " << i << " fast " << ha << " obj " << a.object
+                              << " t " << a.t << ", seed " << hb << " obj " << b.object << " t "
+                              << b.t;
+            }
+        }
+        EXPECT_EQ(mismatches, 0) << file << " of " << compared;
+    }
+}
