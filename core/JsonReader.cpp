@@ -33,19 +33,34 @@ std::string problemOf(const std::string& what) {
     return problem;
 }
 
-// Finds where a number literal that overflowed stands, for a line:column.
+// Finds where a number literal that overflowed stands, for a line:column: the first
+// occurrence of `token` outside string literals (the parser stopped at the first number that
+// overflowed, and an equal literal before it would have overflowed too).
 std::size_t findNumberToken(std::string_view text, std::string_view token) {
-    std::size_t pos = 0;
-    while ((pos = text.find(token, pos)) != std::string_view::npos) {
-        const bool startOk = pos == 0 || !(std::isalnum((unsigned char)text[pos - 1]) ||
-                                           text[pos - 1] == '.' || text[pos - 1] == '-');
+    auto numberChar = [](char c) {
+        return std::isalnum((unsigned char)c) || c == '.' || c == '-' || c == '+';
+    };
+    bool inString = false;
+    for (std::size_t pos = 0; pos < text.size(); ++pos) {
+        const char c = text[pos];
+        if (inString) {
+            if (c == '\\') {
+                ++pos; // skip the escaped character
+            } else if (c == '"') {
+                inString = false;
+            }
+            continue;
+        }
+        if (c == '"') {
+            inString = true;
+            continue;
+        }
         const std::size_t end = pos + token.size();
-        const bool endOk =
-            end >= text.size() || !(std::isalnum((unsigned char)text[end]) || text[end] == '.');
-        if (startOk && endOk) {
+        if (!token.empty() && text.compare(pos, token.size(), token) == 0 &&
+            (pos == 0 || !numberChar(text[pos - 1])) &&
+            (end >= text.size() || !numberChar(text[end]))) {
             return pos;
         }
-        pos = end;
     }
     return 0;
 }

@@ -25,6 +25,16 @@ std::string firstLine(const std::string& text) {
 
 TriangleMesh loadObj(const std::filesystem::path& path) {
     const std::string name = path.string();
+    // Only regular files: a FIFO or a device named by a scene (e.g. "/dev/zero") would block
+    // or never end. Checked before anything opens the path, since opening a FIFO blocks.
+    {
+        std::error_code ec;
+        const auto status = std::filesystem::status(path, ec);
+        if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+            !std::filesystem::is_directory(status)) {
+            throw InputError(name + ": not a regular file");
+        }
+    }
     // tinyobjloader reports a missing file without the reason; check first for a clear one.
     {
         std::ifstream probe(path);

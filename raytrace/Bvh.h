@@ -78,8 +78,9 @@ public:
     bool empty() const { return m_nodes.empty(); }
     BoxF bounds() const { return empty() ? BoxF{} : BoxF{m_nodes[0].min, m_nodes[0].max}; }
 
-    // Visits leaves front to back. `test(primitive, tMax)` returns true when it found a hit
-    // closer than tMax and lowered tMax; with `anyHit` the first hit ends the traversal.
+    // Visits leaves front to back. `test(k, tMax)` returns true when it found a hit closer
+    // than tMax and lowered tMax; k is the position in leaf order (order()[k] is the input
+    // index). With `anyHit` the first hit ends the traversal.
     template <bool anyHit, typename Test>
     bool traverse(const Ray& ray, Interval range, Test&& test) const;
 
@@ -114,7 +115,7 @@ bool Bvh::traverse(const Ray& ray, Interval range, Test&& test) const {
         const BvhNode& node = m_nodes[current];
         if (node.count > 0) {
             for (std::uint32_t i = 0; i < node.count; ++i) {
-                if (test(m_order[node.offset + i], tMax)) {
+                if (test(node.offset + i, tMax)) {
                     found = true;
                     if constexpr (anyHit) {
                         return true;

@@ -5,22 +5,23 @@ namespace sightline {
 void FastIntersector::build(const Scene&, const SceneGeometry& geometry) {
     m_geometry = &geometry;
     m_planes.clear();
-    m_opaqueObjects.clear();
-    m_transparentObjects.clear();
-    std::vector<BoxF> opaqueBoxes, transparentBoxes;
+    m_objects.clear();
+    std::vector<BoxF> boxes;
     for (std::size_t i = 0; i < geometry.size(); ++i) {
         if (geometry.kind(i) == ShapeKind::Plane) {
             m_planes.push_back(std::uint32_t(i));
-        } else if (geometry.transmit(i) > 0.0f) {
-            m_transparentObjects.push_back(std::uint32_t(i));
-            transparentBoxes.push_back(geometry.worldBounds(i));
         } else {
-            m_opaqueObjects.push_back(std::uint32_t(i));
-            opaqueBoxes.push_back(geometry.worldBounds(i));
+            m_objects.push_back(std::uint32_t(i));
+            boxes.push_back(geometry.worldBounds(i));
         }
     }
-    m_opaque.build(opaqueBoxes, 2);
-    m_transparent.build(transparentBoxes, 2);
+    m_bounded.build(boxes, 2);
+    // Store the object indices in the BVH's leaf order.
+    std::vector<std::uint32_t> byLeaf(m_objects.size());
+    for (std::size_t k = 0; k < byLeaf.size(); ++k) {
+        byLeaf[k] = m_objects[m_bounded.order()[k]];
+    }
+    m_objects = std::move(byLeaf);
 }
 
 bool FastIntersector::intersect(const Ray& ray, Interval range, NearestHit& hit) const {
@@ -35,53 +36,44 @@ bool FastIntersector::intersect(const Ray& ray, Interval range, NearestHit& hit)
         }
         return false;
     };
+    // Planes first: the floor is usually near, and its t prunes the BVH traversal.
     for (std::uint32_t p : m_planes) {
         found |= testObject(p, range.max);
     }
-    // Each traversal starts from the nearest hit so far, so it prunes what lies behind it.
-    const auto viaBvh = [&](const WideBvh& bvh, const std::vector<std::uint32_t>& objects) {
-        if (bvh.traverse<false>(ray, range, [&](std::uint32_t k, float& tMax) {
-                return testObject(objects[k], tMax);
-            })) {
-            found = true;
-            range.max = hit.t;
-        }
-    };
-    viaBvh(m_opaque, m_opaqueObjects);
-    viaBvh(m_transparent, m_transparentObjects);
+    found |= m_bounded.traverse<false>(
+        ray, range, [&](std::uint32_t k, float& tMax) { return testObject(m_objects[k], tMax); });
     return found;
 }
 
 float FastIntersector::visibility(const Ray& ray, Interval range) const {
-    float t;
-    std::int32_t triangle;
+    // Opaque blockers end the query; every transparent object crossed passes its `transmit`
+    // once, so those do not lower tMax and the traversal goes on past them.
+    float passed = 1.0f;
+    auto testObject = [&](std::uint32_t object, float& tMax) {
+        float t;
+        std::int32_t triangle = -1;
+        if (!m_geometry->intersectObject(object, ray, range, t, triangle)) {
+            return false;
+        }
+        const float transmit = m_geometry->transmit(object);
+        passed *= transmit;
+        if (transmit == 0.0f) {
+            tMax = -kInfinity; // nothing can lie in front of this any more: stop
+            return true;
+        }
+        return false;
+    };
     for (std::uint32_t p : m_planes) {
-        if (m_geometry->transmit(p) == 0.0f &&
-            m_geometry->intersectObject(p, ray, range, t, triangle)) {
+        float tMax = range.max;
+        if (testObject(p, tMax)) {
             return 0.0f;
         }
     }
-    const bool blocked = m_opaque.traverse<true>(ray, range, [&](std::uint32_t k, float&) {
-        return m_geometry->intersectObject(m_opaqueObjects[k], ray, range, t, triangle);
-    });
-    if (blocked) {
+    if (m_bounded.traverse<true>(ray, range, [&](std::uint32_t k, float& tMax) {
+            return testObject(m_objects[k], tMax);
+        })) {
         return 0.0f;
     }
-    // Every transparent object crossed passes its share once: collect them all.
-    float passed = 1.0f;
-    for (std::uint32_t p : m_planes) {
-        if (m_geometry->transmit(p) > 0.0f &&
-            m_geometry->intersectObject(p, ray, range, t, triangle)) {
-            passed *= m_geometry->transmit(p);
-        }
-    }
-    m_transparent.traverse<false>(ray, range, [&](std::uint32_t k, float&) {
-        const std::uint32_t object = m_transparentObjects[k];
-        if (m_geometry->intersectObject(object, ray, range, t, triangle)) {
-            passed *= m_geometry->transmit(object);
-        }
-        return false; // keep the full range: every crossing counts, not just the nearest
-    });
     return passed;
 }
 

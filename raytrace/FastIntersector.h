@@ -1,5 +1,5 @@
-// The fast path: the bounded objects in an SAH BVH (meshes with a BVH of their own inside),
-// the unbounded planes tested beside it, shadow rays ending at the first opaque blocker.
+// The fast path: the bounded objects in an 8-wide SAH BVH (meshes with a BVH of their own
+// inside), the unbounded planes tested beside it; shadow rays end at the first opaque blocker.
 #pragma once
 
 #include "raytrace/Intersector.h"
@@ -17,10 +17,9 @@ public:
 
 private:
     const SceneGeometry* m_geometry = nullptr;
-    WideBvh m_opaque;      // bounded objects with transmit = 0
-    WideBvh m_transparent; // bounded objects with transmit > 0
-    std::vector<std::uint32_t> m_opaqueObjects, m_transparentObjects; // BVH primitive → object
-    std::vector<std::uint32_t> m_planes;                              // unbounded objects
+    WideBvh m_bounded;                    // every object but the planes
+    std::vector<std::uint32_t> m_objects; // object index, in BVH leaf order
+    std::vector<std::uint32_t> m_planes;  // unbounded objects
 };
 
 } // namespace sightline

@@ -1,66 +1,10 @@
 #include "raytrace/SceneGeometry.h"
 
-#include "raytrace/Quadratic.h"
+#include "raytrace/ShapeKernels.h"
 
 #include <algorithm>
 
 namespace sightline {
-
-namespace {
-
-// Möller–Trumbore: t and the barycentrics (u, v) of the hit; false on a miss or a parallel ray.
-bool intersectTriangle(const Vec3f& o, const Vec3f& d, const Vec3f& p0, const Vec3f& e1,
-                       const Vec3f& e2, float& t, float& u, float& v) {
-    const Vec3f pvec = glm::cross(d, e2);
-    const float det = glm::dot(e1, pvec);
-    if (det == 0.0f) {
-        return false;
-    }
-    const float invDet = 1.0f / det;
-    const Vec3f tvec = o - p0;
-    u = glm::dot(tvec, pvec) * invDet;
-    if (u < 0.0f || u > 1.0f) {
-        return false;
-    }
-    const Vec3f qvec = glm::cross(tvec, e1);
-    v = glm::dot(d, qvec) * invDet;
-    if (v < 0.0f || u + v > 1.0f) {
-        return false;
-    }
-    t = glm::dot(e2, qvec) * invDet;
-    return true;
-}
-
-// Slab test; the (min − o)·(1/d) products are NaN only when o lies on a slab plane of a
-// parallel ray, and std::max/min's argument order drops a NaN in favour of the running value.
-bool intersectSlabs(const Vec3f& o, const Vec3f& d, const Vec3f& lo, const Vec3f& hi, float& tNear,
-                    float& tFar) {
-    tNear = -kInfinity;
-    tFar = kInfinity;
-    for (int a = 0; a < 3; ++a) {
-        const float inv = 1.0f / d[a];
-        float t0 = (lo[a] - o[a]) * inv;
-        float t1 = (hi[a] - o[a]) * inv;
-        if (t0 > t1) {
-            std::swap(t0, t1);
-        }
-        tNear = t0 > tNear ? t0 : tNear;
-        tFar = t1 < tFar ? t1 : tFar;
-    }
-    return tNear <= tFar;
-}
-
-bool insideBox(const Vec3f& p, const Vec3f& lo, const Vec3f& hi, float slack) {
-    for (int a = 0; a < 3; ++a) {
-        const float s = slack * std::max(1.0f, std::max(std::abs(lo[a]), std::abs(hi[a])));
-        if (p[a] < lo[a] - s || p[a] > hi[a] + s) {
-            return false;
-        }
-    }
-    return true;
-}
-
-} // namespace
 
 void MeshAccel::build(const TriangleMesh& mesh) {
     std::vector<BoxF> boxes(mesh.triangles.size());
@@ -142,7 +86,7 @@ bool SceneGeometry::intersectMesh(const Object& o, const Ray& r, Interval range,
     std::int32_t best = -1;
     const bool found = accel.bvh.traverse<false>(r, range, [&](std::uint32_t k, float& tMax) {
         const MeshAccel::Triangle& tri = accel.triangles[k];
-        float tt, u, v;
+        float tt = 0, u = 0, v = 0;
         if (intersectTriangle(r.origin, r.direction, tri.p0, tri.e1, tri.e2, tt, u, v) &&
             tt > range.min && tt < tMax) {
             tMax = tt;
@@ -153,88 +97,11 @@ bool SceneGeometry::intersectMesh(const Object& o, const Ray& r, Interval range,
     });
     if (found) {
         const MeshAccel::Triangle& tri = accel.triangles[std::size_t(best)];
-        float u, v;
+        float u = 0, v = 0;
         intersectTriangle(r.origin, r.direction, tri.p0, tri.e1, tri.e2, t, u, v);
         triangle = best;
     }
     return found;
-}
-
-bool SceneGeometry::intersectObject(std::size_t index, const Ray& worldRay, Interval range,
-                                    float& t, std::int32_t& triangle) const {
-    const Object& o = m_objects[index];
-    if (o.kind == ShapeKind::Plane) {
-        const float denom = glm::dot(o.a, worldRay.direction);
-        if (denom == 0.0f) {
-            return false;
-        }
-        t = (o.scalar - glm::dot(o.a, worldRay.origin)) / denom;
-        return range.surrounds(t);
-    }
-    // Affine maps keep the ray parameter, so t found in object space is the world t.
-    const Ray r = toObject(o, worldRay);
-    const Vec3f& ro = r.origin;
-    const Vec3f& rd = r.direction;
-    switch (o.kind) {
-    case ShapeKind::Sphere: {
-        // |o + t d − c|² = r²; b is halved (b' = oc·d) to save the factors of 2 and 4.
-        const Vec3f oc = ro - o.a;
-        const float a = glm::dot(rd, rd);
-        const float bh = glm::dot(oc, rd);
-        // Distance² from the centre to the ray's line, computed without cancellation
-        // (|oc − (oc·d̂) d̂|², Ray Tracing Gems ch. 7) so grazing rays keep their precision.
-        const Vec3f perp = oc - (bh / a) * rd;
-        const float disc = a * (o.scalar - glm::dot(perp, perp));
-        if (disc < 0.0f) {
-            return false;
-        }
-        const float root = std::sqrt(disc);
-        const float q = bh < 0.0f ? -bh + root : -bh - root;
-        float t0 = q / a, t1 = q != 0.0f ? (glm::dot(oc, oc) - o.scalar) / q : t0;
-        if (t0 > t1) {
-            std::swap(t0, t1);
-        }
-        t = range.surrounds(t0) ? t0 : t1;
-        return range.surrounds(t);
-    }
-    case ShapeKind::Box: {
-        float tNear, tFar;
-        if (!intersectSlabs(ro, rd, o.a, o.b, tNear, tFar)) {
-            return false;
-        }
-        t = range.surrounds(tNear) ? tNear : tFar;
-        return range.surrounds(t);
-    }
-    case ShapeKind::Quadric: {
-        const float* q = o.q;
-        const float a = q[0] * rd.x * rd.x + q[1] * rd.y * rd.y + q[2] * rd.z * rd.z +
-                        q[3] * rd.y * rd.z + q[4] * rd.x * rd.z + q[5] * rd.x * rd.y;
-        const float b = 2.0f * (q[0] * ro.x * rd.x + q[1] * ro.y * rd.y + q[2] * ro.z * rd.z) +
-                        q[3] * (ro.y * rd.z + ro.z * rd.y) + q[4] * (ro.x * rd.z + ro.z * rd.x) +
-                        q[5] * (ro.x * rd.y + ro.y * rd.x) + q[6] * rd.x + q[7] * rd.y +
-                        q[8] * rd.z;
-        const float c = q[0] * ro.x * ro.x + q[1] * ro.y * ro.y + q[2] * ro.z * ro.z +
-                        q[3] * ro.y * ro.z + q[4] * ro.x * ro.z + q[5] * ro.x * ro.y + q[6] * ro.x +
-                        q[7] * ro.y + q[8] * ro.z + q[9];
-        float t0, t1;
-        if (!solveQuadratic(a, b, c, t0, t1)) {
-            return false;
-        }
-        // The surface is clipped by its bounds box: the nearer root may be cut away.
-        for (float root : {t0, t1}) {
-            if (range.surrounds(root) && insideBox(ro + root * rd, o.a, o.b, 1e-6f)) {
-                t = root;
-                return true;
-            }
-        }
-        return false;
-    }
-    case ShapeKind::Mesh:
-        return intersectMesh(o, r, range, t, triangle);
-    case ShapeKind::Plane:
-        break;
-    }
-    return false;
 }
 
 Vec3f SceneGeometry::refineOnSurface(const Object& o, Vec3f p, std::int32_t triangle) const {
@@ -321,7 +188,7 @@ void SceneGeometry::objectNormals(const Object& o, const Vec3f& p, std::int32_t 
         geometric = glm::cross(tri.e1, tri.e2);
         shading = geometric;
         if (!o.mesh->normals.empty()) {
-            float t, u, v;
+            float t = 0, u = 0, v = 0;
             intersectTriangle(objectRay.origin, objectRay.direction, tri.p0, tri.e1, tri.e2, t, u,
                               v);
             const auto& idx = o.mesh->triangles[tri.index];

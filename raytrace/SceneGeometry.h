@@ -10,6 +10,8 @@
 #include "core/Interval.h"
 #include "core/Ray.h"
 #include "core/Scene.h"
+#include "raytrace/Quadratic.h"
+#include "raytrace/ShapeKernels.h"
 #include "raytrace/WideBvh.h"
 
 #include <cstdint>
@@ -102,5 +104,83 @@ private:
     std::vector<Object> m_objects;
     std::vector<std::unique_ptr<MeshAccel>> m_meshAccels;
 };
+
+// Inline: the traversal loops of both paths call it for every candidate.
+inline bool SceneGeometry::intersectObject(std::size_t index, const Ray& worldRay, Interval range,
+                                           float& t, std::int32_t& triangle) const {
+    const Object& o = m_objects[index];
+    if (o.kind == ShapeKind::Plane) {
+        const float denom = glm::dot(o.a, worldRay.direction);
+        if (denom == 0.0f) {
+            return false;
+        }
+        t = (o.scalar - glm::dot(o.a, worldRay.origin)) / denom;
+        return range.surrounds(t);
+    }
+    // Affine maps keep the ray parameter, so t found in object space is the world t.
+    const Ray r = toObject(o, worldRay);
+    const Vec3f& ro = r.origin;
+    const Vec3f& rd = r.direction;
+    switch (o.kind) {
+    case ShapeKind::Sphere: {
+        // |o + t d − c|² = r²; b is halved (b' = oc·d) to save the factors of 2 and 4.
+        const Vec3f oc = ro - o.a;
+        const float a = glm::dot(rd, rd);
+        const float bh = glm::dot(oc, rd);
+        // Distance² from the centre to the ray's line, computed without cancellation
+        // (|oc − (oc·d̂) d̂|², Ray Tracing Gems ch. 7) so grazing rays keep their precision.
+        const Vec3f perp = oc - (bh / a) * rd;
+        const float disc = a * (o.scalar - glm::dot(perp, perp));
+        if (disc < 0.0f) {
+            return false;
+        }
+        const float root = std::sqrt(disc);
+        const float q = bh < 0.0f ? -bh + root : -bh - root;
+        float t0 = q / a, t1 = q != 0.0f ? (glm::dot(oc, oc) - o.scalar) / q : t0;
+        if (t0 > t1) {
+            std::swap(t0, t1);
+        }
+        t = range.surrounds(t0) ? t0 : t1;
+        return range.surrounds(t);
+    }
+    case ShapeKind::Box: {
+        float tNear, tFar;
+        if (!intersectSlabs(ro, rd, o.a, o.b, tNear, tFar)) {
+            return false;
+        }
+        t = range.surrounds(tNear) ? tNear : tFar;
+        return range.surrounds(t);
+    }
+    case ShapeKind::Quadric: {
+        const float* q = o.q;
+        const float a = q[0] * rd.x * rd.x + q[1] * rd.y * rd.y + q[2] * rd.z * rd.z +
+                        q[3] * rd.y * rd.z + q[4] * rd.x * rd.z + q[5] * rd.x * rd.y;
+        const float b = 2.0f * (q[0] * ro.x * rd.x + q[1] * ro.y * rd.y + q[2] * ro.z * rd.z) +
+                        q[3] * (ro.y * rd.z + ro.z * rd.y) + q[4] * (ro.x * rd.z + ro.z * rd.x) +
+                        q[5] * (ro.x * rd.y + ro.y * rd.x) + q[6] * rd.x + q[7] * rd.y +
+                        q[8] * rd.z;
+        const float c = q[0] * ro.x * ro.x + q[1] * ro.y * ro.y + q[2] * ro.z * ro.z +
+                        q[3] * ro.y * ro.z + q[4] * ro.x * ro.z + q[5] * ro.x * ro.y + q[6] * ro.x +
+                        q[7] * ro.y + q[8] * ro.z + q[9];
+        float t0, t1;
+        if (!solveQuadratic(a, b, c, t0, t1)) {
+            return false;
+        }
+        // The surface is clipped by its bounds box: the nearer root may be cut away.
+        for (float root : {t0, t1}) {
+            if (range.surrounds(root) && insideBox(ro + root * rd, o.a, o.b, 1e-6f)) {
+                t = root;
+                return true;
+            }
+        }
+        return false;
+    }
+    case ShapeKind::Mesh:
+        return intersectMesh(o, r, range, t, triangle);
+    case ShapeKind::Plane:
+        break;
+    }
+    return false;
+}
 
 } // namespace sightline

@@ -31,8 +31,10 @@ public:
     const std::vector<std::uint32_t>& order() const { return m_order; }
     std::size_t nodeCount() const { return m_nodes.size(); }
 
-    // Front-to-back traversal; `test(primitive, tMax)` returns true when it found a hit
-    // closer than tMax and lowered tMax. With `anyHit` the first hit ends the traversal.
+    // Front-to-back traversal; `test(k, tMax)` returns true when it found a hit closer than
+    // tMax and lowered tMax. k is the primitive's position in leaf order, order()[k] its index
+    // in the build input: callers store their primitives in leaf order, so leaves read
+    // contiguous memory. With `anyHit` the first hit ends the traversal.
     template <bool anyHit, typename Test>
     bool traverse(const Ray& ray, Interval range, Test&& test) const;
 
@@ -103,7 +105,7 @@ bool WideBvh::traverse(const Ray& ray, Interval range, Test&& test) const {
     bool found = false;
     if (m_nodes.empty()) {
         for (std::uint32_t i = 0; i < m_rootLeafCount; ++i) {
-            if (test(m_order[i], tMax)) {
+            if (test(i, tMax)) {
                 found = true;
                 if constexpr (anyHit) {
                     return true;
@@ -145,7 +147,7 @@ bool WideBvh::traverse(const Ray& ray, Interval range, Test&& test) const {
                 continue;
             }
             for (std::uint32_t p = 0; p < node.count[i]; ++p) {
-                if (test(m_order[node.child[i] + p], tMax)) {
+                if (test(node.child[i] + p, tMax)) {
                     found = true;
                     if constexpr (anyHit) {
                         return true;

@@ -195,9 +195,9 @@ TEST(Intersection, RaysParallelToBoxFacesAndPlanes) {
 }
 
 TEST(Intersection, ClippedQuadricShowsItsInside) {
-    // The cylinder x² + z² = 1 clipped to |y| ≤ 1, seen from above along the axis: the near
-    // root is the far wall... a ray down the axis never meets the wall; a slanted one hits the
-    // inside of the far wall.
+    // The cylinder x² + z² = 1 clipped to |y| ≤ 1 is open at both ends: a ray down the axis
+    // never meets the wall; a slanted one enters through the open top and hits the wall's
+    // inside at x = 1.
     QuadricShape cylinder;
     cylinder.coefficients = {1, 0, 1, 0, 0, 0, 0, 0, 0, -1};
     cylinder.bounds = {{-1, -1, -1}, {1, 1, 1}};
@@ -206,8 +206,7 @@ TEST(Intersection, ClippedQuadricShowsItsInside) {
     EXPECT_FALSE(p.fast.intersect({{0, 5, 0}, {0, -1, 0}}, Interval::positive(), hit));
     const Vec3f d = glm::normalize(Vec3f(1, -2, 0));
     ASSERT_TRUE(p.fast.intersect({{0, 1.5f, 0}, d}, Interval::positive(), hit));
-    // Enters the open top at y = 1 (t = 0.5·√5/2) and meets the wall at x = 1: t = √5/2·... the
-    // wall hit is where x = t·d.x = 1.
+    // The wall hit is where x = t·d.x = 1 (at y = 1.5 − 2/1 = −0.5, inside the bounds).
     EXPECT_NEAR(hit.t, 1.0f / d.x, 1e-5);
     ASSERT_TRUE(p.seed.intersect({{0, 1.5f, 0}, d}, Interval::positive(), hit));
     EXPECT_NEAR(hit.t, 1.0f / d.x, 1e-5);
@@ -251,4 +250,66 @@ TEST(Intersection, SeedAndFastPathsAgreeOnRandomRays) {
         }
         EXPECT_EQ(mismatches, 0) << file << " of " << compared;
     }
+}
+
+TEST(Intersection, MeshBvhAgreesWithBruteForceOverAllTriangles) {
+    // A soup of random triangles; the oracle tests every triangle in double precision.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-4, 4), small(-0.6f, 0.6f);
+    auto mesh = std::make_shared<TriangleMesh>();
+    for (int i = 0; i < 600; ++i) {
+        const Vec3f c(u(rng), u(rng), u(rng));
+        for (int k = 0; k < 3; ++k) {
+            mesh->positions.push_back(c + Vec3f(small(rng), small(rng), small(rng)));
+        }
+        mesh->triangles.push_back({std::uint32_t(3 * i), std::uint32_t(3 * i + 1),
+                                   std::uint32_t(3 * i + 2)});
+    }
+    MeshShape shape;
+    shape.mesh = mesh;
+    const Transform transform = Transform::rotate({1, 2, 3}, 25).then(Transform::translate({1, 0, 2}));
+    const Scene scene = singleObjectScene(shape, transform);
+    const Prepared p(scene);
+
+    auto bruteForce = [&](const RayD& worldRay, double& tBest) {
+        const Transform inv = transform.inverse();
+        const Vec3d o = inv.point(worldRay.origin), d = inv.vector(worldRay.direction);
+        tBest = std::numeric_limits<double>::infinity();
+        for (const auto& tri : mesh->triangles) {
+            const Vec3d p0(mesh->positions[tri[0]]), e1 = Vec3d(mesh->positions[tri[1]]) - p0,
+                e2 = Vec3d(mesh->positions[tri[2]]) - p0;
+            const Vec3d pv = glm::cross(d, e2);
+            const double det = glm::dot(e1, pv);
+            if (det == 0) {
+                continue;
+            }
+            const Vec3d tv = o - p0, qv = glm::cross(tv, e1);
+            const double bu = glm::dot(tv, pv) / det, bv = glm::dot(d, qv) / det;
+            const double t = glm::dot(e2, qv) / det;
+            if (bu >= 0 && bv >= 0 && bu + bv <= 1 && t > 0 && t < tBest) {
+                tBest = t;
+            }
+        }
+        return std::isfinite(tBest);
+    };
+    int hits = 0, disagreements = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Vec3d origin = Vec3d(randomUnit(rng)) * 12.0;
+        const Vec3d target = transform.point(Vec3d(u(rng), u(rng), u(rng)));
+        const RayD rayD{origin, glm::normalize(target - origin)};
+        const Ray ray{Vec3f(rayD.origin), Vec3f(rayD.direction)};
+        double tRef;
+        const bool ref = bruteForce(rayD, tRef);
+        NearestHit fast, seed;
+        const bool hf = p.fast.intersect(ray, Interval::positive(), fast);
+        const bool hs = p.seed.intersect(ray, Interval::positive(), seed);
+        hits += ref;
+        // Rays through a shared edge or a vertex may go either way in float.
+        if (hf != ref || hs != ref || (ref && (std::abs(fast.t - tRef) > 1e-4 * tRef ||
+                                               std::abs(seed.t - tRef) > 1e-4 * tRef))) {
+            ++disagreements;
+        }
+    }
+    EXPECT_GT(hits, 1000);
+    EXPECT_LE(disagreements, 3) << "of 3000 rays";
 }

@@ -1,0 +1,204 @@
+// Reflection, refraction and shadows of the Whitted tracer against closed forms (#37, #40, #42).
+#include "core/SceneLoader.h"
+#include "raytrace/FastIntersector.h"
+#include "raytrace/Optics.h"
+#include "raytrace/SpawnOffset.h"
+#include "raytrace/WhittedRenderer.h"
+
+#include <gtest/gtest.h>
+
+using namespace sightline;
+
+namespace {
+
+Framebuffer render(const Scene& scene, const RenderSettings& settings) {
+    WhittedRenderer renderer;
+    renderer.setScene(scene, settings);
+    const Camera camera(scene.camera, scene.width, scene.height);
+    Framebuffer fb(scene.width, scene.height);
+    FrameStats stats;
+    renderer.renderFrame(camera, fb, stats);
+    return fb;
+}
+
+Scene sphereLitFromEye(double ks) {
+    Scene s;
+    s.width = s.height = 33;
+    s.camera = {{0, 0, -5}, {0, 0, 0}, {0, 1, 0}, 30};
+    s.lights.push_back({{0, 0, -5}, {1, 1, 1}});
+    Material m;
+    m.color = {0.5, 0.6, 0.7};
+    m.ka = 0.1;
+    m.kd = 0.7;
+    m.ks = ks;
+    m.shininess = 50;
+    s.materials = {Material{}, m};
+    SceneObject sphere;
+    sphere.shape = SphereShape{{0, 0, 0}, 1};
+    sphere.material = 1;
+    s.objects.push_back(sphere);
+    return s;
+}
+
+} // namespace
+
+TEST(WhittedOptics, SpecularPeakWhereReflectionMeetsTheEye) {
+    // Light at the eye, centre pixel: n = L = V, so R·V = 1 and the specular term is ks·1.
+    const Framebuffer fb = render(sphereLitFromEye(0.4), {1, 16, -1, "fast"});
+    const Vec4f c = fb.rgba(16, 16);
+    EXPECT_NEAR(c.x, 0.8f * 0.5f + 0.4f, 1e-3);
+    EXPECT_NEAR(c.y, 0.8f * 0.6f + 0.4f, 1e-3);
+    EXPECT_NEAR(c.z, 0.8f * 0.7f + 0.4f, 1e-3);
+}
+
+TEST(WhittedOptics, ReflectionVectorFormulas) {
+    // #40: R = 2(n·L)n − L, and the mirror direction of d is d − 2(d·n)n (L = −d).
+    const Vec3f n(0, 1, 0), d = glm::normalize(Vec3f(1, -1, 0));
+    const Vec3f r = reflect(d, n);
+    EXPECT_NEAR(r.x, d.x, 1e-7);
+    EXPECT_NEAR(r.y, -d.y, 1e-7);
+    const Vec3f l = -d;
+    const Vec3f r2 = 2.0f * glm::dot(n, l) * n - l;
+    EXPECT_NEAR(glm::length(r2 - r), 0.0f, 1e-6);
+}
+
+TEST(WhittedOptics, GlassSlabShiftsARayButLeavesItParallel) {
+    // A slab 0 ≤ y ≤ 1 of glass (ior 1.5). A ray at 40° from the normal refracts to θt with
+    // sin θt = sin 40° / 1.5, crosses the slab, refracts back out parallel to itself, displaced
+    // sideways by t·sin(θi − θt)/cos θt.
+    Scene scene;
+    scene.materials = {Material{}};
+    SceneObject slab;
+    slab.shape = BoxShape{{{-50, 0, -50}, {50, 1, 50}}};
+    scene.objects.push_back(slab);
+    SceneGeometry geometry;
+    geometry.build(scene);
+    FastIntersector fast;
+    fast.build(scene, geometry);
+
+    const float thetaI = glm::radians(40.0f);
+    const Vec3f d(std::sin(thetaI), -std::cos(thetaI), 0.0f);
+    const Ray in{{0, 3, 0}, d};
+    NearestHit h;
+    ASSERT_TRUE(fast.intersect(in, Interval::positive(), h));
+    const HitRecord top = geometry.hitRecord(in, h);
+    ASSERT_TRUE(top.entering);
+    Vec3f inside;
+    ASSERT_TRUE(refract(d, top.normal, 1.0f / 1.5f, inside));
+    const Ray through{offsetRayOrigin(top.position, -top.geometricNormal), inside};
+    ASSERT_TRUE(fast.intersect(through, Interval::positive(), h));
+    const HitRecord bottom = geometry.hitRecord(through, h);
+    ASSERT_FALSE(bottom.entering);
+    Vec3f out(0);
+    ASSERT_TRUE(refract(inside, bottom.normal, 1.5f, out));
+    EXPECT_NEAR(out.x, d.x, 1e-6);
+    EXPECT_NEAR(out.y, d.y, 1e-6);
+    EXPECT_NEAR(out.z, d.z, 1e-6);
+    const float thetaT = std::asin(std::sin(thetaI) / 1.5f);
+    EXPECT_NEAR(bottom.position.x - top.position.x, std::tan(thetaT), 1e-5);
+    // The exit ray, continued, runs beside the incoming ray's line at the analytic distance.
+    const Vec3f offset = bottom.position - top.position;
+    const float shift = glm::length(offset - glm::dot(offset, d) * d);
+    EXPECT_NEAR(shift, std::sin(thetaI - thetaT) / std::cos(thetaT), 1e-5);
+}
+
+TEST(WhittedOptics, TotalInternalReflectionInsideADenseSphere) {
+    // Leaving a medium of ior 2.4 (diamond): critical angle asin(1/2.4) ≈ 24.62°.
+    const Vec3f n(0, 1, 0);
+    const float critical = std::asin(1.0f / 2.4f);
+    for (float degrees : {5.0f, 20.0f, 24.0f}) {
+        const float a = glm::radians(degrees);
+        Vec3f out(0);
+        EXPECT_TRUE(refract({std::sin(a), -std::cos(a), 0}, n, 2.4f, out)) << degrees;
+        EXPECT_NEAR(std::asin(std::abs(out.x)), std::asin(std::min(1.0f, 2.4f * std::sin(a))),
+                    1e-4);
+    }
+    for (float degrees : {25.0f, 45.0f, 80.0f}) {
+        const float a = glm::radians(degrees);
+        Vec3f out(0);
+        EXPECT_GT(a, critical);
+        EXPECT_FALSE(refract({std::sin(a), -std::cos(a), 0}, n, 2.4f, out)) << degrees;
+    }
+    // In a render, a ray trapped by TIR still ends with finite radiance.
+    Scene s = sphereLitFromEye(0.2);
+    s.materials[1].transmit = 0.9;
+    s.materials[1].reflect = 0.1;
+    s.materials[1].ior = 2.4;
+    s.maxDepth = 12;
+    const Framebuffer fb = render(s, {2, 8, -1, "fast"});
+    for (const Vec4f& c : fb.rgbaPlane()) {
+        EXPECT_TRUE(isFinite(c));
+    }
+}
+
+TEST(WhittedOptics, TransparentOccluderPassesItsTransmitOfTheLight) {
+    // A floor lit from straight above, with a glass sphere (transmit 0.5) between light and
+    // floor: the shadowed pixel gets ka·C + 0.5·kd·C; an opaque sphere would leave ka·C.
+    for (double transmit : {0.5, 0.0}) {
+        Scene s;
+        s.width = s.height = 21;
+        s.camera = {{0, 10, 0.001}, {0, 0, 0}, {0, 0, 1}, 10};
+        s.lights.push_back({{0, 20, 0}, {1, 1, 1}});
+        Material floor, glass;
+        floor.ka = 0.1;
+        floor.kd = 0.7;
+        glass.transmit = transmit;
+        glass.ka = glass.kd = 0;
+        s.materials = {floor, glass};
+        SceneObject plane;
+        plane.shape = PlaneShape{{0, 1, 0}, 0};
+        s.objects.push_back(plane);
+        // A small sphere between the light and the floor's centre, above (behind) the camera.
+        SceneObject sphere;
+        sphere.shape = SphereShape{{0, 15, 0}, 0.5};
+        sphere.material = 1;
+        s.objects.push_back(sphere);
+        s.maxDepth = 0;
+        const Framebuffer fb = render(s, {1, 8, -1, "fast"});
+        // The centre pixel sees the floor (the sphere is behind the camera's eye at y = 10).
+        EXPECT_EQ(fb.objectId(10, 10), 1u);
+        EXPECT_NEAR(fb.rgba(10, 10).x, 0.1 + transmit * 0.7, 1e-3) << transmit;
+    }
+}
+
+TEST(WhittedOptics, NoNanOrInfInAnyChannelOfAnyScene) {
+    const std::filesystem::path dir = std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes";
+    int scenes = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() != ".json") {
+            continue;
+        }
+        Scene scene = loadScene(entry.path());
+        scene.width = 64;
+        scene.height = 48;
+        for (const char* path : {"fast", "seed"}) {
+            if (std::string(path) == "seed" && scene.objects.size() > 100) {
+                continue; // the seed path is O(objects) per ray
+            }
+            const Framebuffer fb = render(scene, {2, 16, -1, path});
+            for (std::size_t i = 0; i < fb.pixelCount(); ++i) {
+                ASSERT_TRUE(isFinite(fb.rgbaPlane()[i])) << entry.path() << " " << path;
+                ASSERT_TRUE(isFinite(fb.normalPlane()[i])) << entry.path();
+                const float z = fb.depthPlane()[i];
+                ASSERT_TRUE(z > 0 && (std::isfinite(z) || fb.objectIdPlane()[i] == 0))
+                    << entry.path();
+            }
+        }
+        ++scenes;
+    }
+    EXPECT_GE(scenes, 1);
+}
+
+TEST(WhittedOptics, DefaultSceneIsBitIdenticalForAnyThreadsAndTiles) {
+    Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes/whitted.json");
+    scene.width = 160;
+    scene.height = 120;
+    const Framebuffer a = render(scene, {1, 64, -1, "fast"});
+    for (auto [threads, tile] : {std::pair{2, 7}, std::pair{2, 16}, std::pair{1, 1}}) {
+        const Framebuffer b = render(scene, {threads, tile, -1, "fast"});
+        EXPECT_EQ(a.rgbaPlane(), b.rgbaPlane()) << threads << " " << tile;
+        EXPECT_EQ(a.depthPlane(), b.depthPlane());
+        EXPECT_EQ(a.normalPlane(), b.normalPlane());
+        EXPECT_EQ(a.objectIdPlane(), b.objectIdPlane());
+    }
+}
