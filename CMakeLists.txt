@@ -11,6 +11,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 # Release is what every figure in docs/performance.md is measured on.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# No errno from sqrt/pow: lets them compile to single instructions; results are unchanged.
+add_compile_options(-fno-math-errno)
 
 option(SIGHTLINE_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(SIGHTLINE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)

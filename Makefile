@@ -11,7 +11,7 @@ FUZZ_SECONDS ?= 60
 PACKAGES := cmake g++ make pkg-config libembree-dev libopenexr-dev libglm-dev libtbb-dev \
             libbenchmark-dev libgtest-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev \
             libstb-dev libboost-dev povray libosmesa6-dev libcairo2-dev glmark2-data \
-            python3-matplotlib python3-numpy
+            python3-matplotlib python3-numpy jq
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -66,6 +66,7 @@ fuzz: deps fuzz-deps
 	@mkdir -p tests/fuzz/corpus-run
 	cp -n scenes/*.json tests/fuzz/corpus/* tests/fuzz/corpus-run/ 2>/dev/null || true
 	$(FUZZ_BUILD)/tests/fuzz/fuzz_scene_loader -max_total_time=$(FUZZ_SECONDS) -max_len=8192 \
+	  -artifact_prefix=$(FUZZ_BUILD)/ \
 	  -dict=tests/fuzz/scene.dict tests/fuzz/corpus-run
 
 format:

@@ -35,8 +35,13 @@ public:
         m_normal[i] = normal;
         m_objectId[i] = objectId;
     }
-    void setColor(int x, int y, const Vec3f& rgb) {
-        m_rgba[index(x, y)] = Vec4f(rgb, m_rgba[index(x, y)].w);
+    // One pixel where nothing was hit: RGB = background, A = 0, Z = +inf, N = 0, objectId = 0.
+    void setMiss(int x, int y, const Vec3f& background) {
+        const std::size_t i = index(x, y);
+        m_rgba[i] = Vec4f(background, 0.0f);
+        m_depth[i] = kInfinity;
+        m_normal[i] = Vec3f(0);
+        m_objectId[i] = 0;
     }
 
     Vec4f rgba(int x, int y) const { return m_rgba[index(x, y)]; }

@@ -16,11 +16,17 @@ struct CheckerPattern {
     // `n` is the surface normal at p. A surface lying on a cell boundary (the floor y = 0 of
     // a checker with cells at integer y) would flip between two cells with every rounding
     // error of p; stepping a thousandth of a cell against the normal picks one side for good.
-    const Vec3d& at(const Vec3d& p, const Vec3d& n) const {
-        const Vec3d q = (p - n * (size * 1e-3)) / size;
+    const Vec3d& at(const Vec3d& p, const Vec3d& n) const { return colors[cell(p, n, size)]; }
+
+    // Which of the two colours, 0 or 1; a template so the tracer's float hot path and double
+    // references evaluate the very same formula.
+    template <typename V>
+    static int cell(const V& p, const V& n, typename V::value_type size) {
+        using T = typename V::value_type;
+        const V q = (p - n * (size * T(1e-3))) / size;
         const long long sum =
             (long long)std::floor(q.x) + (long long)std::floor(q.y) + (long long)std::floor(q.z);
-        return colors[sum & 1];
+        return int(sum & 1);
     }
 };
 

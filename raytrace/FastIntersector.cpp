@@ -2,6 +2,17 @@
 
 namespace sightline {
 
+namespace {
+
+// t of the ray's crossing with normal · p = offset; false when parallel or outside `range`.
+inline bool hitPlane(const Vec3f& normal, float offset, const Ray& ray, Interval range, float& t) {
+    const float denom = glm::dot(normal, ray.direction);
+    t = (offset - glm::dot(normal, ray.origin)) / denom;
+    return denom != 0.0f && range.surrounds(t);
+}
+
+} // namespace
+
 void FastIntersector::build(const Scene&, const SceneGeometry& geometry) {
     m_geometry = &geometry;
     m_planes.clear();
@@ -9,7 +20,8 @@ void FastIntersector::build(const Scene&, const SceneGeometry& geometry) {
     std::vector<BoxF> boxes;
     for (std::size_t i = 0; i < geometry.size(); ++i) {
         if (geometry.kind(i) == ShapeKind::Plane) {
-            m_planes.push_back(std::uint32_t(i));
+            const auto [normal, offset] = geometry.worldPlane(i);
+            m_planes.push_back({normal, offset, std::uint32_t(i), geometry.transmit(i)});
         } else {
             m_objects.push_back(std::uint32_t(i));
             boxes.push_back(geometry.worldBounds(i));
@@ -37,8 +49,13 @@ bool FastIntersector::intersect(const Ray& ray, Interval range, NearestHit& hit)
         return false;
     };
     // Planes first: the floor is usually near, and its t prunes the BVH traversal.
-    for (std::uint32_t p : m_planes) {
-        found |= testObject(p, range.max);
+    for (const Plane& p : m_planes) {
+        float t;
+        if (hitPlane(p.normal, p.offset, ray, range, t)) {
+            range.max = t;
+            hit = {t, std::int32_t(p.object), -1};
+            found = true;
+        }
     }
     found |= m_bounded.traverse<false>(
         ray, range, [&](std::uint32_t k, float& tMax) { return testObject(m_objects[k], tMax); });
@@ -63,10 +80,13 @@ float FastIntersector::visibility(const Ray& ray, Interval range) const {
         }
         return false;
     };
-    for (std::uint32_t p : m_planes) {
-        float tMax = range.max;
-        if (testObject(p, tMax)) {
-            return 0.0f;
+    for (const Plane& p : m_planes) {
+        float t;
+        if (hitPlane(p.normal, p.offset, ray, range, t)) {
+            if (p.transmit == 0.0f) {
+                return 0.0f;
+            }
+            passed *= p.transmit;
         }
     }
     if (m_bounded.traverse<true>(ray, range, [&](std::uint32_t k, float& tMax) {

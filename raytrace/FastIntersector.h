@@ -19,7 +19,14 @@ private:
     const SceneGeometry* m_geometry = nullptr;
     WideBvh m_bounded;                    // every object but the planes
     std::vector<std::uint32_t> m_objects; // object index, in BVH leaf order
-    std::vector<std::uint32_t> m_planes;  // unbounded objects
+    // Unbounded objects, tested before the BVH: normal · p = offset in world space.
+    struct Plane {
+        Vec3f normal;
+        float offset;
+        std::uint32_t object;
+        float transmit;
+    };
+    std::vector<Plane> m_planes;
 };
 
 } // namespace sightline

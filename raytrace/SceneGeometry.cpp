@@ -230,21 +230,29 @@ HitRecord SceneGeometry::hitRecord(const Ray& ray, const NearestHit& hit) const 
         // outside the surface at any distance from their origin.
         const Vec3f p = refineOnSurface(o, r.at(hit.t), hit.triangle);
         objectNormals(o, p, hit.triangle, r, shading, geometric);
-        rec.position = o.identity ? p : o.renderFromObject.point(p);
-        shading = o.normalToRender * shading;
-        geometric = o.normalToRender * geometric;
+        if (!o.identity) {
+            rec.position = o.renderFromObject.point(p);
+            shading = o.normalToRender * shading;
+            geometric = o.normalToRender * geometric;
+        } else {
+            rec.position = p;
+        }
     }
     // A zero gradient (a cone's apex) has no normal: face the ray instead of producing NaN.
     geometric = normalizedOr(geometric, -ray.direction);
-    shading = normalizedOr(shading, geometric);
     rec.entering = glm::dot(geometric, ray.direction) < 0.0f;
     if (!rec.entering) {
         geometric = -geometric;
     }
-    // Interpolated normals can face away from the ray at silhouettes: keep them on the
-    // geometric normal's side.
-    rec.normal = glm::dot(shading, geometric) < 0.0f ? -shading : shading;
     rec.geometricNormal = geometric;
+    if (o.kind == ShapeKind::Mesh && !o.mesh->normals.empty()) {
+        // Interpolated normals can face away from the ray at silhouettes: keep them on the
+        // geometric normal's side.
+        shading = normalizedOr(shading, geometric);
+        rec.normal = glm::dot(shading, geometric) < 0.0f ? -shading : shading;
+    } else {
+        rec.normal = geometric;
+    }
     return rec;
 }
 

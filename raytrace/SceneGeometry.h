@@ -57,6 +57,10 @@ public:
     // Shadow rays pass `transmit` of the light through a transparent object.
     float transmit(std::size_t i) const { return m_objects[i].transmit; }
     const BoxF& worldBounds(std::size_t i) const { return m_objects[i].worldBounds; }
+    // A plane object's world-space normal · p = offset (unit normal).
+    std::pair<Vec3f, float> worldPlane(std::size_t i) const {
+        return {m_objects[i].a, m_objects[i].scalar};
+    }
 
     // The nearest t of object i's surface inside the open interval `range`; for meshes also the
     // triangle. This is the direct test in object space (world space for planes).

@@ -28,9 +28,23 @@ void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& setting
 
     m_materials.clear();
     for (const Material& m : scene.materials) {
-        m_materials.push_back({Vec3f(m.color), float(m.ka), float(m.kd), float(m.ks),
-                               float(m.shininess), float(m.reflect), float(m.transmit),
-                               float(m.ior), m.pattern ? &*m.pattern : nullptr});
+        MaterialF f{Vec3f(m.color),
+                    float(m.ka),
+                    float(m.kd),
+                    float(m.ks),
+                    float(m.shininess),
+                    float(m.reflect),
+                    float(m.transmit),
+                    float(m.ior),
+                    bool(m.pattern),
+                    {Vec3f(0), Vec3f(0)},
+                    1.0f};
+        if (m.pattern) {
+            f.checkerColors[0] = Vec3f(m.pattern->colors[0]);
+            f.checkerColors[1] = Vec3f(m.pattern->colors[1]);
+            f.checkerSize = float(m.pattern->size);
+        }
+        m_materials.push_back(f);
     }
     m_objectMaterial.clear();
     for (const SceneObject& o : scene.objects) {
@@ -44,20 +58,24 @@ void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& setting
     m_background = Vec3f(scene.background);
 }
 
-Vec3f WhittedRenderer::trace(const Ray& ray, int depth, float weight, RayCounts& counts) const {
+template <typename Path>
+Vec3f WhittedRenderer::trace(const Path& path, const Ray& ray, int depth, float weight,
+                             RayCounts& counts) const {
     NearestHit nearest;
-    if (!m_intersector->intersect(ray, Interval::positive(), nearest)) {
+    if (!path.intersect(ray, Interval::positive(), nearest)) {
         return m_background;
     }
-    return shade(ray, m_geometry.hitRecord(ray, nearest), depth, weight, counts);
+    return shade(path, ray, m_geometry.hitRecord(ray, nearest), depth, weight, counts);
 }
 
-Vec3f WhittedRenderer::shade(const Ray& ray, const HitRecord& hit, int depth, float weight,
-                             RayCounts& counts) const {
+template <typename Path>
+Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& hit, int depth,
+                             float weight, RayCounts& counts) const {
     const MaterialF& m = *m_objectMaterial[hit.object];
     const Vec3f& n = hit.normal;
-    const Vec3f c =
-        m.pattern ? Vec3f(m.pattern->at(Vec3d(hit.position), Vec3d(hit.geometricNormal))) : m.color;
+    const Vec3f c = m.checker ? m.checkerColors[CheckerPattern::cell(
+                                    hit.position, hit.geometricNormal, m.checkerSize)]
+                              : m.color;
     // #37: I = Ia·ka·C + Σ Il·(kd·C·(n·L) + ks·(R·V)^n), each light only where visible.
     Vec3f radiance = m_ambient * (m.ka * c);
     const Vec3f view = -ray.direction;
@@ -72,7 +90,7 @@ Vec3f WhittedRenderer::shade(const Ray& ray, const HitRecord& hit, int depth, fl
             continue;
         }
         ++counts.shadow;
-        const float passed = m_intersector->visibility({shadowOrigin, toLight}, {0.0f, distance});
+        const float passed = path.visibility({shadowOrigin, toLight}, {0.0f, distance});
         if (passed == 0.0f) {
             continue;
         }
@@ -100,7 +118,7 @@ Vec3f WhittedRenderer::shade(const Ray& ray, const HitRecord& hit, int depth, fl
         if (refract(ray.direction, n, eta, dir)) {
             ++counts.refraction;
             const Ray refracted{offsetRayOrigin(hit.position, -hit.geometricNormal), dir};
-            radiance += m.transmit * trace(refracted, depth + 1, weight * m.transmit, counts);
+            radiance += m.transmit * trace(path, refracted, depth + 1, weight * m.transmit, counts);
         } else {
             reflectWeight += m.transmit;
         }
@@ -109,14 +127,27 @@ Vec3f WhittedRenderer::shade(const Ray& ray, const HitRecord& hit, int depth, fl
         ++counts.reflection;
         const Ray reflected{offsetRayOrigin(hit.position, hit.geometricNormal),
                             reflect(ray.direction, n)};
-        radiance += reflectWeight * trace(reflected, depth + 1, weight * reflectWeight, counts);
+        radiance +=
+            reflectWeight * trace(path, reflected, depth + 1, weight * reflectWeight, counts);
     }
     return radiance;
 }
 
 void WhittedRenderer::renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) {
     const auto start = std::chrono::steady_clock::now();
-    target.clear(m_background);
+    if (const auto* fast = dynamic_cast<const FastIntersector*>(m_intersector.get())) {
+        renderTiles(*fast, camera, target, stats);
+    } else {
+        renderTiles(dynamic_cast<const SeedIntersector&>(*m_intersector), camera, target, stats);
+    }
+    stats.wallMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <typename Path>
+void WhittedRenderer::renderTiles(const Path& path, const Camera& camera, Framebuffer& target,
+                                  FrameStats& stats) {
+    // Every pixel is written below, hit or miss: no clearing pass over the framebuffer.
     const Vec3f forward(camera.forward());
     std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0};
     m_tiles->run(camera.width(), camera.height(), [&](const Tile& tile) {
@@ -125,11 +156,12 @@ void WhittedRenderer::renderFrame(const Camera& camera, Framebuffer& target, Fra
             for (int x = tile.x0; x < tile.x1; ++x) {
                 const Ray ray = camera.generateRay(x, y);
                 NearestHit nearest;
-                if (!m_intersector->intersect(ray, Interval::positive(), nearest)) {
+                if (!path.intersect(ray, Interval::positive(), nearest)) {
+                    target.setMiss(x, y, m_background);
                     continue;
                 }
                 const HitRecord hit = m_geometry.hitRecord(ray, nearest);
-                target.setHit(x, y, shade(ray, hit, 0, 1.0f, counts),
+                target.setHit(x, y, shade(path, ray, hit, 0, 1.0f, counts),
                               hit.t * glm::dot(ray.direction, forward), hit.normal, hit.object + 1);
             }
         }
@@ -141,8 +173,6 @@ void WhittedRenderer::renderFrame(const Camera& camera, Framebuffer& target, Fra
     stats.shadowRays = shadow;
     stats.reflectionRays = reflection;
     stats.refractionRays = refraction;
-    stats.wallMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 } // namespace sightline

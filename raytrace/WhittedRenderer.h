@@ -31,12 +31,21 @@ private:
     struct MaterialF {
         Vec3f color;
         float ka, kd, ks, shininess, reflect, transmit, ior;
-        const CheckerPattern* pattern; // null for a plain colour
+        bool checker;
+        Vec3f checkerColors[2];
+        float checkerSize;
     };
 
-    Vec3f trace(const Ray& ray, int depth, float weight, RayCounts& counts) const;
-    Vec3f shade(const Ray& ray, const HitRecord& hit, int depth, float weight,
+    // Templates on the concrete (final) intersector, so its calls inline: the path is chosen
+    // once per frame, not per ray.
+    template <typename Path>
+    Vec3f trace(const Path& path, const Ray& ray, int depth, float weight, RayCounts& counts) const;
+    template <typename Path>
+    Vec3f shade(const Path& path, const Ray& ray, const HitRecord& hit, int depth, float weight,
                 RayCounts& counts) const;
+    template <typename Path>
+    void renderTiles(const Path& path, const Camera& camera, Framebuffer& target,
+                     FrameStats& stats);
 
     const Scene* m_scene = nullptr;
     SceneGeometry m_geometry;

@@ -121,23 +121,20 @@ bool WideBvh::traverse(const Ray& ray, Interval range, Test&& test) const {
     };
     Entry stack[128];
     int top = 0;
-    stack[top++] = {0, range.min};
-    while (top > 0) {
-        const Entry e = stack[--top];
-        if (e.t > tMax) {
-            continue; // everything in it lies behind the nearest hit found since it was pushed
-        }
-        const WideNode& node = m_nodes[e.node];
+    std::uint32_t current = 0;
+    for (;;) {
+        const WideNode& node = m_nodes[current];
         alignas(32) float tEntry[8];
         unsigned mask = intersectChildren(node, rt, range.min, tMax, tEntry);
-        // Inner children go on the stack farthest first, so the nearest is popped next.
+        // Leaves are tested at once; inner children are kept sorted farthest first, so the
+        // nearest is visited next without a trip through the stack.
         Entry inner[8];
         int innerCount = 0;
         while (mask) {
             const int i = __builtin_ctz(mask);
             mask &= mask - 1;
             if (node.count[i] == 0) {
-                Entry c{node.child[i], tEntry[i]};
+                const Entry c{node.child[i], tEntry[i]};
                 int k = innerCount++;
                 while (k > 0 && inner[k - 1].t < c.t) {
                     inner[k] = inner[k - 1];
@@ -155,11 +152,26 @@ bool WideBvh::traverse(const Ray& ray, Interval range, Test&& test) const {
                 }
             }
         }
-        for (int k = 0; k < innerCount; ++k) {
-            stack[top++] = inner[k];
+        // (A leaf in this node may have moved tMax in front of every inner child.)
+        if (innerCount > 0 && inner[innerCount - 1].t <= tMax) {
+            for (int k = 0; k + 1 < innerCount; ++k) {
+                stack[top++] = inner[k];
+            }
+            current = inner[innerCount - 1].node;
+            continue;
+        }
+        // Pop the nearest pending node still in front of the nearest hit.
+        for (;;) {
+            if (top == 0) {
+                return found;
+            }
+            const Entry e = stack[--top];
+            if (e.t <= tMax) {
+                current = e.node;
+                break;
+            }
         }
     }
-    return found;
 }
 
 } // namespace sightline
