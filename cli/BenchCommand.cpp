@@ -33,6 +33,7 @@ struct BenchOptions {
     int warmup = 3;
     int threads = 0;
     int tile = 16;
+    int maxDepth = -1;
     std::string json;
     std::string csv;
 };
@@ -147,6 +148,7 @@ int runBench(const BenchOptions& o) {
                     settings.threads = threads;
                     settings.tileSize = o.tile;
                     settings.rtPath = tracer ? rtPath : "fast";
+                    settings.maxDepth = o.maxDepth;
                     c.renderer->setScene(*scene, settings);
                     configs.push_back(std::move(c));
                 }
@@ -214,6 +216,7 @@ int runBench(const BenchOptions& o) {
                             {"meets_25hz", s.meets25}};
         if (c.rtPath != "-") {
             r["rt_path"] = c.rtPath;
+            r["max_depth"] = o.maxDepth >= 0 ? o.maxDepth : c.scene->maxDepth;
         }
         if (c.rays > 0) {
             r["rays_per_s"] = raysPerS;
@@ -258,6 +261,8 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024));
     cmd->add_option("--tile", o->tile, "tile edge in pixels")->check(CLI::Range(1, 4096));
+    cmd->add_option("--max-depth", o->maxDepth, "bounces, overriding every scene's max_depth")
+        ->check(CLI::Range(0, 64));
     cmd->add_option("--json", o->json, "write the results as JSON");
     cmd->add_option("--csv", o->csv, "write one row per frame as CSV");
     cmd->callback([o, &run] { run = [o] { return runBench(*o); }; });

@@ -9,7 +9,10 @@
 //  - "chord error" is the largest distance from any point of any triangle to the analytic
 //    surface. The bound includes the rounding of the vertices to float.
 //  - invalid input (non-finite numbers, maxChordError ≤ 0) and an error bound that cannot be met
-//    within the resolution caps throw std::invalid_argument; no output ever holds NaN or inf.
+//    within the resolution caps, or is below twice the float rounding of the vertices, throw
+//    std::invalid_argument; no output ever holds NaN or inf.
+//  - far from the origin, a triangle smaller than the float spacing there can come out folded
+//    (wound the wrong way) once its vertices are rounded to float.
 #pragma once
 
 #include "core/Bounds.h"
@@ -35,7 +38,9 @@ TriangleMesh tessellatePlane(const PlaneShape& plane, const Box3d& extent);
 
 // The surface Q = 0 clipped to quadric.bounds: marching tetrahedra on a rectilinear grid that
 // covers the bounds exactly, vertices exactly on the surface, refined until the measured chord
-// error is within maxChordError (see core/QuadricPolygonizer.h for the method and its limits).
+// error is within maxChordError (see core/QuadricPolygonizer.h for the method, its caps and its
+// limits). Outward is along ∇Q. An ellipsoid inside its bounds gives a closed mesh.
+// A unit-sized quadric with maxChordError = 1e-3 takes about 0.03–0.3 s (Release).
 TriangleMesh tessellateQuadric(const QuadricShape& quadric, double maxChordError);
 
 // The object in world (render) space. Curved shapes are tessellated in object space with the

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The project's standard benchmark run: every figure in docs/performance.md comes from here.
+#
+#     bench/standard_run.sh [OUT_DIR]        (default out/bench)
+#
+# Writes OUT_DIR/*.json (sightline bench results) and OUT_DIR/povray.txt, and prints the tables.
+# Run it on an otherwise idle machine; it takes a few minutes.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+out=${1:-$root/out/bench}
+sightline=${SIGHTLINE:-$root/build/cli/sightline}
+threads=${THREADS:-2}
+mkdir -p "$out"
+cd "$root"
+
+echo "== whitted: fast and seed paths, 640x480 and 1280x720, $threads threads"
+"$sightline" bench scenes/whitted.json --rt-path fast,seed --sizes 640x480,1280x720 \
+    --threads "$threads" --frames 40 --json "$out/whitted.json" --csv "$out/whitted.csv"
+
+echo "== quadrics: fast and seed paths, 640x480"
+"$sightline" bench scenes/quadrics.json --rt-path fast,seed --sizes 640x480 \
+    --threads "$threads" --frames 20 --json "$out/quadrics.json"
+
+echo "== spheres-10k and bunny, primary + shadow rays (max_depth 0), 1280x720, fast path"
+"$sightline" bench scenes/spheres-10k.json scenes/bunny.json --max-depth 0 --sizes 1280x720 \
+    --threads "$threads" --frames 20 --json "$out/large.json"
+
+echo "== spheres-10k and bunny, seed path against fast path at 160x90 (the seed path tests every object per ray)"
+"$sightline" bench scenes/spheres-10k.json scenes/bunny.json --max-depth 0 --sizes 160x90 \
+    --rt-path fast,seed --threads "$threads" --frames 3 --warmup 1 --json "$out/large-seed.json"
+
+echo "== POV-Ray 3.7 side by side (its own 'Trace Time')"
+{
+    bench/pov_compare.sh scenes/whitted.json 640x480 "$threads"
+    bench/pov_compare.sh scenes/whitted.json 1280x720 "$threads"
+    bench/pov_compare.sh scenes/quadrics.json 640x480 "$threads"
+} | tee "$out/povray.txt"
