@@ -42,7 +42,7 @@ Box3d SceneObject::objectBounds() const {
         }
         Box3d operator()(const BoxShape& b) const { return b.box; }
         Box3d operator()(const QuadricShape& q) const { return q.bounds; }
-        Box3d operator()(const MeshShape& m) const { return m.mesh->bounds(); }
+        Box3d operator()(const MeshShape& m) const { return m.mesh ? m.mesh->bounds() : Box3d{}; }
     };
     return std::visit(Visitor{}, shape);
 }

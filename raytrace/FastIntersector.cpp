@@ -63,22 +63,17 @@ bool FastIntersector::intersect(const Ray& ray, Interval range, NearestHit& hit)
 }
 
 float FastIntersector::visibility(const Ray& ray, Interval range) const {
-    // Opaque blockers end the query; every transparent object crossed passes its `transmit`
-    // once, so those do not lower tMax and the traversal goes on past them.
+    // An opaque blocker ends the any-hit traversal (the test returns true); every transparent
+    // object crossed passes its `transmit` once and the traversal goes on past it.
     float passed = 1.0f;
-    auto testObject = [&](std::uint32_t object, float& tMax) {
+    auto testObject = [&](std::uint32_t object, float&) {
         float t;
         std::int32_t triangle = -1;
         if (!m_geometry->intersectObject(object, ray, range, t, triangle)) {
             return false;
         }
-        const float transmit = m_geometry->transmit(object);
-        passed *= transmit;
-        if (transmit == 0.0f) {
-            tMax = -kInfinity; // nothing can lie in front of this any more: stop
-            return true;
-        }
-        return false;
+        passed *= m_geometry->transmit(object);
+        return passed == 0.0f;
     };
     for (const Plane& p : m_planes) {
         float t;
