@@ -2,7 +2,7 @@ find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sightline_tests ${TEST_SOURCES})
-target_link_libraries(sightline_tests PRIVATE sightline::core sightline::raytrace sightline::raster
+target_link_libraries(sightline_tests PRIVATE sightline::core sightline::raytrace sightline::raster sightline::bench
                       sightline::hsr OpenEXR::OpenEXR PkgConfig::STB nlohmann_json::nlohmann_json
                       GTest::gtest_main sightline_warnings)
 target_compile_definitions(sightline_tests PRIVATE
