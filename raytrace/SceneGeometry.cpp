@@ -6,6 +6,24 @@
 
 namespace sightline {
 
+namespace {
+
+// The face of the box [lo, hi] that p lies on (or nearest to), relative to the half-extents:
+// its axis, and whether it is the low (min) face.
+int boxFace(const Vec3f& lo, const Vec3f& hi, const Vec3f& p, bool& low) {
+    const Vec3f rel = (p - 0.5f * (lo + hi)) / (0.5f * (hi - lo));
+    int axis = 0;
+    for (int a = 1; a < 3; ++a) {
+        if (std::abs(rel[a]) > std::abs(rel[axis])) {
+            axis = a;
+        }
+    }
+    low = rel[axis] < 0;
+    return axis;
+}
+
+} // namespace
+
 void MeshAccel::build(const TriangleMesh& mesh) {
     std::vector<BoxF> boxes(mesh.triangles.size());
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
@@ -113,15 +131,9 @@ Vec3f SceneGeometry::refineOnSurface(const Object& o, Vec3f p, std::int32_t tria
     }
     case ShapeKind::Box: {
         // Snap the coordinate of the face that was hit onto the face's plane.
-        const Vec3f c = 0.5f * (o.a + o.b), h = 0.5f * (o.b - o.a);
-        const Vec3f rel = (p - c) / h;
-        int axis = 0;
-        for (int a = 1; a < 3; ++a) {
-            if (std::abs(rel[a]) > std::abs(rel[axis])) {
-                axis = a;
-            }
-        }
-        p[axis] = rel[axis] < 0 ? o.a[axis] : o.b[axis];
+        bool low;
+        const int axis = boxFace(o.a, o.b, p, low);
+        p[axis] = low ? o.a[axis] : o.b[axis];
         return p;
     }
     case ShapeKind::Quadric: {
@@ -162,17 +174,10 @@ void SceneGeometry::objectNormals(const Object& o, const Vec3f& p, std::int32_t 
         shading = geometric = p - o.a;
         return;
     case ShapeKind::Box: {
-        // The face whose slab the point is nearest, relative to the box's half-extent.
-        const Vec3f c = 0.5f * (o.a + o.b), h = 0.5f * (o.b - o.a);
-        const Vec3f rel = (p - c) / h;
-        int axis = 0;
-        for (int a = 1; a < 3; ++a) {
-            if (std::abs(rel[a]) > std::abs(rel[axis])) {
-                axis = a;
-            }
-        }
+        bool low;
+        const int axis = boxFace(o.a, o.b, p, low);
         Vec3f n(0.0f);
-        n[axis] = rel[axis] < 0 ? -1.0f : 1.0f;
+        n[axis] = low ? -1.0f : 1.0f;
         shading = geometric = n;
         return;
     }

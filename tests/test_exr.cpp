@@ -3,6 +3,8 @@
 #include "core/ExrWriter.h"
 #include "core/Framebuffer.h"
 
+#include "tests/TempDirTest.h"
+
 #include <gtest/gtest.h>
 
 #include <Imath/half.h>
@@ -35,36 +37,8 @@ constexpr int kWidth = 7;
 constexpr int kHeight = 5;
 const Vec3f kBackground(0.25f, 0.5f, 0.75f);
 
-// A fresh, empty directory per test, removed afterwards.
-class ExrTest : public ::testing::Test {
+class ExrTest : public sightline::test::TempDirTest {
 protected:
-    void SetUp() override {
-        static std::atomic<int> counter{0};
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        m_dir = fs::temp_directory_path() /
-                ("sightline-test_exr-" + std::string(info->name()) + "-" +
-                 std::to_string(::getpid()) + "-" + std::to_string(counter++));
-        fs::remove_all(m_dir);
-        ASSERT_TRUE(fs::create_directories(m_dir));
-    }
-    void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(m_dir, ec);
-    }
-
-    const fs::path& dir() const { return m_dir; }
-
-    // Every name in the directory (not recursive).
-    std::set<std::string> listing() const {
-        std::set<std::string> names;
-        for (const auto& entry : fs::directory_iterator(m_dir)) {
-            names.insert(entry.path().filename().string());
-        }
-        return names;
-    }
-
-private:
-    fs::path m_dir;
 };
 
 bool isHitPixel(int x, int y) {

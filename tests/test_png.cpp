@@ -2,6 +2,8 @@
 #include "core/Framebuffer.h"
 #include "core/PngWriter.h"
 
+#include "tests/TempDirTest.h"
+
 #include <gtest/gtest.h>
 
 #include <stb_image.h>
@@ -26,35 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh, empty directory per test, removed afterwards.
-class PngTest : public ::testing::Test {
+class PngTest : public sightline::test::TempDirTest {
 protected:
-    void SetUp() override {
-        static std::atomic<int> counter{0};
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        m_dir = fs::temp_directory_path() /
-                ("sightline-test_png-" + std::string(info->name()) + "-" +
-                 std::to_string(::getpid()) + "-" + std::to_string(counter++));
-        fs::remove_all(m_dir);
-        ASSERT_TRUE(fs::create_directories(m_dir));
-    }
-    void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(m_dir, ec);
-    }
-
-    const fs::path& dir() const { return m_dir; }
-
-    std::set<std::string> listing() const {
-        std::set<std::string> names;
-        for (const auto& entry : fs::directory_iterator(m_dir)) {
-            names.insert(entry.path().filename().string());
-        }
-        return names;
-    }
-
-private:
-    fs::path m_dir;
 };
 
 // The sRGB encoding written out independently of the code under test (IEC 61966-2-1).

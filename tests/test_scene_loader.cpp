@@ -5,6 +5,8 @@
 #include "core/SceneError.h"
 #include "core/SceneLoader.h"
 
+#include "tests/TempDirTest.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -73,26 +75,10 @@ const char* const kSquareObj = "v 0 0 0\n"
                                "f 1 2 3\n"
                                "f 2 4 3\n";
 
-class SceneLoaderTest : public ::testing::Test {
+class SceneLoaderTest : public sightline::test::TempDirTest {
 protected:
-    void SetUp() override {
-        static std::atomic<int> counter{0};
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        m_dir = fs::temp_directory_path() /
-                ("sightline-test_scene_loader-" + std::string(info->name()) + "-" +
-                 std::to_string(::getpid()) + "-" + std::to_string(counter++));
-        fs::remove_all(m_dir);
-        ASSERT_TRUE(fs::create_directories(m_dir));
-    }
-    void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(m_dir, ec);
-    }
-
-    const fs::path& dir() const { return m_dir; }
-
     void write(const fs::path& relative, const std::string& text) {
-        const fs::path path = m_dir / relative;
+        const fs::path path = dir() / relative;
         fs::create_directories(path.parent_path());
         std::ofstream out(path, std::ios::binary);
         out << text;
@@ -105,9 +91,6 @@ protected:
                    "camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0]},)" +
                extra + R"("objects": )" + objects + "}";
     }
-
-private:
-    fs::path m_dir;
 };
 
 // ---------------------------------------------------------------------------------------------
