@@ -7,6 +7,9 @@
 #include "core/Ray.h"
 
 #include <array>
+#if defined(__SSE__)
+#include <immintrin.h>
+#endif
 #include <cstdint>
 #include <vector>
 
@@ -46,9 +49,20 @@ struct RayTraversal {
     std::array<int, 3> negative; // direction component < 0
 
     explicit RayTraversal(const Ray& ray)
-        : origin(ray.origin),
-          invDirection(1.0f / ray.direction), negative{ray.direction.x < 0, ray.direction.y < 0,
-                                                       ray.direction.z < 0} {}
+        : origin(ray.origin), invDirection(reciprocal(ray.direction)),
+          negative{ray.direction.x < 0, ray.direction.y < 0, ray.direction.z < 0} {}
+
+    // 1/d in one vector division instead of three scalar ones: it heads every traversal's
+    // dependency chain. A zero component gives ±inf, as the slab tests expect.
+    static Vec3f reciprocal(const Vec3f& d) {
+#if defined(__SSE__)
+        alignas(16) float out[4];
+        _mm_store_ps(out, _mm_div_ps(_mm_set1_ps(1.0f), _mm_setr_ps(d.x, d.y, d.z, 1.0f)));
+        return {out[0], out[1], out[2]};
+#else
+        return 1.0f / d;
+#endif
+    }
 };
 
 class Bvh {

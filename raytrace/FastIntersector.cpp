@@ -11,6 +11,17 @@ inline bool hitPlane(const Vec3f& normal, float offset, const Ray& ray, Interval
     return denom != 0.0f && range.surrounds(t);
 }
 
+// Whether the ray crosses the plane inside `range`, without dividing: t = num / denom lies in
+// (min, max) exactly when num lies between min·denom and max·denom (the order set by denom's
+// sign). A parallel ray (denom = 0) never crosses.
+inline bool crossesPlane(const Vec3f& normal, float offset, const Ray& ray, Interval range) {
+    const float denom = glm::dot(normal, ray.direction);
+    const float num = offset - glm::dot(normal, ray.origin);
+    return denom > 0.0f   ? num > range.min * denom && num < range.max * denom
+           : denom < 0.0f ? num < range.min * denom && num > range.max * denom
+                          : false;
+}
+
 } // namespace
 
 void FastIntersector::build(const Scene&, const SceneGeometry& geometry) {
@@ -76,8 +87,7 @@ float FastIntersector::visibility(const Ray& ray, Interval range) const {
         return passed == 0.0f;
     };
     for (const Plane& p : m_planes) {
-        float t;
-        if (hitPlane(p.normal, p.offset, ray, range, t)) {
+        if (crossesPlane(p.normal, p.offset, ray, range)) {
             if (p.transmit == 0.0f) {
                 return 0.0f;
             }
