@@ -49,8 +49,10 @@ struct RayTraversal {
     std::array<int, 3> negative; // direction component < 0
 
     explicit RayTraversal(const Ray& ray)
-        : origin(ray.origin), invDirection(reciprocal(ray.direction)),
-          negative{ray.direction.x < 0, ray.direction.y < 0, ray.direction.z < 0} {}
+        : origin(ray.origin),
+          invDirection(reciprocal(ray.direction)), negative{ray.direction.x < 0,
+                                                            ray.direction.y < 0,
+                                                            ray.direction.z < 0} {}
 
     // 1/d in one vector division instead of three scalar ones: it heads every traversal's
     // dependency chain. A zero component gives ±inf, as the slab tests expect.

@@ -262,12 +262,13 @@ TEST(Intersection, MeshBvhAgreesWithBruteForceOverAllTriangles) {
         for (int k = 0; k < 3; ++k) {
             mesh->positions.push_back(c + Vec3f(small(rng), small(rng), small(rng)));
         }
-        mesh->triangles.push_back({std::uint32_t(3 * i), std::uint32_t(3 * i + 1),
-                                   std::uint32_t(3 * i + 2)});
+        mesh->triangles.push_back(
+            {std::uint32_t(3 * i), std::uint32_t(3 * i + 1), std::uint32_t(3 * i + 2)});
     }
     MeshShape shape;
     shape.mesh = mesh;
-    const Transform transform = Transform::rotate({1, 2, 3}, 25).then(Transform::translate({1, 0, 2}));
+    const Transform transform =
+        Transform::rotate({1, 2, 3}, 25).then(Transform::translate({1, 0, 2}));
     const Scene scene = singleObjectScene(shape, transform);
     const Prepared p(scene);
 
@@ -277,7 +278,7 @@ TEST(Intersection, MeshBvhAgreesWithBruteForceOverAllTriangles) {
         tBest = std::numeric_limits<double>::infinity();
         for (const auto& tri : mesh->triangles) {
             const Vec3d p0(mesh->positions[tri[0]]), e1 = Vec3d(mesh->positions[tri[1]]) - p0,
-                e2 = Vec3d(mesh->positions[tri[2]]) - p0;
+                                                     e2 = Vec3d(mesh->positions[tri[2]]) - p0;
             const Vec3d pv = glm::cross(d, e2);
             const double det = glm::dot(e1, pv);
             if (det == 0) {
@@ -305,8 +306,9 @@ TEST(Intersection, MeshBvhAgreesWithBruteForceOverAllTriangles) {
         const bool hs = p.seed.intersect(ray, Interval::positive(), seed);
         hits += ref;
         // Rays through a shared edge or a vertex may go either way in float.
-        if (hf != ref || hs != ref || (ref && (std::abs(fast.t - tRef) > 1e-4 * tRef ||
-                                               std::abs(seed.t - tRef) > 1e-4 * tRef))) {
+        if (hf != ref || hs != ref ||
+            (ref &&
+             (std::abs(fast.t - tRef) > 1e-4 * tRef || std::abs(seed.t - tRef) > 1e-4 * tRef))) {
             ++disagreements;
         }
     }
