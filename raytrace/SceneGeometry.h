@@ -131,6 +131,11 @@ inline bool SceneGeometry::intersectObject(std::size_t index, const Ray& worldRa
         const Vec3f oc = ro - o.a;
         const float a = glm::dot(rd, rd);
         const float bh = glm::dot(oc, rd);
+        const float c = glm::dot(oc, oc) - o.scalar;
+        // Outside the sphere (c > 0) and heading away (b' > 0): both roots are negative.
+        if (c > 0.0f && bh > 0.0f && range.min >= 0.0f) {
+            return false;
+        }
         // Distance² from the centre to the ray's line, computed without cancellation
         // (|oc − (oc·d̂) d̂|², Ray Tracing Gems ch. 7) so grazing rays keep their precision.
         const Vec3f perp = oc - (bh / a) * rd;
@@ -140,7 +145,7 @@ inline bool SceneGeometry::intersectObject(std::size_t index, const Ray& worldRa
         }
         const float root = std::sqrt(disc);
         const float q = bh < 0.0f ? -bh + root : -bh - root;
-        float t0 = q / a, t1 = q != 0.0f ? (glm::dot(oc, oc) - o.scalar) / q : t0;
+        float t0 = q / a, t1 = q != 0.0f ? c / q : t0;
         if (t0 > t1) {
             std::swap(t0, t1);
         }
