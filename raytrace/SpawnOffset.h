@@ -2,8 +2,11 @@
 // by a distance proportional to the point's own float spacing (Wächter and Binder, "A Fast and
 // Robust Method for Avoiding Self-Intersection", Ray Tracing Gems, ch. 6). Because the step is
 // counted in ulps of each coordinate, it is the same relative margin at scene scale 1e-3 and at
-// 1e4; near the origin, where ulps vanish, a small absolute step takes over. This replaces a
-// fixed epsilon, which is either acne at large scales or light leaks at small ones.
+// 1e4; near the origin, where ulps vanish, a small absolute step takes over. That absolute step
+// and the region it applies to are proportional to `sceneScale` (the renderer passes the
+// scene's size relative to a unit scene, at most 1), so a scene shrunk to 1e-3 does not get a
+// step that is large next to its objects. This replaces a fixed epsilon, which is either acne
+// at large scales or light leaks at small ones.
 #pragma once
 
 #include "core/Math.h"
@@ -13,9 +16,9 @@
 
 namespace sightline {
 
-inline Vec3f offsetRayOrigin(const Vec3f& p, const Vec3f& n) {
-    constexpr float kOrigin = 1.0f / 32.0f;
-    constexpr float kFloatScale = 1.0f / 65536.0f;
+inline Vec3f offsetRayOrigin(const Vec3f& p, const Vec3f& n, float sceneScale = 1.0f) {
+    const float kOrigin = sceneScale / 32.0f;
+    const float kFloatScale = sceneScale / 65536.0f;
     constexpr float kIntScale = 256.0f;
     Vec3f out;
     for (int a = 0; a < 3; ++a) {

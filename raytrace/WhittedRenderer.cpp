@@ -5,6 +5,7 @@
 #include "raytrace/SeedIntersector.h"
 #include "raytrace/SpawnOffset.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
@@ -55,6 +56,11 @@ void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& setting
         m_lights.push_back({Vec3f(l.position), Vec3f(l.color)});
     }
     m_ambient = Vec3f(scene.ambient);
+    // Scenes smaller than about ten units get a proportionally smaller absolute spawn step.
+    const Box3d extent = scene.boundedExtent();
+    const Vec3d e = extent.extent();
+    const double size = extent.empty() ? 10.0 : std::max({e.x, e.y, e.z});
+    m_spawnScale = float(std::clamp(size / 10.0, 1e-20, 1.0));
     m_background = Vec3f(scene.background);
 }
 
@@ -79,7 +85,7 @@ Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& 
     // #37: I = Ia·ka·C + Σ Il·(kd·C·(n·L) + ks·(R·V)^n), each light only where visible.
     Vec3f radiance = m_ambient * (m.ka * c);
     const Vec3f view = -ray.direction;
-    const Vec3f shadowOrigin = offsetRayOrigin(hit.position, hit.geometricNormal);
+    const Vec3f shadowOrigin = offsetRayOrigin(hit.position, hit.geometricNormal, m_spawnScale);
     for (const LightF& light : m_lights) {
         Vec3f toLight = light.position - shadowOrigin;
         const float distance = glm::length(toLight);
@@ -117,7 +123,8 @@ Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& 
         Vec3f dir;
         if (refract(ray.direction, n, eta, dir)) {
             ++counts.refraction;
-            const Ray refracted{offsetRayOrigin(hit.position, -hit.geometricNormal), dir};
+            const Ray refracted{offsetRayOrigin(hit.position, -hit.geometricNormal, m_spawnScale),
+                                dir};
             radiance += m.transmit * trace(path, refracted, depth + 1, weight * m.transmit, counts);
         } else {
             reflectWeight += m.transmit;
@@ -125,7 +132,7 @@ Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& 
     }
     if (reflectWeight > 0.0f && reflectWeight * weight >= kMinRayWeight) {
         ++counts.reflection;
-        const Ray reflected{offsetRayOrigin(hit.position, hit.geometricNormal),
+        const Ray reflected{offsetRayOrigin(hit.position, hit.geometricNormal, m_spawnScale),
                             reflect(ray.direction, n)};
         radiance +=
             reflectWeight * trace(path, reflected, depth + 1, weight * reflectWeight, counts);

@@ -60,6 +60,7 @@ private:
     Vec3f m_ambient{0};
     Vec3f m_background{0};
     int m_maxDepth = 5;
+    float m_spawnScale = 1; // see offsetRayOrigin
 };
 
 // Contributions whose weight along the ray tree falls below this are not traced (Hall's

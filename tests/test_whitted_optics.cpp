@@ -254,3 +254,42 @@ TEST(WhittedOptics, DefaultSceneIsBitIdenticalForAnyThreadsAndTiles) {
         EXPECT_EQ(a.objectIdPlane(), b.objectIdPlane());
     }
 }
+
+TEST(WhittedOptics, NoAcneAtSceneScalesFrom1e3To1e4) {
+    // The same scene scaled uniformly must give the same image: shadow acne or light leaks
+    // from a spawn offset that does not scale would show up as pixels that differ.
+    const Scene base =
+        loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes/whitted.json");
+    auto scaled = [&](double s) {
+        Scene scene = base;
+        scene.width = 160;
+        scene.height = 120;
+        scene.camera.eye *= s;
+        scene.camera.lookAt *= s;
+        for (PointLight& l : scene.lights) {
+            l.position *= s;
+        }
+        for (Material& m : scene.materials) {
+            if (m.pattern) {
+                m.pattern->size *= s;
+            }
+        }
+        for (SceneObject& o : scene.objects) {
+            o.renderFromObject = o.renderFromObject.then(Transform::scale(Vec3d(s)));
+        }
+        return render(scene, {2, 16, -1, "fast"});
+    };
+    const Framebuffer reference = scaled(1.0);
+    for (double s : {1e-3, 1e-2, 10.0, 1e3, 1e4}) {
+        const Framebuffer image = scaled(s);
+        int differ = 0;
+        for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+            const Vec4f d = glm::abs(image.rgbaPlane()[i] - reference.rgbaPlane()[i]);
+            if (std::max({d.x, d.y, d.z}) > 0.02f) {
+                ++differ;
+            }
+        }
+        // Silhouettes and checker edges may move by a rounding error: allow 0.5 %.
+        EXPECT_LE(differ, int(image.pixelCount() / 200)) << "scale " << s;
+    }
+}
