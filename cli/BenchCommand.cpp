@@ -113,8 +113,8 @@ int runBench(const BenchOptions& o) {
     const std::vector<std::string> methodNames = splitList(o.methods);
     const std::vector<std::string> rtPaths = splitList(o.rtPaths);
     for (const std::string& p : rtPaths) {
-        if (p != "fast" && p != "seed") {
-            throw InputError("--rt-path: unknown path '" + p + "' (expected fast or seed)");
+        if (p != "fast" && p != "seed" && p != "embree") {
+            throw InputError("--rt-path: unknown path '" + p + "' (expected fast, seed or embree)");
         }
     }
     if (sizes.empty() || methodNames.empty() || rtPaths.empty()) {

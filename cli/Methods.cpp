@@ -10,6 +10,9 @@ const std::vector<MethodInfo>& methods() {
          "Whitted ray tracer, native intersector (--rt-path fast: BVH; seed: the notes' #36 "
          "method)",
          [] { return std::make_unique<WhittedRenderer>(); }},
+        {"raytrace-embree",
+         "the same Whitted renderer and shading, every ray answered by Intel Embree 3 (AVX2)",
+         [] { return std::make_unique<WhittedRenderer>(true); }},
     };
     return list;
 }

@@ -145,8 +145,9 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("scene", o->scene, "scene file (default: the built-in scenes/whitted.json)");
     cmd->add_option("-o,--output", o->output, "EXR file to write (default: SCENE-STEM.exr)");
     cmd->add_option("--method", o->method, "visible-surface method, or 'list'");
-    cmd->add_option("--rt-path", o->rtPath, "ray tracer's intersection path: fast (BVH) or seed")
-        ->check(CLI::IsMember({"fast", "seed"}));
+    cmd->add_option("--rt-path", o->rtPath,
+                    "ray tracer's intersection path: fast (BVH), seed (#36) or embree")
+        ->check(CLI::IsMember({"fast", "seed", "embree"}));
     cmd->add_option("--width", o->width, "image width, overrides the scene")
         ->check(CLI::Range(1, 16384));
     cmd->add_option("--height", o->height, "image height, overrides the scene")

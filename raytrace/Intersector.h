@@ -20,6 +20,10 @@ public:
     // blocks it, otherwise the product of `transmit` over the transparent objects it crosses
     // (each object once).
     virtual float visibility(const Ray& ray, Interval range) const = 0;
+    // How far off object i's analytic surface this path's own geometry may lie (a chord
+    // error): spawned rays must start farther out than this, or they re-hit the intersector's
+    // surface. 0 for paths that intersect the analytic shapes.
+    virtual float surfaceTolerance(std::size_t /*object*/) const { return 0.0f; }
 };
 
 } // namespace sightline

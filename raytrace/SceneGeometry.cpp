@@ -34,11 +34,13 @@ void MeshAccel::build(const TriangleMesh& mesh) {
     bvh.build(boxes, 4);
     // Store the triangles in leaf order so a leaf reads contiguous memory.
     triangles.resize(mesh.triangles.size());
+    leafOf.resize(mesh.triangles.size());
     for (std::size_t k = 0; k < bvh.order().size(); ++k) {
         const auto& tri = mesh.triangles[bvh.order()[k]];
         const Vec3f p0 = mesh.positions[tri[0]];
         triangles[k] = {p0, mesh.positions[tri[1]] - p0, mesh.positions[tri[2]] - p0,
                         bvh.order()[k]};
+        leafOf[bvh.order()[k]] = std::uint32_t(k);
     }
 }
 

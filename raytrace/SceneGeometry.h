@@ -44,6 +44,7 @@ struct MeshAccel {
     };
     WideBvh bvh;
     std::vector<Triangle> triangles;
+    std::vector<std::uint32_t> leafOf; // TriangleMesh triangle index → position in `triangles`
 
     void build(const TriangleMesh& mesh);
 };
@@ -67,6 +68,11 @@ public:
     bool intersectObject(std::size_t i, const Ray& ray, Interval range, float& t,
                          std::int32_t& triangle) const;
     HitRecord hitRecord(const Ray& ray, const NearestHit& hit) const;
+    // NearestHit::triangle for a mesh object's triangle given by its index in the TriangleMesh
+    // (what another intersector, such as Embree, reports).
+    std::int32_t meshHitIndex(std::size_t object, std::uint32_t meshTriangle) const {
+        return std::int32_t(m_objects[object].accel->leafOf[meshTriangle]);
+    }
 
 private:
     struct Affine {

@@ -1,5 +1,6 @@
 #include "raytrace/WhittedRenderer.h"
 
+#include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
 #include "raytrace/Optics.h"
 #include "raytrace/SeedIntersector.h"
@@ -15,13 +16,15 @@ namespace sightline {
 void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_scene = &scene;
     m_geometry.build(scene);
-    if (settings.rtPath == "fast") {
+    if (m_embree || settings.rtPath == "embree") {
+        m_intersector = std::make_unique<EmbreeIntersector>();
+    } else if (settings.rtPath == "fast") {
         m_intersector = std::make_unique<FastIntersector>();
     } else if (settings.rtPath == "seed") {
         m_intersector = std::make_unique<SeedIntersector>();
     } else {
         throw std::invalid_argument("unknown ray-tracing path '" + settings.rtPath +
-                                    "' (expected fast or seed)");
+                                    "' (expected fast, seed or embree)");
     }
     m_intersector->build(scene, m_geometry);
     m_tiles = std::make_unique<TileScheduler>(settings.threads, settings.tileSize);
@@ -85,7 +88,14 @@ Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& 
     // #37: I = Ia·ka·C + Σ Il·(kd·C·(n·L) + ks·(R·V)^n), each light only where visible.
     Vec3f radiance = m_ambient * (m.ka * c);
     const Vec3f view = -ray.direction;
-    const Vec3f shadowOrigin = offsetRayOrigin(hit.position, hit.geometricNormal, m_spawnScale);
+    // Spawned rays start off the surface on the side they leave by (see SpawnOffset.h), beyond
+    // any tolerance of the path's own geometry.
+    const float margin = path.surfaceTolerance(hit.object);
+    const auto spawnOrigin = [&](float side) {
+        const Vec3f n = side * hit.geometricNormal;
+        return offsetRayOrigin(hit.position + margin * n, n, m_spawnScale);
+    };
+    const Vec3f shadowOrigin = spawnOrigin(1.0f);
     for (const LightF& light : m_lights) {
         Vec3f toLight = light.position - shadowOrigin;
         const float distance = glm::length(toLight);
@@ -123,8 +133,7 @@ Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& 
         Vec3f dir;
         if (refract(ray.direction, n, eta, dir)) {
             ++counts.refraction;
-            const Ray refracted{offsetRayOrigin(hit.position, -hit.geometricNormal, m_spawnScale),
-                                dir};
+            const Ray refracted{spawnOrigin(-1.0f), dir};
             radiance += m.transmit * trace(path, refracted, depth + 1, weight * m.transmit, counts);
         } else {
             reflectWeight += m.transmit;
@@ -132,8 +141,7 @@ Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& 
     }
     if (reflectWeight > 0.0f && reflectWeight * weight >= kMinRayWeight) {
         ++counts.reflection;
-        const Ray reflected{offsetRayOrigin(hit.position, hit.geometricNormal, m_spawnScale),
-                            reflect(ray.direction, n)};
+        const Ray reflected{spawnOrigin(1.0f), reflect(ray.direction, n)};
         radiance +=
             reflectWeight * trace(path, reflected, depth + 1, weight * reflectWeight, counts);
     }
@@ -144,6 +152,8 @@ void WhittedRenderer::renderFrame(const Camera& camera, Framebuffer& target, Fra
     const auto start = std::chrono::steady_clock::now();
     if (const auto* fast = dynamic_cast<const FastIntersector*>(m_intersector.get())) {
         renderTiles(*fast, camera, target, stats);
+    } else if (const auto* embree = dynamic_cast<const EmbreeIntersector*>(m_intersector.get())) {
+        renderTiles(*embree, camera, target, stats);
     } else {
         renderTiles(dynamic_cast<const SeedIntersector&>(*m_intersector), camera, target, stats);
     }

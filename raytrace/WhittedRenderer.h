@@ -15,7 +15,10 @@ namespace sightline {
 
 class WhittedRenderer final : public Renderer {
 public:
-    const char* name() const override { return "raytrace"; }
+    // `embree`: always trace through Embree (the raytrace-embree method), whatever the
+    // settings' rtPath says.
+    explicit WhittedRenderer(bool embree = false) : m_embree(embree) {}
+    const char* name() const override { return m_embree ? "raytrace-embree" : "raytrace"; }
     void setScene(const Scene& scene, const RenderSettings& settings) override;
     void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) override;
 
@@ -47,6 +50,7 @@ private:
     void renderTiles(const Path& path, const Camera& camera, Framebuffer& target,
                      FrameStats& stats);
 
+    bool m_embree = false;
     const Scene* m_scene = nullptr;
     SceneGeometry m_geometry;
     std::unique_ptr<Intersector> m_intersector;

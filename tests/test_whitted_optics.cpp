@@ -293,3 +293,24 @@ TEST(WhittedOptics, NoAcneAtSceneScalesFrom1e3To1e4) {
         EXPECT_LE(differ, int(image.pixelCount() / 200)) << "scale " << s;
     }
 }
+
+TEST(WhittedOptics, EmbreeAndNativeRendersSeeTheSameObjects) {
+    // Embree (the reference) and the native fast path render every scene with the same
+    // shading; their objectId images must agree on at least 99.9 % of the pixels.
+    const std::filesystem::path dir = std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes";
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() != ".json") {
+            continue;
+        }
+        Scene scene = loadScene(entry.path());
+        scene.width = 160;
+        scene.height = 120;
+        const Framebuffer native = render(scene, {2, 16, -1, "fast"});
+        const Framebuffer embree = render(scene, {2, 16, -1, "embree"});
+        std::size_t same = 0;
+        for (std::size_t i = 0; i < native.pixelCount(); ++i) {
+            same += native.objectIdPlane()[i] == embree.objectIdPlane()[i];
+        }
+        EXPECT_GE(double(same), 0.999 * double(native.pixelCount())) << entry.path();
+    }
+}

@@ -1,0 +1,54 @@
+// The reference path: Intel Embree 3 answers the same intersect and visibility queries as the
+// native paths, over its own geometry built from the same Scene (the way Mitsuba keeps
+// scene_native and scene_embree side by side):
+//   - spheres under a similarity transform as RTC_GEOMETRY_TYPE_SPHERE_POINT (exact);
+//   - boxes and meshes as triangles (exact), planes as two triangles clipped to a large box
+//     around the scene (Embree has no infinite primitives);
+//   - quadrics, and spheres under a non-uniform scale, as core's tessellation with a stated
+//     chord error (kEmbreeChordError of the object's size).
+// Embree's geometry ID is the object's index, so hits name objects directly; the hit record is
+// then built by SceneGeometry, exactly as for the native paths, so shading is shared.
+// Embree's results differ slightly across ISAs: the device is pinned to AVX2 (isa=avx2).
+#pragma once
+
+#include "raytrace/Intersector.h"
+
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+namespace sightline {
+
+// Chord error of tessellated shapes, relative to the diagonal of the object's world box.
+constexpr double kEmbreeChordError = 1e-3;
+
+class EmbreeIntersector final : public Intersector {
+public:
+    EmbreeIntersector();
+    ~EmbreeIntersector() override;
+    EmbreeIntersector(const EmbreeIntersector&) = delete;
+    EmbreeIntersector& operator=(const EmbreeIntersector&) = delete;
+
+    const char* name() const override { return "embree"; }
+    void build(const Scene& scene, const SceneGeometry& geometry) override;
+    bool intersect(const Ray& ray, Interval range, NearestHit& hit) const override;
+    float visibility(const Ray& ray, Interval range) const override;
+
+    // The world-space chord error of object i's Embree geometry: 0 where it is exact.
+    double chordError(std::size_t i) const { return m_chordError[i]; }
+    // Twice the chord error: the tessellation lies within it on either side of the surface.
+    float surfaceTolerance(std::size_t i) const override { return float(2.0 * m_chordError[i]); }
+
+private:
+    void release();
+
+    RTCDevice m_device = nullptr;
+    RTCScene m_all = nullptr;         // every object: nearest hits
+    RTCScene m_opaque = nullptr;      // objects with transmit = 0: occlusion
+    RTCScene m_transparent = nullptr; // objects with transmit > 0: crossed one by one
+    const SceneGeometry* m_geometry = nullptr;
+    std::vector<ShapeKind> m_kinds;
+    std::vector<double> m_chordError;
+};
+
+} // namespace sightline
