@@ -11,6 +11,7 @@ namespace sightline {
 void addRenderCommand(CLI::App& app, std::function<int()>& run);
 void addInfoCommand(CLI::App& app, std::function<int()>& run);
 void addBenchCommand(CLI::App& app, std::function<int()>& run);
+void addValidateCommand(CLI::App& app, std::function<int()>& run);
 void addExportPovCommand(CLI::App& app, std::function<int()>& run);
 
 // Prints `--method list`.

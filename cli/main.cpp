@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     sightline::addRenderCommand(app, run);
     sightline::addInfoCommand(app, run);
     sightline::addBenchCommand(app, run);
+    sightline::addValidateCommand(app, run);
     sightline::addExportPovCommand(app, run);
 
     try {

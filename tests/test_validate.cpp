@@ -1,0 +1,45 @@
+// `sightline validate` on every scene: 10^5 rays each through the native fast path and Embree,
+// exit status 0 and the JSON report's verdict.
+#include "tests/TempDirTest.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace {
+
+class ValidateTest : public sightline::test::TempDirTest {};
+
+} // namespace
+
+TEST_F(ValidateTest, EveryScenePassesAgainstEmbree) {
+    const std::filesystem::path scenes = std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes";
+    int validated = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(scenes)) {
+        if (entry.path().extension() != ".json") {
+            continue;
+        }
+        const std::filesystem::path report = dir() / (entry.path().stem().string() + ".json");
+        const std::string command = std::string(SIGHTLINE_EXE) + " validate '" +
+                                    entry.path().string() + "' --rays 100000 --seed 7 --json '" +
+                                    report.string() + "' > /dev/null";
+        const int status = std::system(command.c_str());
+        ASSERT_TRUE(WIFEXITED(status)) << command;
+        EXPECT_EQ(WEXITSTATUS(status), 0) << command;
+        std::ifstream in(report);
+        const nlohmann::json j = nlohmann::json::parse(in);
+        EXPECT_TRUE(j.at("pass").get<bool>()) << entry.path();
+        EXPECT_LE(j.at("exact_disagreement").get<double>(), 1e-4) << entry.path();
+        EXPECT_LE(j.at("tessellated_disagreement").get<double>(), 1e-3) << entry.path();
+        const auto& c = j.at("counts");
+        EXPECT_EQ(c.at("agree").get<long long>() + c.at("hit_miss").get<long long>() +
+                      c.at("other_object").get<long long>() + c.at("t_mismatch").get<long long>() +
+                      c.at("grazing").get<long long>() + c.at("coincident").get<long long>(),
+                  100000)
+            << entry.path();
+        ++validated;
+    }
+    EXPECT_GE(validated, 4);
+}
