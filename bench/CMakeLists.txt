@@ -3,3 +3,11 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sightline_bench STATIC ${BENCH_SOURCES})
 add_library(sightline::bench ALIAS sightline_bench)
 target_link_libraries(sightline_bench PUBLIC sightline::core PRIVATE sightline_warnings)
+
+# Google Benchmark micro-benchmarks of the kernels, one binary.
+find_package(benchmark CONFIG REQUIRED)
+file(GLOB MICRO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/*.cpp)
+add_executable(sightline-micro ${MICRO_SOURCES})
+target_link_libraries(sightline-micro PRIVATE sightline::core sightline::raytrace
+                      benchmark::benchmark sightline_warnings)
+target_compile_definitions(sightline-micro PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

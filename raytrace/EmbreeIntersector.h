@@ -39,6 +39,10 @@ public:
     // Twice the chord error: the tessellation lies within it on either side of the surface.
     float surfaceTolerance(std::size_t i) const override { return float(2.0 * m_chordError[i]); }
 
+    // Embree's own scenes, for benchmarks of its packet and stream interfaces on the same rays.
+    RTCScene nearestScene() const { return m_all; }
+    RTCScene opaqueScene() const { return m_opaque; }
+
 private:
     void release();
 
