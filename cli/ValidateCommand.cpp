@@ -1,6 +1,7 @@
 // `sightline validate SCENE`: the native intersector against Intel Embree on the same rays.
-// Rays: camera rays, random rays through the scene's bounds, and secondary rays spawned from
-// native hits. Each is classified: agree, hit/miss disagreement, other object, t mismatch;
+// Rays: camera rays, random rays through the scene's bounds, rays grazing surfaces, and
+// secondary rays spawned from native hits. Each is classified: agree, hit/miss disagreement,
+// other object, t mismatch, normal angle;
 // grazing rays (|n·d| < 0.05 at either answer) are counted apart, since there the answer is
 // ill-conditioned for any floating-point intersector, and so are ties between coincident
 // surfaces (two objects at the same t). Exit status 1 when the disagreement rate
@@ -32,7 +33,7 @@ struct ValidateOptions {
     std::string json;
 };
 
-enum class Verdict { Agree, HitMiss, OtherObject, TMismatch };
+enum class Verdict { Agree, HitMiss, OtherObject, TMismatch, NormalMismatch };
 const char* verdictName(Verdict v) {
     switch (v) {
     case Verdict::Agree:
@@ -43,6 +44,8 @@ const char* verdictName(Verdict v) {
         return "other object";
     case Verdict::TMismatch:
         return "t mismatch";
+    case Verdict::NormalMismatch:
+        return "normal angle";
     }
     return "?";
 }
@@ -95,13 +98,14 @@ int runValidate(const ValidateOptions& o) {
     std::mt19937 rng(o.seed);
     std::uniform_real_distribution<double> u(0, 1);
 
-    std::uint64_t counts[4] = {}, grazingCount = 0, coincident = 0, exactRays = 0,
+    std::uint64_t counts[5] = {}, grazingCount = 0, coincident = 0, exactRays = 0,
                   tessellatedRays = 0;
     std::uint64_t exactBad = 0, tessellatedBad = 0;
     std::vector<Case> worst;
     const std::size_t keepWorst = 10;
     for (long long i = 0; i < o.rays; ++i) {
-        // 40 % camera rays, 40 % random rays through the bounds, 20 % secondary rays.
+        // 40 % camera rays, 30 % random rays through the bounds, 10 % rays grazing a surface
+        // found by a random ray, 20 % secondary rays spawned from native hits.
         Ray ray;
         const char* kind;
         const double pick = u(rng);
@@ -116,7 +120,18 @@ int runValidate(const ValidateOptions& o) {
             const Vec3d origin = target + randomUnit(rng) * (2.0 * radius + 1e-6);
             ray = {Vec3f(origin), Vec3f(glm::normalize(target - origin))};
             kind = "random";
-            if (pick >= 0.8) {
+            if (pick >= 0.7 && pick < 0.8) {
+                NearestHit first;
+                if (native.intersect(ray, Interval::positive(), first)) {
+                    // Through the hit point almost along the surface: |n·d| ≈ 0.02.
+                    const HitRecord h = geometry.hitRecord(ray, first);
+                    Vec3f tangent = glm::cross(h.geometricNormal, Vec3f(randomUnit(rng)));
+                    tangent = glm::normalize(tangent);
+                    const Vec3f d = glm::normalize(tangent - 0.02f * h.geometricNormal);
+                    ray = {h.position - d * float(2.0 * radius + 1e-6), d};
+                    kind = "grazing";
+                }
+            } else if (pick >= 0.8) {
                 NearestHit first;
                 if (native.intersect(ray, Interval::positive(), first)) {
                     const HitRecord h = geometry.hitRecord(ray, first);
@@ -134,7 +149,8 @@ int runValidate(const ValidateOptions& o) {
         }
         Case c{ray, kind, false, false, {}, {}, Verdict::Agree, false, false, 0};
         c.nativeHit = native.intersect(ray, Interval::positive(), c.native);
-        c.embreeHit = embree.intersect(ray, Interval::positive(), c.embree);
+        Vec3f embreeNormal(0);
+        c.embreeHit = embree.intersect(ray, Interval::positive(), c.embree, embreeNormal);
         auto cosine = [&](const NearestHit& h) {
             return std::abs(glm::dot(geometry.hitRecord(ray, h).geometricNormal, ray.direction));
         };
@@ -160,9 +176,17 @@ int runValidate(const ValidateOptions& o) {
             const double tol = chord > 0 ? 2.0 * chord / std::max(0.05, double(cosine(c.native)))
                                          : 1e-4 * std::max(1.0, double(c.native.t));
             const double dt = std::abs(double(c.native.t) - double(c.embree.t));
+            // Normals: Embree's facet normal against the analytic one, within 1° on exact
+            // shapes, within 10° on tessellated ones (facets of chord error 1e-3 of the size).
+            const Vec3f nativeNormal = geometry.hitRecord(ray, c.native).geometricNormal;
+            const float cosAngle = std::abs(glm::dot(nativeNormal, glm::normalize(embreeNormal)));
+            const float minCos = std::cos(glm::radians(chord > 0 ? 10.0f : 1.0f));
             if (dt > tol) {
                 c.verdict = Verdict::TMismatch;
                 c.severity = 1 + std::min(0.99, dt / (dt + tol));
+            } else if (!(cosAngle >= minCos)) {
+                c.verdict = Verdict::NormalMismatch;
+                c.severity = 0.5;
             }
         }
         if (c.grazing && c.verdict != Verdict::Agree) {
@@ -188,7 +212,7 @@ int runValidate(const ValidateOptions& o) {
     std::printf("%s: %lld rays, seed %u, native (fast path) against Embree %d.%d.%d\n",
                 o.scene.empty() ? "scenes/whitted.json (built in)" : o.scene.c_str(), o.rays,
                 o.seed, RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH);
-    for (int v = 0; v < 4; ++v) {
+    for (int v = 0; v < 5; ++v) {
         std::printf("  %-13s %llu\n", verdictName(Verdict(v)), (unsigned long long)counts[v]);
     }
     std::printf("  grazing (|n.d| < 0.05), disagreeing, not counted: %llu\n",
@@ -227,6 +251,7 @@ int runValidate(const ValidateOptions& o) {
                                     {"hit_miss", counts[1]},
                                     {"other_object", counts[2]},
                                     {"t_mismatch", counts[3]},
+                                    {"normal_mismatch", counts[4]},
                                     {"grazing", grazingCount},
                                     {"coincident", coincident}}},
                                   {"exact_disagreement", exactRate},

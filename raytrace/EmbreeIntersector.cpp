@@ -146,6 +146,12 @@ void EmbreeIntersector::build(const Scene& scene, const SceneGeometry& geometry)
 }
 
 bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hit) const {
+    Vec3f normal;
+    return intersect(ray, range, hit, normal);
+}
+
+bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hit,
+                                  Vec3f& geometricNormal) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh = makeRayHit(ray, range);
@@ -153,6 +159,7 @@ bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hi
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !(rh.ray.tfar < range.max)) {
         return false;
     }
+    geometricNormal = Vec3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
     const std::size_t object = rh.hit.geomID;
     hit.t = rh.ray.tfar;
     hit.object = std::int32_t(object);

@@ -32,6 +32,8 @@ public:
     const char* name() const override { return "embree"; }
     void build(const Scene& scene, const SceneGeometry& geometry) override;
     bool intersect(const Ray& ray, Interval range, NearestHit& hit) const override;
+    // The same, also returning Embree's own (unnormalised) geometric normal of the hit.
+    bool intersect(const Ray& ray, Interval range, NearestHit& hit, Vec3f& geometricNormal) const;
     float visibility(const Ray& ray, Interval range) const override;
 
     // The world-space chord error of object i's Embree geometry: 0 where it is exact.

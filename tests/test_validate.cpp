@@ -36,7 +36,8 @@ TEST_F(ValidateTest, EveryScenePassesAgainstEmbree) {
         const auto& c = j.at("counts");
         EXPECT_EQ(c.at("agree").get<long long>() + c.at("hit_miss").get<long long>() +
                       c.at("other_object").get<long long>() + c.at("t_mismatch").get<long long>() +
-                      c.at("grazing").get<long long>() + c.at("coincident").get<long long>(),
+                      c.at("normal_mismatch").get<long long>() + c.at("grazing").get<long long>() +
+                      c.at("coincident").get<long long>(),
                   100000)
             << entry.path();
         ++validated;

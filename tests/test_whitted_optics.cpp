@@ -296,7 +296,8 @@ TEST(WhittedOptics, NoAcneAtSceneScalesFrom1e3To1e4) {
 
 TEST(WhittedOptics, EmbreeAndNativeRendersSeeTheSameObjects) {
     // Embree (the reference) and the native fast path render every scene with the same
-    // shading; their objectId images must agree on at least 99.9 % of the pixels.
+    // shading; their objectId images, and their Z images (within 1e-3 relative), must agree
+    // on at least 99.9 % of the pixels.
     const std::filesystem::path dir = std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes";
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         if (entry.path().extension() != ".json") {
@@ -307,10 +308,13 @@ TEST(WhittedOptics, EmbreeAndNativeRendersSeeTheSameObjects) {
         scene.height = 120;
         const Framebuffer native = render(scene, {2, 16, -1, "fast"});
         const Framebuffer embree = render(scene, {2, 16, -1, "embree"});
-        std::size_t same = 0;
+        std::size_t same = 0, sameDepth = 0;
         for (std::size_t i = 0; i < native.pixelCount(); ++i) {
             same += native.objectIdPlane()[i] == embree.objectIdPlane()[i];
+            const float za = native.depthPlane()[i], zb = embree.depthPlane()[i];
+            sameDepth += (std::isinf(za) && std::isinf(zb)) || std::abs(za - zb) <= 1e-3f * za;
         }
         EXPECT_GE(double(same), 0.999 * double(native.pixelCount())) << entry.path();
+        EXPECT_GE(double(sameDepth), 0.999 * double(native.pixelCount())) << entry.path();
     }
 }

@@ -1,0 +1,179 @@
+// The third referee: where the native fast path and Embree disagree on a ray, a brute-force
+// intersector in double precision over every object of the scene decides, and the native answer
+// must be the right one (outside grazing rays).
+#include "core/SceneLoader.h"
+#include "raytrace/EmbreeIntersector.h"
+#include "raytrace/FastIntersector.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+using namespace sightline;
+
+namespace {
+
+struct RefereeHit {
+    double t = std::numeric_limits<double>::infinity();
+    int object = -1;
+};
+
+// The nearest root of a t² + b t + c in (0, tBest) whose point passes `inside`.
+template <typename Inside>
+void nearestRoot(double a, double b, double c, double& tBest, Inside&& inside) {
+    if (a == 0) {
+        if (b != 0 && -c / b > 0 && -c / b < tBest && inside(-c / b)) {
+            tBest = -c / b;
+        }
+        return;
+    }
+    const double disc = b * b - 4 * a * c;
+    if (disc < 0) {
+        return;
+    }
+    const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+    for (double t : {q / a, q != 0 ? c / q : q / a}) {
+        if (t > 0 && t < tBest && inside(t)) {
+            tBest = t;
+        }
+    }
+}
+
+// Every object, exactly, in double: the analytic shapes in object space, meshes triangle by
+// triangle.
+RefereeHit referee(const Scene& scene, const RayD& world) {
+    RefereeHit best;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& obj = scene.objects[i];
+        const Transform inv = obj.renderFromObject.inverse();
+        const Vec3d o = inv.point(world.origin), d = inv.vector(world.direction);
+        double t = best.t;
+        if (const auto* p = std::get_if<PlaneShape>(&obj.shape)) {
+            const double denom = glm::dot(p->normal, d);
+            const double tp = denom != 0 ? (p->offset - glm::dot(p->normal, o)) / denom : -1;
+            if (tp > 0 && tp < t) {
+                t = tp;
+            }
+        } else if (const auto* s = std::get_if<SphereShape>(&obj.shape)) {
+            const Vec3d oc = o - s->center;
+            nearestRoot(glm::dot(d, d), 2 * glm::dot(oc, d),
+                        glm::dot(oc, oc) - s->radius * s->radius, t, [](double) { return true; });
+        } else if (const auto* b = std::get_if<BoxShape>(&obj.shape)) {
+            double t0 = 0, t1 = t;
+            bool hit = true;
+            for (int a = 0; a < 3 && hit; ++a) {
+                if (d[a] == 0) {
+                    hit = o[a] >= b->box.min[a] && o[a] <= b->box.max[a];
+                    continue;
+                }
+                double n = (b->box.min[a] - o[a]) / d[a], f = (b->box.max[a] - o[a]) / d[a];
+                if (n > f) {
+                    std::swap(n, f);
+                }
+                t0 = std::max(t0, n);
+                t1 = std::min(t1, f);
+                hit = t0 <= t1;
+            }
+            if (hit) {
+                // Entering from outside: t0; from inside: the exit t1.
+                const double tb = t0 > 0 ? t0 : t1;
+                if (tb > 0 && tb < t) {
+                    t = tb;
+                }
+            }
+        } else if (const auto* q = std::get_if<QuadricShape>(&obj.shape)) {
+            const auto& k = q->coefficients;
+            const double a = k[0] * d.x * d.x + k[1] * d.y * d.y + k[2] * d.z * d.z +
+                             k[3] * d.y * d.z + k[4] * d.x * d.z + k[5] * d.x * d.y;
+            const double bb = 2 * (k[0] * o.x * d.x + k[1] * o.y * d.y + k[2] * o.z * d.z) +
+                              k[3] * (o.y * d.z + o.z * d.y) + k[4] * (o.x * d.z + o.z * d.x) +
+                              k[5] * (o.x * d.y + o.y * d.x) + k[6] * d.x + k[7] * d.y + k[8] * d.z;
+            nearestRoot(a, bb, q->value(o), t,
+                        [&](double tt) { return q->bounds.contains(o + tt * d); });
+        } else if (const auto* m = std::get_if<MeshShape>(&obj.shape)) {
+            for (const auto& tri : m->mesh->triangles) {
+                const Vec3d p0(m->mesh->positions[tri[0]]);
+                const Vec3d e1 = Vec3d(m->mesh->positions[tri[1]]) - p0;
+                const Vec3d e2 = Vec3d(m->mesh->positions[tri[2]]) - p0;
+                const Vec3d pv = glm::cross(d, e2);
+                const double det = glm::dot(e1, pv);
+                if (det == 0) {
+                    continue;
+                }
+                const Vec3d tv = o - p0, qv = glm::cross(tv, e1);
+                const double u = glm::dot(tv, pv) / det, v = glm::dot(d, qv) / det;
+                const double tt = glm::dot(e2, qv) / det;
+                if (u >= 0 && v >= 0 && u + v <= 1 && tt > 0 && tt < t) {
+                    t = tt;
+                }
+            }
+        }
+        if (t < best.t) {
+            best = {t, int(i)};
+        }
+    }
+    return best;
+}
+
+Vec3d randomUnit(std::mt19937& rng) {
+    std::normal_distribution<double> n;
+    for (;;) {
+        const Vec3d v(n(rng), n(rng), n(rng));
+        if (glm::length(v) > 1e-9) {
+            return glm::normalize(v);
+        }
+    }
+}
+
+} // namespace
+
+TEST(Referee, WhereNativeAndEmbreeDisagreeNativeMatchesDoublePrecision) {
+    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json", "scenes/bunny.json"}) {
+        const Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / file);
+        SceneGeometry geometry;
+        geometry.build(scene);
+        FastIntersector native;
+        native.build(scene, geometry);
+        EmbreeIntersector embree;
+        embree.build(scene, geometry);
+        const Box3d extent = scene.boundedExtent();
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> u(0, 1);
+        int disagreements = 0, nativeWrong = 0;
+        for (int i = 0; i < 20000; ++i) {
+            const Vec3d target = extent.min + extent.extent() * Vec3d(u(rng), u(rng), u(rng));
+            const Vec3d origin = target + randomUnit(rng) * (2.0 * glm::length(extent.extent()));
+            const RayD rayD{origin, glm::normalize(target - origin)};
+            const Ray ray{Vec3f(rayD.origin), Vec3f(rayD.direction)};
+            NearestHit a, b;
+            const bool ha = native.intersect(ray, Interval::positive(), a);
+            const bool hb = embree.intersect(ray, Interval::positive(), b);
+            const bool sameObject = ha == hb && (!ha || a.object == b.object);
+            if (sameObject) {
+                continue;
+            }
+            const NearestHit& any = ha ? a : b;
+            const float cosine =
+                std::abs(glm::dot(geometry.hitRecord(ray, any).geometricNormal, ray.direction));
+            if (cosine < 0.05f) {
+                continue; // grazing: ill-conditioned for every intersector
+            }
+            ++disagreements;
+            // The ray as the float intersectors saw it, in double.
+            const RefereeHit ref = referee(scene, {Vec3d(ray.origin), Vec3d(ray.direction)});
+            // Coincident surfaces (the same t for two objects) may go either way.
+            const bool tie = ha && ref.object >= 0 && std::abs(ref.t - a.t) <= 1e-5 * ref.t;
+            const bool nativeRight = (ha ? a.object : -1) == ref.object || tie;
+            if (!nativeRight) {
+                ++nativeWrong;
+                ADD_FAILURE() << file << ": ray " << i << " native " << (ha ? a.object : -1)
+                              << " embree " << (hb ? b.object : -1) << " referee " << ref.object;
+            }
+        }
+        EXPECT_EQ(nativeWrong, 0) << file << " (of " << disagreements << " disagreements)";
+        std::printf("%s: %d non-grazing disagreements in 20000 rays; the referee sides with "
+                    "native on %d\n",
+                    file, disagreements, disagreements - nativeWrong);
+    }
+}
