@@ -35,3 +35,7 @@ echo "== POV-Ray 3.7 side by side (its own 'Trace Time')"
     bench/pov_compare.sh scenes/whitted.json 1280x720 "$threads"
     bench/pov_compare.sh scenes/quadrics.json 640x480 "$threads"
 } | tee "$out/povray.txt"
+
+echo "== native against Embree on identical rays (one thread, Google Benchmark)"
+"${MICRO:-$root/build/bench/sightline-micro}" --benchmark_filter=Rays \
+    --benchmark_out="$out/rays.json" --benchmark_out_format=json
