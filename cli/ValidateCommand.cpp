@@ -9,6 +9,7 @@
 #include "cli/Commands.h"
 #include "cli/SceneInput.h"
 #include "core/AtomicFile.h"
+#include "core/RandomDirection.h"
 #include "core/SceneError.h"
 #include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
@@ -60,16 +61,6 @@ struct Case {
     double severity; // for ranking the worst cases
 };
 
-Vec3d randomUnit(std::mt19937& rng) {
-    std::normal_distribution<double> n;
-    for (;;) {
-        const Vec3d v(n(rng), n(rng), n(rng));
-        if (glm::length(v) > 1e-9) {
-            return glm::normalize(v);
-        }
-    }
-}
-
 nlohmann::json hitJson(bool hit, const NearestHit& h) {
     if (!hit) {
         return nullptr;
@@ -117,7 +108,7 @@ int runValidate(const ValidateOptions& o) {
             kind = "camera";
         } else {
             const Vec3d target = extent.min + extent.extent() * Vec3d(u(rng), u(rng), u(rng));
-            const Vec3d origin = target + randomUnit(rng) * (2.0 * radius + 1e-6);
+            const Vec3d origin = target + randomUnitVector(rng) * (2.0 * radius + 1e-6);
             ray = {Vec3f(origin), Vec3f(glm::normalize(target - origin))};
             kind = "random";
             if (pick >= 0.7 && pick < 0.8) {
@@ -125,7 +116,7 @@ int runValidate(const ValidateOptions& o) {
                 if (native.intersect(ray, Interval::positive(), first)) {
                     // Through the hit point almost along the surface: |n·d| ≈ 0.02.
                     const HitRecord h = geometry.hitRecord(ray, first);
-                    Vec3f tangent = glm::cross(h.geometricNormal, Vec3f(randomUnit(rng)));
+                    Vec3f tangent = glm::cross(h.geometricNormal, Vec3f(randomUnitVector(rng)));
                     tangent = glm::normalize(tangent);
                     const Vec3f d = glm::normalize(tangent - 0.02f * h.geometricNormal);
                     ray = {h.position - d * float(2.0 * radius + 1e-6), d};
@@ -135,7 +126,7 @@ int runValidate(const ValidateOptions& o) {
                 NearestHit first;
                 if (native.intersect(ray, Interval::positive(), first)) {
                     const HitRecord h = geometry.hitRecord(ray, first);
-                    Vec3f w(randomUnit(rng));
+                    Vec3f w(randomUnitVector(rng));
                     if (glm::dot(w, h.geometricNormal) < 0) {
                         w = -w;
                     }

@@ -40,7 +40,9 @@ RTCGeometry triangleGeometry(RTCDevice device, const TriangleMesh& mesh) {
     return g;
 }
 
-RTCRayHit makeRayHit(const Ray& ray, Interval range) {
+} // namespace
+
+RTCRayHit embreeRayHit(const Ray& ray, Interval range) {
     RTCRayHit rh{};
     rh.ray.org_x = ray.origin.x;
     rh.ray.org_y = ray.origin.y;
@@ -57,8 +59,6 @@ RTCRayHit makeRayHit(const Ray& ray, Interval range) {
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     return rh;
 }
-
-} // namespace
 
 EmbreeIntersector::EmbreeIntersector() {
     m_device = rtcNewDevice("isa=avx2,threads=1");
@@ -154,7 +154,7 @@ bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hi
                                   Vec3f& geometricNormal) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rh = makeRayHit(ray, range);
+    RTCRayHit rh = embreeRayHit(ray, range);
     rtcIntersect1(m_all, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !(rh.ray.tfar < range.max)) {
         return false;
@@ -171,7 +171,7 @@ bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hi
 float EmbreeIntersector::visibility(const Ray& ray, Interval range) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRay occlusion = makeRayHit(ray, range).ray;
+    RTCRay occlusion = embreeRayHit(ray, range).ray;
     rtcOccluded1(m_opaque, &context, &occlusion);
     if (occlusion.tfar == -kInfinity) {
         return 0.0f;
@@ -182,7 +182,7 @@ float EmbreeIntersector::visibility(const Ray& ray, Interval range) const {
     int seenCount = 0;
     Interval rest = range;
     for (int step = 0; step < 64; ++step) {
-        RTCRayHit rh = makeRayHit(ray, rest);
+        RTCRayHit rh = embreeRayHit(ray, rest);
         rtcIntersect1(m_transparent, &context, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !(rh.ray.tfar < range.max)) {
             break;

@@ -22,6 +22,9 @@ namespace sightline {
 // Chord error of tessellated shapes, relative to the diagonal of the object's world box.
 constexpr double kEmbreeChordError = 1e-3;
 
+// Our ray and open t interval as Embree's ray-hit record, ready for rtcIntersect1.
+RTCRayHit embreeRayHit(const Ray& ray, Interval range);
+
 class EmbreeIntersector final : public Intersector {
 public:
     EmbreeIntersector();

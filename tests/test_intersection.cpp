@@ -1,10 +1,12 @@
 // Ray–shape intersection against analytic answers: re-intersection of spawned rays at scales
 // 1e-3..1e4 (pbrt's shapes test), tangent and grazing rays, rays starting inside, rays parallel
 // to faces and planes; and the seed path against the fast path on random rays.
+#include "core/RandomDirection.h"
 #include "core/SceneLoader.h"
 #include "raytrace/FastIntersector.h"
 #include "raytrace/SeedIntersector.h"
 #include "raytrace/SpawnOffset.h"
+#include "tests/MeshReference.h"
 
 #include <gtest/gtest.h>
 
@@ -37,22 +39,12 @@ struct Prepared {
     }
 };
 
-Vec3d randomUnit(std::mt19937& rng) {
-    std::normal_distribution<double> n;
-    for (;;) {
-        const Vec3d v(n(rng), n(rng), n(rng));
-        if (glm::length(v) > 1e-6) {
-            return glm::normalize(v);
-        }
-    }
-}
-
 // A random similarity-plus-stretch transform at scale `scale`: non-uniform scale, rotation,
 // translation by up to a few times the scale.
 Transform randomTransform(std::mt19937& rng, double scale) {
     std::uniform_real_distribution<double> u(0.5, 2.0), t(-3.0, 3.0), deg(0, 360);
     return Transform::scale(scale * Vec3d(u(rng), u(rng), u(rng)))
-        .then(Transform::rotate(randomUnit(rng), deg(rng)))
+        .then(Transform::rotate(randomUnitVector(rng), deg(rng)))
         .then(Transform::translate(scale * Vec3d(t(rng), t(rng), t(rng))));
 }
 
@@ -88,10 +80,10 @@ TEST(Intersection, SpawnedRaysNeverReHitTheirConvexShape) {
             const SceneObject& object = scene.objects[0];
             const Vec3d inside =
                 object.objectBounds().center() +
-                0.25 * std::uniform_real_distribution<double>(0, 1)(rng) * randomUnit(rng);
+                0.25 * std::uniform_real_distribution<double>(0, 1)(rng) * randomUnitVector(rng);
             const Vec3d target = object.renderFromObject.point(inside);
             const Box3d wb = object.worldBounds();
-            const Vec3d origin = target + randomUnit(rng) * (5.0 * glm::length(wb.extent()));
+            const Vec3d origin = target + randomUnitVector(rng) * (5.0 * glm::length(wb.extent()));
             const Ray ray{Vec3f(origin), Vec3f(glm::normalize(target - origin))};
             NearestHit nearest;
             if (!p.fast.intersect(ray, Interval::positive(), nearest)) {
@@ -100,7 +92,7 @@ TEST(Intersection, SpawnedRaysNeverReHitTheirConvexShape) {
             ++hits;
             const HitRecord hit = p.geometry.hitRecord(ray, nearest);
             for (int k = 0; k < 4; ++k) {
-                Vec3f w = Vec3f(randomUnit(rng));
+                Vec3f w = Vec3f(randomUnitVector(rng));
                 if (glm::dot(w, hit.geometricNormal) < 0) {
                     w = -w;
                 }
@@ -226,7 +218,8 @@ TEST(Intersection, SeedAndFastPathsAgreeOnRandomRays) {
         int compared = 0, mismatches = 0;
         for (int i = 0; i < 4000; ++i) {
             const Vec3d target = extent.min + extent.extent() * Vec3d(u(rng), u(rng), u(rng));
-            const Vec3d origin = target + randomUnit(rng) * (2.0 * glm::length(extent.extent()));
+            const Vec3d origin =
+                target + randomUnitVector(rng) * (2.0 * glm::length(extent.extent()));
             const Ray ray{Vec3f(origin), Vec3f(glm::normalize(target - origin))};
             NearestHit a, b;
             const bool ha = p.fast.intersect(ray, Interval::positive(), a);
@@ -275,27 +268,12 @@ TEST(Intersection, MeshBvhAgreesWithBruteForceOverAllTriangles) {
     auto bruteForce = [&](const RayD& worldRay, double& tBest) {
         const Transform inv = transform.inverse();
         const Vec3d o = inv.point(worldRay.origin), d = inv.vector(worldRay.direction);
-        tBest = std::numeric_limits<double>::infinity();
-        for (const auto& tri : mesh->triangles) {
-            const Vec3d p0(mesh->positions[tri[0]]), e1 = Vec3d(mesh->positions[tri[1]]) - p0,
-                                                     e2 = Vec3d(mesh->positions[tri[2]]) - p0;
-            const Vec3d pv = glm::cross(d, e2);
-            const double det = glm::dot(e1, pv);
-            if (det == 0) {
-                continue;
-            }
-            const Vec3d tv = o - p0, qv = glm::cross(tv, e1);
-            const double bu = glm::dot(tv, pv) / det, bv = glm::dot(d, qv) / det;
-            const double t = glm::dot(e2, qv) / det;
-            if (bu >= 0 && bv >= 0 && bu + bv <= 1 && t > 0 && t < tBest) {
-                tBest = t;
-            }
-        }
+        tBest = test::nearestTriangleHit(*mesh, o, d, std::numeric_limits<double>::infinity());
         return std::isfinite(tBest);
     };
     int hits = 0, disagreements = 0;
     for (int i = 0; i < 3000; ++i) {
-        const Vec3d origin = Vec3d(randomUnit(rng)) * 12.0;
+        const Vec3d origin = Vec3d(randomUnitVector(rng)) * 12.0;
         const Vec3d target = transform.point(Vec3d(u(rng), u(rng), u(rng)));
         const RayD rayD{origin, glm::normalize(target - origin)};
         const Ray ray{Vec3f(rayD.origin), Vec3f(rayD.direction)};

@@ -1,9 +1,11 @@
 // The third referee: where the native fast path and Embree disagree on a ray, a brute-force
 // intersector in double precision over every object of the scene decides, and the native answer
 // must be the right one (outside grazing rays).
+#include "core/RandomDirection.h"
 #include "core/SceneLoader.h"
 #include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
+#include "tests/MeshReference.h"
 
 #include <gtest/gtest.h>
 
@@ -92,38 +94,13 @@ RefereeHit referee(const Scene& scene, const RayD& world) {
             nearestRoot(a, bb, q->value(o), t,
                         [&](double tt) { return q->bounds.contains(o + tt * d); });
         } else if (const auto* m = std::get_if<MeshShape>(&obj.shape)) {
-            for (const auto& tri : m->mesh->triangles) {
-                const Vec3d p0(m->mesh->positions[tri[0]]);
-                const Vec3d e1 = Vec3d(m->mesh->positions[tri[1]]) - p0;
-                const Vec3d e2 = Vec3d(m->mesh->positions[tri[2]]) - p0;
-                const Vec3d pv = glm::cross(d, e2);
-                const double det = glm::dot(e1, pv);
-                if (det == 0) {
-                    continue;
-                }
-                const Vec3d tv = o - p0, qv = glm::cross(tv, e1);
-                const double u = glm::dot(tv, pv) / det, v = glm::dot(d, qv) / det;
-                const double tt = glm::dot(e2, qv) / det;
-                if (u >= 0 && v >= 0 && u + v <= 1 && tt > 0 && tt < t) {
-                    t = tt;
-                }
-            }
+            t = test::nearestTriangleHit(*m->mesh, o, d, t);
         }
         if (t < best.t) {
             best = {t, int(i)};
         }
     }
     return best;
-}
-
-Vec3d randomUnit(std::mt19937& rng) {
-    std::normal_distribution<double> n;
-    for (;;) {
-        const Vec3d v(n(rng), n(rng), n(rng));
-        if (glm::length(v) > 1e-9) {
-            return glm::normalize(v);
-        }
-    }
 }
 
 } // namespace
@@ -143,7 +120,8 @@ TEST(Referee, WhereNativeAndEmbreeDisagreeNativeMatchesDoublePrecision) {
         int disagreements = 0, nativeWrong = 0;
         for (int i = 0; i < 20000; ++i) {
             const Vec3d target = extent.min + extent.extent() * Vec3d(u(rng), u(rng), u(rng));
-            const Vec3d origin = target + randomUnit(rng) * (2.0 * glm::length(extent.extent()));
+            const Vec3d origin =
+                target + randomUnitVector(rng) * (2.0 * glm::length(extent.extent()));
             const RayD rayD{origin, glm::normalize(target - origin)};
             const Ray ray{Vec3f(rayD.origin), Vec3f(rayD.direction)};
             NearestHit a, b;

@@ -88,21 +88,6 @@ const RaySet& raySet(Fixture& f, int kind) {
     return kind == Primary ? f.primary : kind == Shadow ? f.shadow : f.secondary;
 }
 
-void setRays(RTCRayHit& rh, const Ray& r, float tMax) {
-    rh.ray.org_x = r.origin.x;
-    rh.ray.org_y = r.origin.y;
-    rh.ray.org_z = r.origin.z;
-    rh.ray.dir_x = r.direction.x;
-    rh.ray.dir_y = r.direction.y;
-    rh.ray.dir_z = r.direction.z;
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = tMax;
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-}
-
 void Rays_Native(benchmark::State& state) {
     Fixture& f = fixture(kScenes[state.range(0)]);
     const RaySet& set = raySet(f, int(state.range(1)));
@@ -130,8 +115,7 @@ void Rays_Embree1(benchmark::State& state) {
     std::size_t hits = 0;
     for (auto _ : state) {
         for (std::size_t i = 0; i < set.rays.size(); ++i) {
-            RTCRayHit rh;
-            setRays(rh, set.rays[i], set.tMax[i]);
+            RTCRayHit rh = embreeRayHit(set.rays[i], {0.0f, set.tMax[i]});
             if (state.range(1) == Shadow) {
                 rtcOccluded1(scene, &context, &rh.ray);
                 hits += rh.ray.tfar < 0;
@@ -209,7 +193,7 @@ void Rays_EmbreeStream(benchmark::State& state) {
         for (std::size_t base = 0; base < set.rays.size(); base += kChunk) {
             const std::size_t m = std::min(kChunk, set.rays.size() - base);
             for (std::size_t k = 0; k < m; ++k) {
-                setRays(stream[k], set.rays[base + k], set.tMax[base + k]);
+                stream[k] = embreeRayHit(set.rays[base + k], {0.0f, set.tMax[base + k]});
             }
             if (state.range(1) == Shadow) {
                 rtcOccluded1M(scene, &context, &stream[0].ray, unsigned(m), sizeof(RTCRayHit));
