@@ -107,9 +107,8 @@ int runValidate(const ValidateOptions& o) {
             }();
             kind = "camera";
         } else {
-            const Vec3d target = extent.min + extent.extent() * Vec3d(u(rng), u(rng), u(rng));
-            const Vec3d origin = target + randomUnitVector(rng) * (2.0 * radius + 1e-6);
-            ray = {Vec3f(origin), Vec3f(glm::normalize(target - origin))};
+            const RayD r = randomRayThrough(extent, rng);
+            ray = {Vec3f(r.origin), Vec3f(r.direction)};
             kind = "random";
             if (pick >= 0.7 && pick < 0.8) {
                 NearestHit first;

@@ -1,8 +1,9 @@
-// Uniformly distributed unit vectors (a normalised Gaussian triple): for validation ray sets,
-// tests and benchmarks that need random directions.
+// Random directions and random rays: for validation ray sets, tests and benchmarks.
 #pragma once
 
+#include "core/Bounds.h"
 #include "core/Math.h"
+#include "core/Ray.h"
 
 #include <random>
 
@@ -18,6 +19,16 @@ Vec3d randomUnitVector(Rng& rng) {
             return v / len;
         }
     }
+}
+
+// A ray aimed at a uniformly random point of `box`, starting from a random direction at twice
+// the box's diagonal: every such ray crosses the box, from outside.
+template <typename Rng>
+RayD randomRayThrough(const Box3d& box, Rng& rng) {
+    std::uniform_real_distribution<double> u(0, 1);
+    const Vec3d target = box.min + box.extent() * Vec3d(u(rng), u(rng), u(rng));
+    const Vec3d origin = target + randomUnitVector(rng) * (2.0 * glm::length(box.extent()) + 1e-6);
+    return {origin, glm::normalize(target - origin)};
 }
 
 } // namespace sightline

@@ -206,21 +206,15 @@ TEST(Intersection, ClippedQuadricShowsItsInside) {
 
 TEST(Intersection, SeedAndFastPathsAgreeOnRandomRays) {
     for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json"}) {
-        const std::filesystem::path path = std::filesystem::path(SIGHTLINE_SOURCE_DIR) / file;
-        if (!std::filesystem::exists(path)) {
-            continue;
-        }
-        const Scene scene = loadScene(path);
+        // Both scenes ship with the repository: a missing one fails in loadScene.
+        const Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / file);
         const Prepared p(scene);
         const Box3d extent = scene.boundedExtent();
         std::mt19937 rng(99);
-        std::uniform_real_distribution<double> u(0, 1);
         int compared = 0, mismatches = 0;
         for (int i = 0; i < 4000; ++i) {
-            const Vec3d target = extent.min + extent.extent() * Vec3d(u(rng), u(rng), u(rng));
-            const Vec3d origin =
-                target + randomUnitVector(rng) * (2.0 * glm::length(extent.extent()));
-            const Ray ray{Vec3f(origin), Vec3f(glm::normalize(target - origin))};
+            const RayD rayD = randomRayThrough(extent, rng);
+            const Ray ray{Vec3f(rayD.origin), Vec3f(rayD.direction)};
             NearestHit a, b;
             const bool ha = p.fast.intersect(ray, Interval::positive(), a);
             const bool hb = p.seed.intersect(ray, Interval::positive(), b);

@@ -116,13 +116,9 @@ TEST(Referee, WhereNativeAndEmbreeDisagreeNativeMatchesDoublePrecision) {
         embree.build(scene, geometry);
         const Box3d extent = scene.boundedExtent();
         std::mt19937 rng(11);
-        std::uniform_real_distribution<double> u(0, 1);
         int disagreements = 0, nativeWrong = 0;
         for (int i = 0; i < 20000; ++i) {
-            const Vec3d target = extent.min + extent.extent() * Vec3d(u(rng), u(rng), u(rng));
-            const Vec3d origin =
-                target + randomUnitVector(rng) * (2.0 * glm::length(extent.extent()));
-            const RayD rayD{origin, glm::normalize(target - origin)};
+            const RayD rayD = randomRayThrough(extent, rng);
             const Ray ray{Vec3f(rayD.origin), Vec3f(rayD.direction)};
             NearestHit a, b;
             const bool ha = native.intersect(ray, Interval::positive(), a);

@@ -88,6 +88,21 @@ const RaySet& raySet(Fixture& f, int kind) {
     return kind == Primary ? f.primary : kind == Shadow ? f.shadow : f.secondary;
 }
 
+// Shadow rays ask about the opaque objects only; the others want the nearest of all.
+RTCScene embreeScene(const Fixture& f, int kind) {
+    return kind == Shadow ? f.embree.opaqueScene() : f.embree.nearestScene();
+}
+
+// Packets and streams of camera rays are told they are coherent.
+RTCIntersectContext embreeContext(int kind) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    if (kind == Primary) {
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    }
+    return context;
+}
+
 void Rays_Native(benchmark::State& state) {
     Fixture& f = fixture(kScenes[state.range(0)]);
     const RaySet& set = raySet(f, int(state.range(1)));
@@ -109,9 +124,9 @@ void Rays_Native(benchmark::State& state) {
 void Rays_Embree1(benchmark::State& state) {
     Fixture& f = fixture(kScenes[state.range(0)]);
     const RaySet& set = raySet(f, int(state.range(1)));
-    RTCScene scene = state.range(1) == Shadow ? f.embree.opaqueScene() : f.embree.nearestScene();
+    RTCScene scene = embreeScene(f, int(state.range(1)));
     RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+    rtcInitIntersectContext(&context); // single rays: no coherence hint
     std::size_t hits = 0;
     for (auto _ : state) {
         for (std::size_t i = 0; i < set.rays.size(); ++i) {
@@ -132,12 +147,8 @@ void Rays_Embree1(benchmark::State& state) {
 void Rays_Embree16(benchmark::State& state) {
     Fixture& f = fixture(kScenes[state.range(0)]);
     const RaySet& set = raySet(f, int(state.range(1)));
-    RTCScene scene = state.range(1) == Shadow ? f.embree.opaqueScene() : f.embree.nearestScene();
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    if (state.range(1) == Primary) {
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    }
+    RTCScene scene = embreeScene(f, int(state.range(1)));
+    RTCIntersectContext context = embreeContext(int(state.range(1)));
     alignas(64) RTCRayHit16 packet;
     alignas(64) int valid[16];
     std::size_t hits = 0;
@@ -180,12 +191,8 @@ void Rays_Embree16(benchmark::State& state) {
 void Rays_EmbreeStream(benchmark::State& state) {
     Fixture& f = fixture(kScenes[state.range(0)]);
     const RaySet& set = raySet(f, int(state.range(1)));
-    RTCScene scene = state.range(1) == Shadow ? f.embree.opaqueScene() : f.embree.nearestScene();
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    if (state.range(1) == Primary) {
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    }
+    RTCScene scene = embreeScene(f, int(state.range(1)));
+    RTCIntersectContext context = embreeContext(int(state.range(1)));
     constexpr std::size_t kChunk = 256;
     std::vector<RTCRayHit> stream(kChunk);
     std::size_t hits = 0;
