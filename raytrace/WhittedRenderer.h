@@ -22,8 +22,6 @@ public:
     void setScene(const Scene& scene, const RenderSettings& settings) override;
     void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) override;
 
-    const Intersector& intersector() const { return *m_intersector; }
-    const SceneGeometry& geometry() const { return m_geometry; }
 
 private:
     // Per-tile ray counts, added to the frame's totals once per tile.
