@@ -22,7 +22,6 @@ public:
     void setScene(const Scene& scene, const RenderSettings& settings) override;
     void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) override;
 
-
 private:
     // Per-tile ray counts, added to the frame's totals once per tile.
     struct RayCounts {
