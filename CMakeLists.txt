@@ -48,6 +48,10 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# Boost.Geometry (header-only) is the polygon-clipping oracle of the raster tests.
+find_package(Boost 1.74 REQUIRED)
+# muparser evaluates the expressions of `sightline raster curve`.
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 
 add_subdirectory(core)
 add_subdirectory(raster)

@@ -11,7 +11,7 @@ FUZZ_SECONDS ?= 60
 PACKAGES := cmake g++ make pkg-config libembree-dev libopenexr-dev libglm-dev libtbb-dev \
             libbenchmark-dev libgtest-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev \
             libstb-dev libboost-dev povray libosmesa6-dev libcairo2-dev glmark2-data \
-            python3-matplotlib python3-numpy jq
+            python3-matplotlib python3-numpy jq libmuparser-dev
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)

@@ -12,5 +12,5 @@ add_executable(sightline ${CLI_SOURCES} ${DEFAULT_SCENE_HEADER})
 target_include_directories(sightline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(sightline PRIVATE sightline::core sightline::raytrace sightline::raster
                       sightline::hsr sightline::bench CLI11::CLI11 nlohmann_json::nlohmann_json
-                      TBB::tbb sightline_warnings)
+                      TBB::tbb PkgConfig::STB PkgConfig::MUPARSER sightline_warnings)
 target_compile_definitions(sightline PRIVATE SIGHTLINE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -4,7 +4,7 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sightline_tests ${TEST_SOURCES})
 target_link_libraries(sightline_tests PRIVATE sightline::core sightline::raytrace sightline::raster sightline::bench
                       sightline::hsr OpenEXR::OpenEXR PkgConfig::STB nlohmann_json::nlohmann_json
-                      GTest::gtest_main sightline_warnings)
+                      Boost::headers GTest::gtest_main sightline_warnings)
 target_compile_definitions(sightline_tests PRIVATE
   SIGHTLINE_EXE="$<TARGET_FILE:sightline>"
   SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

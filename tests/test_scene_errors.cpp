@@ -2,6 +2,8 @@
 // and bad flag must end the run with exit status 2 and exactly one line on stderr that names
 // the file, the place (line:column or JSON pointer) and the problem, and must leave nothing
 // behind: no EXR, no PNG, no temporary file.
+#include "CliRunner.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -27,93 +29,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-extern char** environ;
 
 namespace sightline {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test::CliResult;
+using test::readText;
+using test::runCli;
+using test::writeText;
 
 // ---------------------------------------------------------------------------------------------
 // Running the CLI
-
-struct CliResult {
-    int status = -1; // exit status, or 128 + signal
-    bool hung = false;
-    std::string out;
-    std::string err;
-};
-
-std::string readText(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void writeText(const fs::path& path, std::string_view text) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(text.data(), std::streamsize(text.size()));
-    ASSERT_TRUE(out.good()) << "cannot write " << path;
-}
-
-// Runs SIGHTLINE_EXE with `args`, stdin from /dev/null, stdout and stderr captured in files in
-// `captureDir`. `hangGuard` is not a timing assertion: it only stops a child that blocks for
-// good (e.g. on a FIFO) from hanging the whole test suite; such a run reports `hung`.
-CliResult runCli(const std::vector<std::string>& args, const fs::path& captureDir,
-                 std::chrono::seconds hangGuard = std::chrono::seconds(60)) {
-    const fs::path outPath = captureDir / "stdout.txt";
-    const fs::path errPath = captureDir / "stderr.txt";
-
-    std::vector<std::string> argvStrings{SIGHTLINE_EXE};
-    argvStrings.insert(argvStrings.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : argvStrings) {
-        argv.push_back(a.data());
-    }
-    argv.push_back(nullptr);
-
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_addopen(&actions, 2, errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    pid_t pid = 0;
-    const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-
-    CliResult result;
-    if (spawned != 0) {
-        ADD_FAILURE() << "posix_spawn " << argv[0] << " failed: " << spawned;
-        return result;
-    }
-    const auto deadline = std::chrono::steady_clock::now() + hangGuard;
-    int wstatus = 0;
-    for (;;) {
-        const pid_t done = ::waitpid(pid, &wstatus, WNOHANG);
-        if (done == pid) {
-            break;
-        }
-        if (done < 0) {
-            ADD_FAILURE() << "waitpid failed";
-            return result;
-        }
-        if (std::chrono::steady_clock::now() > deadline) {
-            ::kill(pid, SIGKILL);
-            ::waitpid(pid, &wstatus, 0);
-            result.hung = true;
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    result.status = WIFEXITED(wstatus)     ? WEXITSTATUS(wstatus)
-                    : WIFSIGNALED(wstatus) ? 128 + WTERMSIG(wstatus)
-                                           : -1;
-    result.out = readText(outPath);
-    result.err = readText(errPath);
-    return result;
-}
 
 // Exit 2 and exactly one non-empty line on stderr, ended by a newline.
 void expectOneLineError(const CliResult& r) {
