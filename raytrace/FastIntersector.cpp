@@ -102,4 +102,84 @@ float FastIntersector::visibility(const Ray& ray, Interval range) const {
     return passed;
 }
 
+namespace {
+
+// The lanes whose ray crosses the plane inside (tMin, tMax); their t in `t`.
+unsigned planeLanes(const Vec3f& normal, float offset, const RayPacket& packet, unsigned lanes,
+                    const float* tMax, float* t) {
+#if defined(SIGHTLINE_PACKET_SIMD)
+    using namespace simd;
+    const V nx = splat(normal.x), ny = splat(normal.y), nz = splat(normal.z);
+    const V denom = dot3(nx, load(packet.dx), ny, load(packet.dy), nz, load(packet.dz));
+    const V num =
+        sub(splat(offset), dot3(nx, load(packet.ox), ny, load(packet.oy), nz, load(packet.oz)));
+    const V tv = div(num, denom);
+    store(t, tv);
+    return bits(andMask(neq(denom, splat(0.0f)), surrounds(tv, load(packet.tMin), load(tMax)))) &
+           lanes;
+#else
+    unsigned hit = 0;
+    for (unsigned m = lanes; m; m &= m - 1) {
+        const int lane = __builtin_ctz(m);
+        if (hitPlane(normal, offset, packet.ray(lane), {packet.tMin[lane], tMax[lane]}, t[lane])) {
+            hit |= 1u << lane;
+        }
+    }
+    return hit;
+#endif
+}
+
+} // namespace
+
+void FastIntersector::intersectPacket(const RayPacket& packet, unsigned lanes, float* tMax,
+                                      NearestHit* hits) const {
+    alignas(32) float t[RayPacket::kWidth];
+    std::int32_t triangle[RayPacket::kWidth];
+    for (const Plane& p : m_planes) {
+        for (unsigned m = planeLanes(p.normal, p.offset, packet, lanes, tMax, t); m; m &= m - 1) {
+            const int lane = __builtin_ctz(m);
+            tMax[lane] = t[lane];
+            hits[lane] = {t[lane], std::int32_t(p.object), -1};
+        }
+    }
+    m_bounded.traversePacket(packet, lanes, tMax, [&](std::uint32_t k, unsigned active) {
+        const std::uint32_t object = m_objects[k];
+        const unsigned hit = m_geometry->intersectPacket(object, packet, active, tMax, t, triangle);
+        for (unsigned m = hit; m; m &= m - 1) {
+            const int lane = __builtin_ctz(m);
+            tMax[lane] = t[lane];
+            hits[lane] = {t[lane], std::int32_t(object), triangle[lane]};
+        }
+        return 0u;
+    });
+}
+
+void FastIntersector::visibilityPacket(const RayPacket& packet, unsigned lanes, const float* tMax,
+                                       float* passed) const {
+    alignas(32) float t[RayPacket::kWidth];
+    std::int32_t triangle[RayPacket::kWidth];
+    for (int lane = 0; lane < RayPacket::kWidth; ++lane) {
+        passed[lane] = 1.0f;
+    }
+    // As visibility(): each transparent object crossed passes its `transmit` once; a lane
+    // whose light is all blocked is finished.
+    const auto pass = [&](unsigned crossed, float transmit) {
+        unsigned finished = 0;
+        for (unsigned m = crossed; m; m &= m - 1) {
+            const int lane = __builtin_ctz(m);
+            passed[lane] *= transmit;
+            finished |= passed[lane] == 0.0f ? (1u << lane) : 0u;
+        }
+        return finished;
+    };
+    for (const Plane& p : m_planes) {
+        lanes &= ~pass(planeLanes(p.normal, p.offset, packet, lanes, tMax, t), p.transmit);
+    }
+    m_bounded.traversePacket(packet, lanes, tMax, [&](std::uint32_t k, unsigned active) {
+        const std::uint32_t object = m_objects[k];
+        return pass(m_geometry->intersectPacket(object, packet, active, tMax, t, triangle),
+                    m_geometry->transmit(object));
+    });
+}
+
 } // namespace sightline

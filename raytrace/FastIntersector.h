@@ -15,6 +15,14 @@ public:
     bool intersect(const Ray& ray, Interval range, NearestHit& hit) const override;
     float visibility(const Ray& ray, Interval range) const override;
 
+    // Packet forms (SIMD over rays) of the two queries for the lanes in `lanes`, each ray in
+    // (packet.tMin, tMax) of its lane: the nearest hits (tMax lowered to each hit's t), and
+    // the light passed along shadow rays.
+    void intersectPacket(const RayPacket& packet, unsigned lanes, float* tMax,
+                         NearestHit* hits) const;
+    void visibilityPacket(const RayPacket& packet, unsigned lanes, const float* tMax,
+                          float* passed) const;
+
 private:
     const SceneGeometry* m_geometry = nullptr;
     WideBvh m_bounded;                    // every object but the planes

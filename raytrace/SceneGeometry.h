@@ -11,6 +11,7 @@
 #include "core/Ray.h"
 #include "core/Scene.h"
 #include "raytrace/Quadratic.h"
+#include "raytrace/RayPacket.h"
 #include "raytrace/ShapeKernels.h"
 #include "raytrace/WideBvh.h"
 
@@ -67,6 +68,12 @@ public:
     // triangle. This is the direct test in object space (world space for planes).
     bool intersectObject(std::size_t i, const Ray& ray, Interval range, float& t,
                          std::int32_t& triangle) const;
+    // The packet form: of the lanes in `lanes`, those whose ray meets object i's surface inside
+    // (packet.tMin[lane], tMax[lane]); their nearest such t goes to tHit[lane] (and the
+    // triangle, for meshes, to triangle[lane]); other lanes' entries are left unspecified.
+    // Each lane gets what intersectObject gives its ray, to float rounding.
+    unsigned intersectPacket(std::size_t i, const RayPacket& packet, unsigned lanes,
+                             const float* tMax, float* tHit, std::int32_t* triangle) const;
     HitRecord hitRecord(const Ray& ray, const NearestHit& hit) const;
     // NearestHit::triangle for a mesh object's triangle given by its index in the TriangleMesh
     // (what another intersector, such as Embree, reports).

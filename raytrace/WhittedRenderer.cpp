@@ -13,6 +13,24 @@
 
 namespace sightline {
 
+struct WhittedRenderer::TileScratch {
+    std::vector<RayTask> rays, next;
+    std::vector<NearestHit> hits;
+    std::vector<ShadowTask> shadows;
+    std::vector<float> passed;
+    // Per tile pixel: the radiance summed so far, and what the primary hit leaves in the AOVs.
+    std::vector<Vec3f> radiance;
+    std::vector<float> depth;
+    std::vector<Vec3f> normal;
+    std::vector<std::uint32_t> objectId; // 0: the primary ray missed
+};
+
+WhittedRenderer::WhittedRenderer(bool embree)
+    : m_embree(embree),
+      m_scratch(std::make_unique<tbb::enumerable_thread_specific<TileScratch>>()) {}
+
+WhittedRenderer::~WhittedRenderer() = default;
+
 void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_scene = &scene;
     m_geometry.build(scene);
@@ -67,26 +85,69 @@ void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& setting
     m_background = Vec3f(scene.background);
 }
 
+namespace {
+
+// The packet queries, for paths that have them; others answer lane by lane.
 template <typename Path>
-Vec3f WhittedRenderer::trace(const Path& path, const Ray& ray, int depth, float weight,
-                             RayCounts& counts) const {
-    NearestHit nearest;
-    if (!path.intersect(ray, Interval::positive(), nearest)) {
-        return m_background;
+void intersectPacket(const Path& path, const RayPacket& packet, unsigned lanes, float* tMax,
+                     NearestHit* hits) {
+    if constexpr (requires { path.intersectPacket(packet, lanes, tMax, hits); }) {
+        path.intersectPacket(packet, lanes, tMax, hits);
+    } else {
+        for (unsigned m = lanes; m; m &= m - 1) {
+            const int lane = __builtin_ctz(m);
+            path.intersect(packet.ray(lane), {packet.tMin[lane], tMax[lane]}, hits[lane]);
+        }
     }
-    return shade(path, ray, m_geometry.hitRecord(ray, nearest), depth, weight, counts);
 }
 
 template <typename Path>
-Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& hit, int depth,
-                             float weight, RayCounts& counts) const {
+void visibilityPacket(const Path& path, const RayPacket& packet, unsigned lanes, const float* tMax,
+                      float* passed) {
+    if constexpr (requires { path.visibilityPacket(packet, lanes, tMax, passed); }) {
+        path.visibilityPacket(packet, lanes, tMax, passed);
+    } else {
+        for (unsigned m = lanes; m; m &= m - 1) {
+            const int lane = __builtin_ctz(m);
+            passed[lane] = path.visibility(packet.ray(lane), {packet.tMin[lane], tMax[lane]});
+        }
+    }
+}
+
+// Runs `query(packet, lanes, tMax, first)` over `count` rays, eight neighbours at a time;
+// `ray(i)` gives ray i and its (0, tMax) extent.
+template <typename RayOf, typename Query>
+void forEachPacket(std::size_t count, RayOf&& ray, Query&& query) {
+    RayPacket packet;
+    alignas(32) float tMax[RayPacket::kWidth];
+    for (std::size_t first = 0; first < count; first += RayPacket::kWidth) {
+        const int lanes = int(std::min<std::size_t>(RayPacket::kWidth, count - first));
+        for (int lane = 0; lane < lanes; ++lane) {
+            const auto [r, end] = ray(first + std::size_t(lane));
+            packet.set(lane, r, 0.0f);
+            tMax[lane] = end;
+        }
+        packet.padFrom(lanes);
+        for (int lane = lanes; lane < RayPacket::kWidth; ++lane) {
+            tMax[lane] = tMax[0];
+        }
+        query(packet, (1u << lanes) - 1u, tMax, first);
+    }
+}
+
+} // namespace
+
+template <typename Path>
+void WhittedRenderer::shade(const Path& path, const RayTask& task, const HitRecord& hit,
+                            Vec3f& radiance, TileScratch& scratch, RayCounts& counts) const {
+    const Ray& ray = task.ray;
     const MaterialF& m = *m_objectMaterial[hit.object];
     const Vec3f& n = hit.normal;
     const Vec3f c = m.checker ? m.checkerColors[CheckerPattern::cell(
                                     hit.position, hit.geometricNormal, m.checkerSize)]
                               : m.color;
     // #37: I = Ia·ka·C + Σ Il·(kd·C·(n·L) + ks·(R·V)^n), each light only where visible.
-    Vec3f radiance = m_ambient * (m.ka * c);
+    radiance += task.weight * (m_ambient * (m.ka * c));
     const Vec3f view = -ray.direction;
     // Spawned rays start off the surface on the side they leave by (see SpawnOffset.h), beyond
     // any tolerance of the path's own geometry.
@@ -105,11 +166,6 @@ Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& 
         if (cosTheta <= 0.0f || glm::dot(hit.geometricNormal, toLight) <= 0.0f) {
             continue;
         }
-        ++counts.shadow;
-        const float passed = path.visibility({shadowOrigin, toLight}, {0.0f, distance});
-        if (passed == 0.0f) {
-            continue;
-        }
         Vec3f local = m.kd * cosTheta * c;
         if (m.ks > 0.0f) {
             const Vec3f r = 2.0f * cosTheta * n - toLight; // #40: R = 2(n·L)n − L
@@ -118,34 +174,111 @@ Vec3f WhittedRenderer::shade(const Path& path, const Ray& ray, const HitRecord& 
                 local += Vec3f(m.ks * std::pow(cosAlpha, m.shininess));
             }
         }
-        radiance += passed * light.color * local;
+        ++counts.shadow;
+        scratch.shadows.push_back(
+            {{shadowOrigin, toLight}, distance, task.weight * light.color * local, task.pixel});
     }
-    if (depth >= m_maxDepth) {
-        return radiance;
+    if (task.depth >= m_maxDepth) {
+        return;
     }
 
     // Recursive terms (#36, #42). Total internal reflection sends the transmitted share into
     // the reflected ray.
     float reflectWeight = m.reflect;
-    if (m.transmit > 0.0f && m.transmit * weight >= kMinRayWeight) {
+    if (m.transmit > 0.0f && m.transmit * task.weight >= kMinRayWeight) {
         // Entering: from the outside medium (ior 1) into the object; leaving: back out.
         const float eta = hit.entering ? 1.0f / m.ior : m.ior;
         Vec3f dir;
         if (refract(ray.direction, n, eta, dir)) {
             ++counts.refraction;
-            const Ray refracted{spawnOrigin(-1.0f), dir};
-            radiance += m.transmit * trace(path, refracted, depth + 1, weight * m.transmit, counts);
+            scratch.next.push_back(
+                {{spawnOrigin(-1.0f), dir}, task.weight * m.transmit, task.pixel, task.depth + 1});
         } else {
             reflectWeight += m.transmit;
         }
     }
-    if (reflectWeight > 0.0f && reflectWeight * weight >= kMinRayWeight) {
+    if (reflectWeight > 0.0f && reflectWeight * task.weight >= kMinRayWeight) {
         ++counts.reflection;
-        const Ray reflected{spawnOrigin(1.0f), reflect(ray.direction, n)};
-        radiance +=
-            reflectWeight * trace(path, reflected, depth + 1, weight * reflectWeight, counts);
+        scratch.next.push_back({{spawnOrigin(1.0f), reflect(ray.direction, n)},
+                                task.weight * reflectWeight,
+                                task.pixel,
+                                task.depth + 1});
     }
-    return radiance;
+}
+
+template <typename Path>
+void WhittedRenderer::renderTile(const Path& path, const Camera& camera, const Tile& tile,
+                                 Framebuffer& target, TileScratch& s, RayCounts& counts) const {
+    const int width = tile.x1 - tile.x0;
+    const std::size_t pixels = std::size_t(width) * std::size_t(tile.y1 - tile.y0);
+    s.radiance.assign(pixels, Vec3f(0.0f));
+    s.objectId.assign(pixels, 0);
+    s.depth.resize(pixels);
+    s.normal.resize(pixels);
+    // Generation 0: the primary rays, in scanline order within the tile.
+    s.rays.clear();
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            s.rays.push_back({camera.generateRay(x, y), 1.0f,
+                              std::uint32_t((y - tile.y0) * width + (x - tile.x0)), 0});
+        }
+    }
+    const Vec3f forward(camera.forward());
+    // Each generation adds to a pixel in the same order (its rays in order, then their
+    // shadow rays in order) whatever the tile's size: the sums are bit-identical.
+    while (!s.rays.empty()) {
+        s.hits.assign(s.rays.size(), NearestHit{});
+        forEachPacket(
+            s.rays.size(),
+            [&](std::size_t i) {
+                return std::pair{s.rays[i].ray, kInfinity};
+            },
+            [&](const RayPacket& packet, unsigned lanes, float* tMax, std::size_t first) {
+                intersectPacket(path, packet, lanes, tMax, &s.hits[first]);
+            });
+        s.next.clear();
+        s.shadows.clear();
+        for (std::size_t i = 0; i < s.rays.size(); ++i) {
+            const RayTask& task = s.rays[i];
+            Vec3f& radiance = s.radiance[task.pixel];
+            if (s.hits[i].object < 0) {
+                radiance += task.weight * m_background;
+                continue;
+            }
+            const HitRecord hit = m_geometry.hitRecord(task.ray, s.hits[i]);
+            if (task.depth == 0) {
+                s.depth[task.pixel] = hit.t * glm::dot(task.ray.direction, forward);
+                s.normal[task.pixel] = hit.normal;
+                s.objectId[task.pixel] = hit.object + 1;
+            }
+            shade(path, task, hit, radiance, s, counts);
+        }
+        s.passed.resize(s.shadows.size() + RayPacket::kWidth);
+        forEachPacket(
+            s.shadows.size(),
+            [&](std::size_t i) {
+                return std::pair{s.shadows[i].ray, s.shadows[i].distance};
+            },
+            [&](const RayPacket& packet, unsigned lanes, float* tMax, std::size_t first) {
+                visibilityPacket(path, packet, lanes, tMax, &s.passed[first]);
+            });
+        for (std::size_t i = 0; i < s.shadows.size(); ++i) {
+            if (s.passed[i] != 0.0f) {
+                s.radiance[s.shadows[i].pixel] += s.passed[i] * s.shadows[i].light;
+            }
+        }
+        std::swap(s.rays, s.next);
+    }
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const std::size_t p = std::size_t((y - tile.y0) * width + (x - tile.x0));
+            if (s.objectId[p] == 0) {
+                target.setMiss(x, y, m_background);
+            } else {
+                target.setHit(x, y, s.radiance[p], s.depth[p], s.normal[p], s.objectId[p]);
+            }
+        }
+    }
 }
 
 void WhittedRenderer::renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) {
@@ -164,24 +297,11 @@ void WhittedRenderer::renderFrame(const Camera& camera, Framebuffer& target, Fra
 template <typename Path>
 void WhittedRenderer::renderTiles(const Path& path, const Camera& camera, Framebuffer& target,
                                   FrameStats& stats) {
-    // Every pixel is written below, hit or miss: no clearing pass over the framebuffer.
-    const Vec3f forward(camera.forward());
+    // Every pixel is written, hit or miss: no clearing pass over the framebuffer.
     std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0};
     m_tiles->run(camera.width(), camera.height(), [&](const Tile& tile) {
         RayCounts counts;
-        for (int y = tile.y0; y < tile.y1; ++y) {
-            for (int x = tile.x0; x < tile.x1; ++x) {
-                const Ray ray = camera.generateRay(x, y);
-                NearestHit nearest;
-                if (!path.intersect(ray, Interval::positive(), nearest)) {
-                    target.setMiss(x, y, m_background);
-                    continue;
-                }
-                const HitRecord hit = m_geometry.hitRecord(ray, nearest);
-                target.setHit(x, y, shade(path, ray, hit, 0, 1.0f, counts),
-                              hit.t * glm::dot(ray.direction, forward), hit.normal, hit.object + 1);
-            }
-        }
+        renderTile(path, camera, tile, target, m_scratch->local(), counts);
         shadow += counts.shadow;
         reflection += counts.reflection;
         refraction += counts.refraction;

@@ -8,6 +8,8 @@
 #include "raytrace/Intersector.h"
 #include "raytrace/TileScheduler.h"
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include <memory>
 #include <vector>
 
@@ -17,7 +19,8 @@ class WhittedRenderer final : public Renderer {
 public:
     // `embree`: always trace through Embree (the raytrace-embree method), whatever the
     // settings' rtPath says.
-    explicit WhittedRenderer(bool embree = false) : m_embree(embree) {}
+    explicit WhittedRenderer(bool embree = false);
+    ~WhittedRenderer() override;
     const char* name() const override { return m_embree ? "raytrace-embree" : "raytrace"; }
     void setScene(const Scene& scene, const RenderSettings& settings) override;
     void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) override;
@@ -35,14 +38,33 @@ private:
         Vec3f checkerColors[2];
         float checkerSize;
     };
+    // The ray tree is traced breadth first, one generation at a time, so that each
+    // generation's rays can go through the intersector in packets. A ray carries the product
+    // of the reflect/transmit factors along its path (its weight) and the tile pixel whose
+    // radiance it adds to: every term of #37 reaches the pixel as weight × term.
+    struct RayTask {
+        Ray ray;
+        float weight;
+        std::uint32_t pixel; // index within the tile
+        int depth;
+    };
+    // A shadow ray and the light it brings the pixel if nothing blocks it.
+    struct ShadowTask {
+        Ray ray;
+        float distance;
+        Vec3f light;
+        std::uint32_t pixel;
+    };
+    struct TileScratch; // per-thread buffers, reused across tiles and frames
 
-    // Templates on the concrete (final) intersector, so its calls inline: the path is chosen
-    // once per frame, not per ray.
+    // Local shading at one hit (#37, #40): the ambient term goes to `radiance`, each light
+    // becomes a shadow task, and the reflected and refracted rays (#36, #42) go to `next`.
     template <typename Path>
-    Vec3f trace(const Path& path, const Ray& ray, int depth, float weight, RayCounts& counts) const;
+    void shade(const Path& path, const RayTask& task, const HitRecord& hit, Vec3f& radiance,
+               TileScratch& scratch, RayCounts& counts) const;
     template <typename Path>
-    Vec3f shade(const Path& path, const Ray& ray, const HitRecord& hit, int depth, float weight,
-                RayCounts& counts) const;
+    void renderTile(const Path& path, const Camera& camera, const Tile& tile, Framebuffer& target,
+                    TileScratch& scratch, RayCounts& counts) const;
     template <typename Path>
     void renderTiles(const Path& path, const Camera& camera, Framebuffer& target,
                      FrameStats& stats);
@@ -62,6 +84,7 @@ private:
     Vec3f m_background{0};
     int m_maxDepth = 5;
     float m_spawnScale = 1; // see offsetRayOrigin
+    std::unique_ptr<tbb::enumerable_thread_specific<TileScratch>> m_scratch;
 };
 
 // Contributions whose weight along the ray tree falls below this are not traced (Hall's

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "raytrace/Bvh.h"
+#include "raytrace/RayPacket.h"
 
 #if defined(__AVX2__)
 #include <immintrin.h>
@@ -37,6 +38,16 @@ public:
     // contiguous memory. With `anyHit` the first hit ends the traversal.
     template <bool anyHit, typename Test>
     bool traverse(const Ray& ray, Interval range, Test&& test) const;
+
+    // Packet traversal (SIMD over rays): visits every node whose box some lane in `lanes`
+    // enters within its (packet.tMin, tMax), depth first in the stored child order. The order
+    // does not depend on the packet, so each lane meets its candidate leaves in the same order
+    // whichever rays share its packet. `leaf(k, lanes)` tests primitive k (in leaf order) for
+    // those lanes, may lower their tMax, and returns the lanes that are finished (an any-hit
+    // query's blocked rays); the traversal ends when no lane is left.
+    template <typename Leaf>
+    void traversePacket(const RayPacket& packet, unsigned lanes, const float* tMax,
+                        Leaf&& leaf) const;
 
 private:
     // Entry distances of the ray into the node's eight boxes (+inf where it misses), within
@@ -170,6 +181,91 @@ bool WideBvh::traverse(const Ray& ray, Interval range, Test&& test) const {
                 current = e.node;
                 break;
             }
+        }
+    }
+}
+
+template <typename Leaf>
+void WideBvh::traversePacket(const RayPacket& packet, unsigned lanes, const float* tMax,
+                             Leaf&& leaf) const {
+    if (m_nodes.empty()) {
+        for (std::uint32_t i = 0; i < m_rootLeafCount && lanes; ++i) {
+            lanes &= ~leaf(i, lanes);
+        }
+        return;
+    }
+    constexpr float kFarScale = 1.0f + 2.0f * 3.0f * 0x1p-24f; // as intersectChildren
+#if defined(SIGHTLINE_PACKET_SIMD)
+    using namespace simd;
+    const V ox = load(packet.ox), oy = load(packet.oy), oz = load(packet.oz);
+    const V ix = div(splat(1.0f), load(packet.dx)), iy = div(splat(1.0f), load(packet.dy)),
+            iz = div(splat(1.0f), load(packet.dz));
+    const V tMin = load(packet.tMin);
+    // The lanes whose ray enters box i of `node` (min of the two slab distances per axis: a
+    // NaN from a ray lying in a slab plane drops out, as in the scalar test).
+    const auto boxLanes = [&](const WideNode& node, int i) {
+        const auto axis = [](float lo, float hi, V o, V inv, V& enter, V& leave) {
+            const V t0 = mul(sub(splat(lo), o), inv);
+            const V t1 = mul(sub(splat(hi), o), inv);
+            enter = max(min(t0, t1), enter);
+            leave = min(max(t0, t1), leave);
+        };
+        V enter = tMin;
+        V leave = load(tMax);
+        axis(node.minX[i], node.maxX[i], ox, ix, enter, leave);
+        axis(node.minY[i], node.maxY[i], oy, iy, enter, leave);
+        axis(node.minZ[i], node.maxZ[i], oz, iz, enter, leave);
+        return bits(le(enter, mul(leave, splat(kFarScale))));
+    };
+#else
+    const auto boxLanes = [&](const WideNode& node, int i) {
+        unsigned hit = 0;
+        for (int lane = 0; lane < RayPacket::kWidth; ++lane) {
+            const float o[3] = {packet.ox[lane], packet.oy[lane], packet.oz[lane]};
+            const float d[3] = {packet.dx[lane], packet.dy[lane], packet.dz[lane]};
+            const float lo[3] = {node.minX[i], node.minY[i], node.minZ[i]};
+            const float hi[3] = {node.maxX[i], node.maxY[i], node.maxZ[i]};
+            float enter = packet.tMin[lane], leave = tMax[lane];
+            for (int a = 0; a < 3; ++a) {
+                const float inv = 1.0f / d[a];
+                const float t0 = (lo[a] - o[a]) * inv, t1 = (hi[a] - o[a]) * inv;
+                enter = std::max(std::min(t0, t1), enter);
+                leave = std::min(std::max(t0, t1), leave);
+            }
+            hit |= enter <= leave * kFarScale ? (1u << lane) : 0u;
+        }
+        return hit;
+    };
+#endif
+    std::uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0 && lanes) {
+        const WideNode& node = m_nodes[stack[--top]];
+        // Inner children are pushed last to first, so they are visited first to last.
+        std::uint32_t inner[8];
+        int innerCount = 0;
+        for (int i = 0; i < 8 && lanes; ++i) {
+            if (node.minX[i] > node.maxX[i]) {
+                continue; // an unused slot
+            }
+            const unsigned hit = boxLanes(node, i) & lanes;
+            if (!hit) {
+                continue;
+            }
+            if (node.count[i] == 0) {
+                inner[innerCount++] = node.child[i];
+                continue;
+            }
+            unsigned active = hit;
+            for (std::uint32_t p = 0; p < node.count[i] && active; ++p) {
+                const unsigned finished = leaf(node.child[i] + p, active);
+                active &= ~finished;
+                lanes &= ~finished;
+            }
+        }
+        while (innerCount > 0) {
+            stack[top++] = inner[--innerCount];
         }
     }
 }
