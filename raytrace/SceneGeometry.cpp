@@ -214,7 +214,7 @@ namespace {
 
 Vec3f normalizedOr(const Vec3f& n, const Vec3f& fallback) {
     const float len = glm::length(n);
-    return len > 0.0f && std::isfinite(len) ? n / len : fallback;
+    return len > 0.0f && std::isfinite(len) ? n * (1.0f / len) : fallback;
 }
 
 } // namespace

@@ -160,7 +160,7 @@ void WhittedRenderer::shade(const Path& path, const RayTask& task, const HitReco
     for (const LightF& light : m_lights) {
         Vec3f toLight = light.position - shadowOrigin;
         const float distance = glm::length(toLight);
-        toLight /= distance;
+        toLight *= 1.0f / distance; // one division, not three
         const float cosTheta = glm::dot(n, toLight);
         // A light behind the surface (by either normal) cannot light it.
         if (cosTheta <= 0.0f || glm::dot(hit.geometricNormal, toLight) <= 0.0f) {
