@@ -1,6 +1,7 @@
 // The third referee: where the native fast path and Embree disagree on a ray, a brute-force
 // intersector in double precision over every object of the scene decides, and the native answer
 // must be the right one (outside grazing rays).
+#include "core/Camera.h"
 #include "core/RandomDirection.h"
 #include "core/SceneLoader.h"
 #include "raytrace/EmbreeIntersector.h"
@@ -149,5 +150,94 @@ TEST(Referee, WhereNativeAndEmbreeDisagreeNativeMatchesDoublePrecision) {
         std::printf("%s: %d non-grazing disagreements in 20000 rays; the referee sides with "
                     "native on %d\n",
                     file, disagreements, disagreements - nativeWrong);
+    }
+}
+
+// The packet queries (SIMD over rays) against the same double-precision referee: every lane of
+// a packet, coherent (eight neighbouring camera rays) or not (random rays through the scene),
+// must find the referee's object at its t, and a shadow ray must be blocked exactly when the
+// referee finds an opaque object before its end.
+TEST(Referee, PacketQueriesMatchDoublePrecision) {
+    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json", "scenes/bunny.json"}) {
+        const Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / file);
+        SceneGeometry geometry;
+        geometry.build(scene);
+        FastIntersector native;
+        native.build(scene, geometry);
+        const Camera camera(scene.camera, scene.width, scene.height);
+        const Box3d extent = scene.boundedExtent();
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+        int checked = 0, wrong = 0, shadowChecked = 0, shadowWrong = 0;
+        // The brute-force referee is slow on the bunny's 69,666 triangles: fewer packets there.
+        const int packets = std::string(file).find("bunny") != std::string::npos ? 100 : 1500;
+        for (int packetIndex = 0; packetIndex < packets; ++packetIndex) {
+            RayPacket packet;
+            const bool coherent = packetIndex % 2 == 0;
+            const int x0 = int(unit(rng) * float(scene.width - 8));
+            const int y = int(unit(rng) * float(scene.height - 1));
+            for (int lane = 0; lane < RayPacket::kWidth; ++lane) {
+                Ray ray = camera.generateRay(x0 + lane, y);
+                if (!coherent) {
+                    const RayD r = randomRayThrough(extent, rng);
+                    ray = {Vec3f(r.origin), Vec3f(r.direction)};
+                }
+                packet.set(lane, ray, 0.0f);
+            }
+            alignas(32) float tMax[RayPacket::kWidth];
+            NearestHit hits[RayPacket::kWidth];
+            std::fill(std::begin(tMax), std::end(tMax), kInfinity);
+            native.intersectPacket(packet, RayPacket::kAllLanes, tMax, hits);
+            // Shadow rays along each lane, ending halfway to (or beyond) the referee's hit.
+            alignas(32) float tEnd[RayPacket::kWidth];
+            RefereeHit refs[RayPacket::kWidth];
+            for (int lane = 0; lane < RayPacket::kWidth; ++lane) {
+                const Ray ray = packet.ray(lane);
+                refs[lane] = referee(scene, {Vec3d(ray.origin), Vec3d(ray.direction)});
+                const double t = refs[lane].object >= 0 ? refs[lane].t : 100.0;
+                tEnd[lane] = float(t * (lane % 2 == 0 ? 0.5 : 1.5));
+            }
+            float passed[RayPacket::kWidth];
+            native.visibilityPacket(packet, RayPacket::kAllLanes, tEnd, passed);
+            for (int lane = 0; lane < RayPacket::kWidth; ++lane) {
+                const Ray ray = packet.ray(lane);
+                const RefereeHit& ref = refs[lane];
+                const NearestHit& hit = hits[lane];
+                const NearestHit& any =
+                    hit.object >= 0 ? hit : NearestHit{float(ref.t), ref.object};
+                if (any.object >= 0 &&
+                    std::abs(glm::dot(geometry.hitRecord(ray, any).geometricNormal,
+                                      ray.direction)) < 0.05f) {
+                    continue; // grazing: ill-conditioned for every intersector
+                }
+                ++checked;
+                const bool tie =
+                    hit.object >= 0 && ref.object >= 0 && std::abs(ref.t - hit.t) <= 1e-5 * ref.t;
+                const bool sameObject = hit.object == ref.object || tie;
+                const bool sameT = ref.object < 0 || std::abs(ref.t - hit.t) <= 1e-4 * ref.t;
+                if (!sameObject || !sameT) {
+                    ++wrong;
+                    ADD_FAILURE() << file << ": packet " << packetIndex << " lane " << lane
+                                  << " packet hit " << hit.object << " at " << hit.t << ", referee "
+                                  << ref.object << " at " << ref.t;
+                }
+                // Blocked before the end by an opaque object, or free (nearest hit beyond).
+                const bool before = ref.object >= 0 && lane % 2 == 1;
+                const bool opaque = before && geometry.transmit(std::size_t(ref.object)) == 0.0f;
+                if (before && !opaque) {
+                    continue; // a transparent first object: the product depends on the rest
+                }
+                ++shadowChecked;
+                if ((passed[lane] == 0.0f) != opaque) {
+                    ++shadowWrong;
+                    ADD_FAILURE() << file << ": packet " << packetIndex << " lane " << lane
+                                  << " passed " << passed[lane] << " but the referee says "
+                                  << (opaque ? "blocked" : "free");
+                }
+            }
+        }
+        EXPECT_EQ(wrong, 0) << file << " of " << checked;
+        EXPECT_EQ(shadowWrong, 0) << file << " of " << shadowChecked;
+        EXPECT_GT(checked, packets * RayPacket::kWidth * 3 / 4) << file;
     }
 }
