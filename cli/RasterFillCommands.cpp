@@ -105,11 +105,13 @@ json fillTraceJson(const FillTrace& t, PolygonFillAlgorithm algorithm) {
     if (t.fence) {
         j["fence"] = *t.fence;
     }
-    json spans = json::array();
-    for (const auto& s : t.spans) {
-        spans.push_back({s.y, s.x0, s.x1});
+    if (!t.spans.empty()) {
+        json spans = json::array();
+        for (const auto& s : t.spans) {
+            spans.push_back({s.y, s.x0, s.x1});
+        }
+        j["spans"] = std::move(spans);
     }
-    j["spans"] = std::move(spans);
     return j;
 }
 

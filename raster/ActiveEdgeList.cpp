@@ -55,14 +55,25 @@ Active activate(const std::vector<EdgeRecord>& edges, int index, int y) {
     return {index, e.cursorAt(y), e.yEnd() - y};
 }
 
+// x order of two active edges: by px (all the pairing needs), and for a tie in px by the exact
+// fraction (crossing = px - e / den), compared in long double: that only orders the trace.
+bool xBefore(const std::vector<EdgeRecord>& edges, const Active& a, const Active& b) {
+    if (a.c.px != b.c.px) {
+        return a.c.px < b.c.px;
+    }
+    const long double fa =
+        static_cast<long double>(a.c.e) / static_cast<long double>(edges[std::size_t(a.edge)].den);
+    const long double fb =
+        static_cast<long double>(b.c.e) / static_cast<long double>(edges[std::size_t(b.edge)].den);
+    return fa != fb ? fa > fb : a.edge < b.edge;
+}
+
 // Orders the active edges by x (insertion sort: the list is nearly sorted from the last
 // scanline; only crossing edges of self-intersecting contours move).
 template <class It>
-void sortByX(It first, It last) {
+void sortByX(const std::vector<EdgeRecord>& edges, It first, It last) {
     for (It i = first; i != last; ++i) {
-        for (It j = i; j != first && ((j - 1)->c.px > j->c.px ||
-                                      ((j - 1)->c.px == j->c.px && (j - 1)->edge > j->edge));
-             --j) {
+        for (It j = i; j != first && xBefore(edges, *j, *(j - 1)); --j) {
             std::iter_swap(j - 1, j);
         }
     }
@@ -115,7 +126,7 @@ void scanYGroups(const std::vector<EdgeRecord>& edges, int width, int height,
         if (ael.empty()) {
             continue;
         }
-        sortByX(ael.begin(), ael.end());
+        sortByX(edges, ael.begin(), ael.end());
         traceActive(trace, edges, y, ael.begin(), ael.end());
         fillPairs(out, y, ael.begin(), ael.end(), width, trace);
         for (Active& a : ael) {
@@ -166,7 +177,7 @@ void scanSortedList(const std::vector<EdgeRecord>& edges, int width, int height,
         }
         const auto first = list.begin() + std::ptrdiff_t(begin);
         const auto last = list.begin() + std::ptrdiff_t(end);
-        sortByX(first, last);
+        sortByX(edges, first, last);
         traceActive(trace, edges, y, first, last);
         fillPairs(out, y, first, last, width, trace);
         // Step, then remove the finished records by packing the rest at the window's end.
@@ -220,9 +231,7 @@ void scanLinkedTable(const std::vector<EdgeRecord>& edges, int width, int height
         }
     }
     const auto before = [&](int r, int s) {
-        const Active& a = pool[std::size_t(r)].a;
-        const Active& b = pool[std::size_t(s)].a;
-        return a.c.px != b.c.px ? a.c.px < b.c.px : a.edge < b.edge;
+        return xBefore(edges, pool[std::size_t(r)].a, pool[std::size_t(s)].a);
     };
     // Inserts record r into the x-ordered active chain.
     int active = -1;
