@@ -190,6 +190,13 @@ TEST(RasterFills, HandPickedEdgeCasesMatchTheOracle) {
         {{{1, 1}, {4, 4}, {7, 7}}},
         // an edge crossing exactly at pixel centres on every row (slope 1 through centres)
         {{{0.5, 0.5}, {7.5, 7.5}, {0.5, 7.5}}},
+        // two contours sharing a whole edge (collinear, opposite and same direction): the
+        // shared edge is crossed twice and cancels
+        {{{1, 1}, {5, 1}, {5, 6}, {1, 6}}, {{5, 1}, {9, 1}, {9, 6}, {5, 6}}},
+        {{{1.5, 1.5}, {5.5, 1.5}, {5.5, 6.5}, {1.5, 6.5}},
+         {{5.5, 6.5}, {9, 6.5}, {9, 1.5}, {5.5, 1.5}}},
+        // a contour that runs along an edge and back (zero-area fold) plus a tail
+        {{{1, 1}, {8, 1}, {8, 8}, {4.5, 4.5}, {8, 8}, {1, 8}}},
     };
     for (const auto& c : cases) {
         expectAllMatchOracle(c, 12, 11);
@@ -324,6 +331,22 @@ TEST(RasterFills, TracesHoldTheNotesDecisionData) {
     EXPECT_EQ(ael.layoutTable[0][0], 1); // the first y-group starts on row 1
     for (const auto& a : ael.ael) {
         EXPECT_GE(a.dy, 1);
+    }
+    FillTrace sortedList;
+    fillActiveEdgeList(tri, 8, 8, EdgeListLayout::SortedList, &sortedList);
+    ASSERT_EQ(sortedList.layoutTable.size(), 1u);
+    EXPECT_EQ(std::count(sortedList.layoutTable[0].begin(), sortedList.layoutTable[0].end(), -1),
+              2); // groups start on rows 1 and 2
+    FillTrace linked;
+    fillActiveEdgeList(tri, 8, 8, EdgeListLayout::LinkedTable, &linked);
+    EXPECT_EQ(linked.layoutPool.size(), 3u);
+    EXPECT_EQ(linked.layoutTable.size(), 2u);
+    for (const FillTrace* t : {&sortedList, &linked}) {
+        ASSERT_EQ(t->ael.size(), ael.ael.size());
+        for (std::size_t i = 0; i < t->ael.size(); ++i) {
+            EXPECT_EQ(t->ael[i].edge, ael.ael[i].edge);
+            EXPECT_EQ(t->ael[i].dy, ael.ael[i].dy);
+        }
     }
     FillTrace fence;
     fillFence(tri, 8, 8, &fence);
