@@ -282,7 +282,7 @@ std::vector<Pixel> fillActiveEdgeList(const std::vector<Polygon2d>& contours, in
     fill::checkFillSize(width, height);
     const std::vector<EdgeRecord> edges = fill::buildEdgeRecords(contours);
     std::vector<Pixel> out;
-    out.reserve(fill::boundingArea(edges, width, height));
+    out.reserve(fill::fillBox(edges, width, height).area());
     switch (layout) {
     case EdgeListLayout::YGroups:
         scanYGroups(edges, width, height, out, trace);

@@ -4,7 +4,9 @@
 // rule, with "at or left" giving the top-left rule (raster/FillAlgorithms.h). The edges are
 // taken in input order, one after another, each walked down its scanlines with x += dx.
 // The notes' drawback shows in the trace: a pixel may be complemented many times.
-// "Right of the crossing" stops at the image's right border (clipping).
+// "Right of the crossing" stops at the right side of the polygon's bounding box, clipped to the
+// image (raster/PolygonEdges.h, FillBox): pixels beyond it would be complemented an even number
+// of times, so leaving them alone changes nothing but the cost.
 #include "raster/PolygonEdges.h"
 
 #include <algorithm>
@@ -15,26 +17,30 @@ std::vector<Pixel> fillEdge(const std::vector<Polygon2d>& contours, int width, i
                             FillTrace* trace) {
     fill::checkFillSize(width, height);
     const std::vector<fill::EdgeRecord> edges = fill::buildEdgeRecords(contours);
-    std::vector<std::uint8_t> frame(std::size_t(width) * std::size_t(height), 0);
+    const fill::FillBox box = fill::fillBox(edges, width, height);
+    std::vector<std::uint8_t> frame(box.area(), 0);
     for (const fill::EdgeRecord& e : edges) {
-        const int y0 = std::max(e.yStart, 0);
-        const int y1 = std::min(e.yEnd(), height);
+        const int y0 = std::max(e.yStart, box.y0);
+        const int y1 = std::min(e.yEnd(), box.y1);
         if (y0 >= y1) {
             continue;
         }
         fill::EdgeCursor c = e.cursorAt(y0);
         for (int y = y0; y < y1; ++y, e.step(c)) {
             const int x0 = fill::clampColumn(c.px, width);
-            if (trace != nullptr && x0 < width) {
-                trace->complements.push_back({y, e.id, x0, width});
+            if (x0 >= box.x1) {
+                continue;
             }
-            std::uint8_t* row = frame.data() + std::size_t(y) * std::size_t(width);
-            for (int x = x0; x < width; ++x) {
+            if (trace != nullptr) {
+                trace->complements.push_back({y, e.id, x0, box.x1});
+            }
+            std::uint8_t* row = frame.data() + std::size_t(y - box.y0) * std::size_t(box.width());
+            for (int x = x0 - box.x0; x < box.width(); ++x) {
                 row[x] ^= 1;
             }
         }
     }
-    return fill::maskPixels(frame, width, height);
+    return fill::maskPixels(frame, box);
 }
 
 } // namespace sightline

@@ -5,8 +5,9 @@
 //  2. fill: along every scanline from left to right keep an "inside" flag, complement it at each
 //     flagged pixel, and give each pixel the fill colour while inside, the background otherwise.
 // Every pixel of the bounding rows is written once in step 2, whatever the complexity of the
-// polygon: the notes' reason for the method. Crossings left of the image flag column 0;
-// crossings right of it need no flag.
+// polygon: the notes' reason for the method. The pass covers the polygon's bounding box
+// (clipped to the image): crossings left of the image flag column 0, and a crossing right of
+// the box's last column flags the extra column that no pixel reads.
 #include "raster/PolygonEdges.h"
 
 #include <algorithm>
@@ -17,37 +18,35 @@ std::vector<Pixel> fillEdgeFlag(const std::vector<Polygon2d>& contours, int widt
                                 FillTrace* trace) {
     fill::checkFillSize(width, height);
     const std::vector<fill::EdgeRecord> edges = fill::buildEdgeRecords(contours);
-    // Step 1: the flags, one column wider so that a crossing past the right edge needs no test.
-    const std::size_t stride = std::size_t(width) + 1;
-    std::vector<std::uint8_t> flags(stride * std::size_t(height), 0);
-    int yMin = height;
-    int yMax = 0;
+    // Step 1: the flags, over the bounding box (FillBox) and one column wider, so that a
+    // crossing at the box's right side needs no test.
+    const fill::FillBox box = fill::fillBox(edges, width, height);
+    const std::size_t stride = std::size_t(box.width()) + 1;
+    std::vector<std::uint8_t> flags(box.empty() ? 0 : stride * std::size_t(box.height()), 0);
     for (const fill::EdgeRecord& e : edges) {
-        const int y0 = std::max(e.yStart, 0);
-        const int y1 = std::min(e.yEnd(), height);
-        if (y0 >= y1) {
+        const int y0 = std::max(e.yStart, box.y0);
+        const int y1 = std::min(e.yEnd(), box.y1);
+        if (y0 >= y1 || box.empty()) {
             continue;
         }
-        yMin = std::min(yMin, y0);
-        yMax = std::max(yMax, y1);
         fill::EdgeCursor c = e.cursorAt(y0);
         for (int y = y0; y < y1; ++y, e.step(c)) {
             const int px = fill::clampColumn(c.px, width);
-            flags[std::size_t(y) * stride + std::size_t(px)] ^= 1;
+            flags[std::size_t(y - box.y0) * stride + std::size_t(px - box.x0)] ^= 1;
             if (trace != nullptr) {
                 trace->crossings.push_back({y, e.id, e.crossingX(y), c.px});
             }
         }
     }
-    // Step 2: one left-to-right pass per scanline.
+    // Step 2: one left-to-right pass per scanline of the box.
     std::vector<Pixel> out;
-    out.reserve(fill::boundingArea(edges, width, height));
-    for (int y = yMin; y < yMax; ++y) {
-        const std::uint8_t* row = flags.data() + std::size_t(y) * stride;
+    out.reserve(box.area());
+    for (int y = box.y0; y < box.y1 && !box.empty(); ++y) {
+        const std::uint8_t* row = flags.data() + std::size_t(y - box.y0) * stride;
         bool inside = false;
         int spanStart = 0;
-        for (int x = 0; x < width; ++x) {
-            if (row[x] != 0) {
+        for (int x = box.x0; x < box.x1; ++x) {
+            if (row[x - box.x0] != 0) {
                 inside = !inside;
                 if (inside) {
                     spanStart = x;
@@ -60,7 +59,7 @@ std::vector<Pixel> fillEdgeFlag(const std::vector<Polygon2d>& contours, int widt
             }
         }
         if (inside && trace != nullptr) {
-            trace->spans.push_back({y, spanStart, width});
+            trace->spans.push_back({y, spanStart, box.x1});
         }
     }
     return out;

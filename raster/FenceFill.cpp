@@ -36,10 +36,11 @@ std::vector<Pixel> fillFence(const std::vector<Polygon2d>& contours, int width, 
     if (trace != nullptr) {
         trace->fence = fence;
     }
-    std::vector<std::uint8_t> frame(std::size_t(width) * std::size_t(height), 0);
+    const fill::FillBox box = fill::fillBox(edges, width, height);
+    std::vector<std::uint8_t> frame(box.area(), 0);
     for (const fill::EdgeRecord& e : edges) {
-        const int y0 = std::max(e.yStart, 0);
-        const int y1 = std::min(e.yEnd(), height);
+        const int y0 = std::max(e.yStart, box.y0);
+        const int y1 = std::min(e.yEnd(), box.y1);
         if (y0 >= y1) {
             continue;
         }
@@ -54,13 +55,14 @@ std::vector<Pixel> fillFence(const std::vector<Polygon2d>& contours, int width, 
             if (trace != nullptr) {
                 trace->complements.push_back({y, e.id, x0, x1});
             }
-            std::uint8_t* row = frame.data() + std::size_t(y) * std::size_t(width);
-            for (int x = x0; x < x1; ++x) {
+            // The fence and every crossing lie in [box.x0, box.x1] (FillBox).
+            std::uint8_t* row = frame.data() + std::size_t(y - box.y0) * std::size_t(box.width());
+            for (int x = x0 - box.x0; x < x1 - box.x0; ++x) {
                 row[x] ^= 1;
             }
         }
     }
-    return fill::maskPixels(frame, width, height);
+    return fill::maskPixels(frame, box);
 }
 
 } // namespace sightline

@@ -56,7 +56,7 @@ std::vector<Pixel> fillOrderedEdgeList(const std::vector<Polygon2d>& contours, i
     // Step 5: pairs. Every closed contour crosses a scanline an even number of times (the
     // half-open rule counts a vertex once, or twice at a spike), so the pairs close.
     std::vector<Pixel> out;
-    out.reserve(fill::boundingArea(edges, width, height));
+    out.reserve(fill::fillBox(edges, width, height).area());
     for (std::size_t i = 0; i + 1 < list.size(); i += 2) {
         fill::emitSpan(out, list[i].y, list[i].px, list[i + 1].px, width, trace);
     }

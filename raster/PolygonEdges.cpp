@@ -123,33 +123,41 @@ void emitSpan(std::vector<Pixel>& out, int y, std::int64_t x0, std::int64_t x1, 
     }
 }
 
-std::size_t boundingArea(const std::vector<EdgeRecord>& edges, int width, int height) {
+FillBox fillBox(const std::vector<EdgeRecord>& edges, int width, int height) {
+    FillBox box;
     if (edges.empty()) {
-        return 0;
+        return box;
     }
-    std::int64_t x0 = edges[0].top.x, x1 = x0, y0 = edges[0].yStart, y1 = edges[0].yEnd();
+    std::int64_t xMin = edges[0].top.x;
+    std::int64_t xMax = xMin;
+    int yMin = edges[0].yStart;
+    int yMax = edges[0].yEnd();
     for (const EdgeRecord& e : edges) {
-        x0 = std::min({x0, e.top.x, e.bottom.x});
-        x1 = std::max({x1, e.top.x, e.bottom.x});
-        y0 = std::min<std::int64_t>(y0, e.yStart);
-        y1 = std::max<std::int64_t>(y1, e.yEnd());
+        xMin = std::min({xMin, e.top.x, e.bottom.x});
+        xMax = std::max({xMax, e.top.x, e.bottom.x});
+        yMin = std::min(yMin, e.yStart);
+        yMax = std::max(yMax, e.yEnd());
     }
-    const std::int64_t w = clampColumn(x1 / kS + 1, width) - clampColumn(x0 / kS - 1, width);
-    const std::int64_t h = std::min<std::int64_t>(y1, height) - std::max<std::int64_t>(y0, 0);
-    return w > 0 && h > 0 ? std::size_t(w) * std::size_t(h) : 0;
+    // First crossing pixel >= ceil(x_min - 1/2) >= floor(x_min); last <= floor(x_max) + 1.
+    box.x0 = clampColumn(floorDiv(xMin, kS), width);
+    box.x1 = clampColumn(floorDiv(xMax, kS) + 1, width);
+    box.y0 = std::clamp(yMin, 0, height);
+    box.y1 = std::clamp(yMax, 0, height);
+    return box;
 }
 
-std::vector<Pixel> maskPixels(const std::vector<std::uint8_t>& mask, int width, int height) {
+std::vector<Pixel> maskPixels(const std::vector<std::uint8_t>& mask, const FillBox& box) {
     std::vector<Pixel> out;
     std::size_t count = 0;
     for (const std::uint8_t m : mask) {
         count += m;
     }
     out.reserve(count);
-    for (int y = 0; y < height; ++y) {
-        const std::uint8_t* row = mask.data() + std::size_t(y) * std::size_t(width);
-        for (int x = 0; x < width; ++x) {
-            if (row[x] != 0) {
+    const std::size_t w = std::size_t(box.width());
+    for (int y = box.y0; y < box.y1; ++y) {
+        const std::uint8_t* row = mask.data() + std::size_t(y - box.y0) * w;
+        for (int x = box.x0; x < box.x1; ++x) {
+            if (row[x - box.x0] != 0) {
                 out.push_back({x, y});
             }
         }

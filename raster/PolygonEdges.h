@@ -78,10 +78,23 @@ inline int clampColumn(std::int64_t px, int width) {
 void emitSpan(std::vector<Pixel>& out, int y, std::int64_t x0, std::int64_t x1, int width,
               FillTrace* trace);
 
-// The pixel count of the edges' bounding box clipped to the image: what a fill reserves.
-std::size_t boundingArea(const std::vector<EdgeRecord>& edges, int width, int height);
+// The part of the image a fill can touch: columns [x0, x1) and rows [y0, y1), clipped. Every
+// crossing pixel px of a visible scanline lies in [x0, x1] (px <= ceil(x_max - 1/2) <= x1), and
+// no pixel outside the box is covered, so the XOR fills work in a box-sized frame. Pixels right
+// of the box would be complemented an even number of times (all crossings are left of them).
+struct FillBox {
+    int x0 = 0;
+    int x1 = 0;
+    int y0 = 0;
+    int y1 = 0;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    std::size_t area() const { return empty() ? 0 : std::size_t(width()) * std::size_t(height()); }
+};
+FillBox fillBox(const std::vector<EdgeRecord>& edges, int width, int height);
 
-// The covered pixels of a row-major 0/1 mask, in scan order.
-std::vector<Pixel> maskPixels(const std::vector<std::uint8_t>& mask, int width, int height);
+// The covered pixels of a box-sized row-major 0/1 mask, in scan order, in image coordinates.
+std::vector<Pixel> maskPixels(const std::vector<std::uint8_t>& mask, const FillBox& box);
 
 } // namespace sightline::fill
