@@ -124,8 +124,8 @@ void RasterFillCairoA8(benchmark::State& state) {
         benchmark::DoNotOptimize(cairo_image_surface_get_data(surface));
     }
     reportPolygons(state);
-    // Not timed: how many pixels cairo's aliased even-odd fill sets differently from ours (its
-    // sampling and tie rules are its own; the figure goes into docs/raster-fills.md).
+    // Not timed: how many pixels cairo's aliased even-odd fill sets differently from ours. Its
+    // sampling and tie rules are its own: docs/raster-fills.md has the breakdown.
     std::size_t differ = 0;
     cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
     for (const auto& poly : set) {
