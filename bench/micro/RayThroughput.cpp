@@ -1,8 +1,8 @@
 // Native intersection against Embree on identical rays (Google Benchmark), one thread:
 // primary rays (camera, coherent), shadow rays (primary hits to the first light) and incoherent
 // secondary rays (random directions from primary hits), for whitted, spheres-10k and bunny at
-// 1280×720. Embree runs rtcIntersect1 / rtcOccluded1, 16-wide packets and the 1M stream API;
-// items/s is rays per second.
+// 1280×720, native ray by ray and in the renderer's packets of eight. Embree runs rtcIntersect1 /
+// rtcOccluded1, 16-wide packets and the 1M stream API; items/s is rays per second.
 //
 //     build/bench/sightline-micro --benchmark_filter=Rays
 #include "core/SceneLoader.h"
@@ -121,6 +121,45 @@ void Rays_Native(benchmark::State& state) {
     state.SetItemsProcessed(std::int64_t(state.iterations() * set.rays.size()));
 }
 
+// The renderer's own mode: eight neighbouring rays per packet, SIMD over rays.
+void Rays_NativePacket8(benchmark::State& state) {
+    Fixture& f = fixture(kScenes[state.range(0)]);
+    const RaySet& set = raySet(f, int(state.range(1)));
+    std::size_t hits = 0;
+    for (auto _ : state) {
+        RayPacket packet;
+        alignas(32) float tMax[RayPacket::kWidth];
+        for (std::size_t first = 0; first < set.rays.size(); first += RayPacket::kWidth) {
+            const int lanes =
+                int(std::min<std::size_t>(RayPacket::kWidth, set.rays.size() - first));
+            for (int lane = 0; lane < lanes; ++lane) {
+                packet.set(lane, set.rays[first + std::size_t(lane)], 0.0f);
+                tMax[lane] = set.tMax[first + std::size_t(lane)];
+            }
+            packet.padFrom(lanes);
+            for (int lane = lanes; lane < RayPacket::kWidth; ++lane) {
+                tMax[lane] = tMax[0];
+            }
+            const unsigned mask = (1u << lanes) - 1u;
+            if (state.range(1) == Shadow) {
+                float passed[RayPacket::kWidth];
+                f.native.visibilityPacket(packet, mask, tMax, passed);
+                for (int lane = 0; lane < lanes; ++lane) {
+                    hits += passed[lane] == 0.0f;
+                }
+            } else {
+                NearestHit h[RayPacket::kWidth];
+                f.native.intersectPacket(packet, mask, tMax, h);
+                for (int lane = 0; lane < lanes; ++lane) {
+                    hits += h[lane].object >= 0;
+                }
+            }
+        }
+    }
+    benchmark::DoNotOptimize(hits);
+    state.SetItemsProcessed(std::int64_t(state.iterations() * set.rays.size()));
+}
+
 void Rays_Embree1(benchmark::State& state) {
     Fixture& f = fixture(kScenes[state.range(0)]);
     const RaySet& set = raySet(f, int(state.range(1)));
@@ -232,6 +271,7 @@ void rayArguments(benchmark::internal::Benchmark* b) {
 } // namespace
 
 BENCHMARK(Rays_Native)->Apply(rayArguments);
+BENCHMARK(Rays_NativePacket8)->Apply(rayArguments);
 BENCHMARK(Rays_Embree1)->Apply(rayArguments);
 BENCHMARK(Rays_Embree16)->Apply(rayArguments);
 BENCHMARK(Rays_EmbreeStream)->Apply(rayArguments);
