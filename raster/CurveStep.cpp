@@ -52,6 +52,17 @@ public:
         d2 = {(p.x - 2 * p1.x + p2.x) / (s * s), (p.y - 2 * p1.y + p2.y) / (s * s)};
     }
 
+    // |r'(t)| by a central difference (one-sided where the curve ends); 0 when unknown.
+    double speed(double t) const {
+        Point p{};
+        if (!tryAt(t, p)) {
+            return 0;
+        }
+        Point d1{}, d2{};
+        derivatives(t, p, d1, d2);
+        return std::hypot(d1.x, d1.y);
+    }
+
     static std::string number(double v) {
         char buf[32];
         std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -118,9 +129,17 @@ void parametricCurve(const CurveFunction& fx, const CurveFunction& fy, double t0
             }
             break;
         }
-        // Δt = θ/|dψ/dt| = 1/|r'|; at a stationary point (r' = 0) start from the whole range
-        // and let the gap test halve it.
+        // Δt = θ/|dψ/dt| = 1/|r'|, with |r'| taken at the middle of the step (a first guess
+        // from |r'(t)|, then the speed half-way): the arc of a step is then 1 px to second
+        // order, instead of drifting with the speed. At a stationary point (r' = 0) start from
+        // the whole range and let the gap test halve it.
         double dt = speed > 0 ? 1 / speed : range;
+        if (speed > 0 && dt < remaining) {
+            const double mid = curve.speed(t + direction * dt / 2);
+            if (mid > 0) {
+                dt = 1 / mid;
+            }
+        }
         dt = std::min(dt, remaining);
         double tn = 0;
         Point pn{};

@@ -8,12 +8,13 @@
 // parameter step that turns it by θ = 1/R is
 //   Δt = θ / |dψ/dt| = (1/R)·(R/|r'|) = 1/|r'(t)|,
 // the form used here: it needs no division by a curvature that vanishes at inflection points
-// or on straight parts (R = ∞, θ = 0). A polar curve is converted to the parametric
-// x = ρ(φ)cos φ, y = ρ(φ)sin φ, for which the parametric R equals the notes' polar R.
-// Derivatives are central differences of the callbacks. Every sample is rounded to the
-// nearest pixel (ties up, like the lines); when a step would leave a gap (the new pixel not
-// 8-adjacent to the last one, e.g. where the derivative estimate is poor) it is halved, and
-// a pixel equal to the last one is not plotted again.
+// or on straight parts (R = ∞, θ = 0). |r'| is taken at the middle of the step (first guess
+// Δt₀ = 1/|r'(t)|, then Δt = 1/|r'(t + Δt₀/2)|), so that a step's arc is 1 px to second order. A
+// polar curve is converted to the parametric x = ρ(φ)cos φ, y = ρ(φ)sin φ, for which the parametric
+// R equals the notes' polar R. Derivatives are central differences of the callbacks. Every sample
+// is rounded to the nearest pixel (ties up, like the lines); when a step would leave a gap (the new
+// pixel not 8-adjacent to the last one, e.g. where the derivative estimate is poor) it is halved,
+// and a pixel equal to the last one is not plotted again.
 #pragma once
 
 #include "raster/Raster.h"

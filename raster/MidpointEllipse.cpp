@@ -50,11 +50,17 @@ void midpointEllipse(Pixel center, int aIn, int bIn, std::vector<Pixel>& out,
     long long y = b;
     // #2, the first step: f_1 = b² + a²(b - 1/2)² - a²b² at the midpoint (1, b - 1/2); F = 4f.
     long long F = 4 * b2 + a2 * (2 * b - 1) * (2 * b - 1) - 4 * a2 * b2;
-    // Region I: step x. The notes' boundary b²x = a²y is tested at the next midpoint
-    // (x + 1, y - 1/2): with the current pixel instead, a tall ellipse (a << b) would take one
-    // x step at the top where the curve is already steep (a = 1, b = 40 puts (1, 39) a whole
-    // pixel off the curve).
-    while (2 * b2 * (x + 1) < a2 * (2 * y - 1)) {
+    // Region I: step x. The notes' boundary b²x = a²y (slope -1) is taken on the curve itself,
+    // at the column about to be drawn: with y = b·sqrt(1 - x²/a²), b²x < a²y <=>
+    // x²(a² + b²) < a⁴. Tested at the pixel or at the midpoint instead (off the curve) it
+    // misplaces the switch: at the pixel, a tall ellipse (a = 1, b = 40) takes an x step at
+    // the top where the curve is already steep ((1, 39) is a pixel off); at the midpoint
+    // (x + 1, y - 1/2), a flat one (a = 15, b = 3) leaves region I a few columns early and
+    // region II, one x step per row, cannot reach the tip ((14, 0) is off).
+    // Region I also stops on the axis row y = 0, below which its midpoint has no meaning.
+    const long long sumSquares = a2 + b2;
+    const long long a4 = a2 * a2;
+    while (y > 0 && (x + 1) * (x + 1) * sumSquares < a4) {
         plotQuadrants(center, static_cast<int>(x), static_cast<int>(y), out);
         const char step = F < 0 ? 'A' : 'B';
         record(x, y, 1, F, step);
@@ -82,8 +88,8 @@ void midpointEllipse(Pixel center, int aIn, int bIn, std::vector<Pixel>& out,
     }
     // The axis row y = 0. For a very flat ellipse (a = 40, b = 1) region I already reaches
     // y = 0 at x = 35, where the notes' loops stop, yet the curve runs on to (a, 0) within
-    // that row (it crosses y = 1/2 at x = a·sqrt(3)/2). The row is finished with plain x steps
-    // (our addition, not in the notes): every pixel (x..a, 0) lies within half a pixel of it.
+    // that row (it crosses y = 1/2 at x = a·sqrt(3)/2 = 34.6). The row is finished with plain
+    // x steps (our addition, not in the notes).
     plotQuadrants(center, static_cast<int>(x), 0, out);
     while (x < a) {
         record(x, 0, 0, 0, 'T');

@@ -3,9 +3,9 @@
 // the two candidate pixels: < 0 the midpoint is inside, > 0 outside.
 //   region I  (step x, |dy/dx| < 1): midpoint (x + 1, y - 1/2); f < 0 -> A = (x + 1, y),
 //             else B = (x + 1, y - 1); f += b²(2x_{i} + 1), and after B also f -= 2a²y_{i};
-//   switch    where b²x = a²y (dy/dx = -1), tested at the next midpoint: region I lasts while
-//             b²(x + 1) < a²(y - 1/2); f += 3/4(a² - b²) - (b²x + a²y) moves the midpoint to
-//             (x + 1/2, y - 1);
+//   switch    where b²x = a²y (dy/dx = -1) on the curve: region I lasts while the next
+//             column x + 1 is before that point, (x + 1)²(a² + b²) < a⁴ (and y > 0);
+//             f += 3/4(a² - b²) - (b²x + a²y) moves the midpoint to (x + 1/2, y - 1);
 //   region II (step y): midpoint (x + 1/2, y - 1); f < 0 -> B = (x + 1, y - 1), else
 //             A = (x, y - 1); f += a² - 2a²y_{i}, and after B also f += 2b²x_{i}.
 // (x_i, y_i is the pixel just chosen.) The first quadrant from (0, b) to (a, 0) is generated
