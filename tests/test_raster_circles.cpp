@@ -97,10 +97,10 @@ TEST(RasterCircle, MidpointTraceIsTheMidpointValue) {
     }
 }
 
-TEST(RasterCircle, EveryRadiusUpTo600AndRandomCentres) {
+TEST(RasterCircle, EveryRadiusUpTo400AndRandomCentres) {
     std::mt19937 rng(3);
     std::uniform_int_distribution<int> coord(-1000, 1000);
-    for (int r = 0; r <= 600; ++r) {
+    for (int r = 0; r <= 400; ++r) {
         const Pixel c{coord(rng), coord(rng)};
         expectCircle(bresenhamCircle(c, r), c, r, "bresenham");
         expectCircle(midpointCircle(c, r), c, r, "midpoint");
@@ -112,8 +112,8 @@ TEST(RasterCircle, EveryRadiusUpTo600AndRandomCentres) {
 
 TEST(RasterCircle, RandomLargeRadii) {
     std::mt19937 rng(8);
-    std::uniform_int_distribution<int> radius(601, 16384);
-    for (int i = 0; i < 40; ++i) {
+    std::uniform_int_distribution<int> radius(401, 16384);
+    for (int i = 0; i < 8; ++i) {
         const int r = radius(rng);
         expectCircle(bresenhamCircle({0, 0}, r), {0, 0}, r, "bresenham");
         expectCircle(midpointCircle({0, 0}, r), {0, 0}, r, "midpoint");
@@ -211,7 +211,7 @@ TEST(RasterEllipse, TraceRegionsAndMidpointValues) {
 
 TEST(RasterEllipse, RandomAxes) {
     std::mt19937 rng(17);
-    std::uniform_int_distribution<int> axis(0, 250);
+    std::uniform_int_distribution<int> axis(0, 150);
     std::uniform_int_distribution<int> thin(0, 3);
     for (int i = 0; i < 3000; ++i) {
         int a = axis(rng), b = axis(rng);

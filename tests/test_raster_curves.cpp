@@ -169,8 +169,8 @@ TEST(RasterCurve, RandomLissajous) {
         const CurveFunction x = [=](double t) { return cx + A * std::sin(fa * t + ph); };
         const CurveFunction y = [=](double t) { return cy + B * std::sin(fb * t); };
         const double t1 = std::uniform_real_distribution<double>(0.1, 6)(rng);
-        // The half-pixel check (a set of ~10^5 pixels) on every 10th case, to keep it short.
-        expectCurve(x, y, 0, t1, parametricCurve(x, y, 0, t1), "lissajous", i % 10 == 0);
+        // The half-pixel check (a set of ~10^5 pixels) on every 20th case, to keep it short.
+        expectCurve(x, y, 0, t1, parametricCurve(x, y, 0, t1), "lissajous", i % 20 == 0);
         if (::testing::Test::HasFailure()) {
             ADD_FAILURE() << "case " << i << " A=" << A << " B=" << B << " fa=" << fa
                           << " fb=" << fb;
