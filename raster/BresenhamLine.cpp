@@ -98,24 +98,33 @@ void bresenhamLine(Pixel from, Pixel to, std::vector<Pixel>& out,
     long long e = 2 * dy - dx;
     int x = from.x;
     int y = from.y;
+    // The exchange flag is tested once, outside the loop: the two loops are the notes' one
+    // with the roles of x and y fixed.
+    if (!exchange) {
+        for (long long i = 0; i <= dx; ++i) {
+            out.push_back({x, y});
+            if (trace != nullptr) {
+                trace->push_back({x, y, e});
+            }
+            if (e >= tie) {
+                y += s2;
+                e -= 2 * dx;
+            }
+            x += s1;
+            e += 2 * dy;
+        }
+        return;
+    }
     for (long long i = 0; i <= dx; ++i) {
         out.push_back({x, y});
         if (trace != nullptr) {
             trace->push_back({x, y, e});
         }
         if (e >= tie) {
-            if (exchange) {
-                x += s1;
-            } else {
-                y += s2;
-            }
+            x += s1;
             e -= 2 * dx;
         }
-        if (exchange) {
-            y += s2;
-        } else {
-            x += s1;
-        }
+        y += s2;
         e += 2 * dy;
     }
 }
