@@ -2,6 +2,7 @@
 #include "raster/BresenhamLine.h"
 
 #include <cstdlib>
+#include <string>
 #include <utility>
 
 namespace sightline {

@@ -1,7 +1,9 @@
 // #5: curves with the step θ = 1/R. See CurveStep.h.
 #include "raster/CurveStep.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>

@@ -1,6 +1,7 @@
 // #3: DDA line. See DdaLine.h.
 #include "raster/DdaLine.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 

@@ -4,6 +4,7 @@
 #include "raster/BresenhamCircle.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace sightline {
 

@@ -110,6 +110,20 @@ TEST(RasterCircle, EveryRadiusUpTo400AndRandomCentres) {
     }
 }
 
+TEST(RasterCircle, RandomCentresAndRadii) {
+    std::mt19937 rng(21);
+    std::uniform_int_distribution<int> coord(-100000, 100000), radius(0, 60);
+    for (int i = 0; i < 3000; ++i) {
+        const Pixel c{coord(rng), coord(rng)};
+        const int r = radius(rng);
+        expectCircle(bresenhamCircle(c, r), c, r, "bresenham");
+        expectCircle(midpointCircle(c, r), c, r, "midpoint");
+        if (::testing::Test::HasFailure()) {
+            return;
+        }
+    }
+}
+
 TEST(RasterCircle, RandomLargeRadii) {
     std::mt19937 rng(8);
     std::uniform_int_distribution<int> radius(401, 16384);
