@@ -2,11 +2,14 @@
 #include "cli/Commands.h"
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
+#include "core/AnimationPlayer.h"
 #include "core/ExrWriter.h"
 #include "core/PngWriter.h"
 #include "core/SceneError.h"
 #include "core/SceneLoader.h"
 
+#include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -30,7 +33,57 @@ struct RenderOptions {
     bool floatColor = false;
     std::string png;
     bool stats = false;
+    std::string frames; // "A-B" or "A": render frames of the animation
 };
+
+// `--frames A-B` (or `A`): the inclusive frame range.
+std::pair<int, int> parseFrameRange(const std::string& text, int limit) {
+    int a = -1, b = -1, used = 0;
+    const bool single =
+        std::sscanf(text.c_str(), "%d%n", &a, &used) == 1 && used == int(text.size());
+    const bool range = !single && std::sscanf(text.c_str(), "%d-%d%n", &a, &b, &used) == 2 &&
+                       used == int(text.size());
+    if (single) {
+        b = a;
+    }
+    if ((!single && !range) || a < 0 || b < a) {
+        throw InputError("--frames: '" + text + "' is not a frame range A-B with 0 <= A <= B");
+    }
+    if (b >= limit) {
+        throw InputError("--frames: frame " + std::to_string(b) + " is past the animation's " +
+                         std::to_string(limit) + " frames (0.." + std::to_string(limit - 1) + ")");
+    }
+    return {a, b};
+}
+
+// The file name of frame `frame`: a printf-style %d / %0Nd in `pattern` is replaced by the
+// number; without one, "_%04d" goes before the extension (out.exr -> out_0007.exr).
+std::string frameFileName(const std::string& flag, const std::string& pattern, int frame) {
+    const std::size_t pct = pattern.find('%');
+    if (pct == std::string::npos) {
+        const std::filesystem::path p(pattern);
+        char number[16];
+        std::snprintf(number, sizeof number, "_%04d", frame);
+        return (p.parent_path() / (p.stem().string() + number + p.extension().string())).string();
+    }
+    std::size_t i = pct + 1;
+    int width = 0;
+    const bool zero = i < pattern.size() && pattern[i] == '0';
+    while (i < pattern.size() && std::isdigit((unsigned char)pattern[i]) && width < 100) {
+        width = width * 10 + (pattern[i] - '0');
+        ++i;
+    }
+    if (i >= pattern.size() || pattern[i] != 'd' || width > 12 ||
+        pattern.find('%', i + 1) != std::string::npos) {
+        throw InputError(flag + " " + pattern +
+                         ": the frame number takes one %d or %0Nd (N <= 12), nothing else");
+    }
+    std::string number = std::to_string(frame);
+    if (int(number.size()) < width) {
+        number.insert(0, std::size_t(width) - number.size(), zero ? '0' : ' ');
+    }
+    return pattern.substr(0, pct) + number + pattern.substr(i + 1);
+}
 
 // The directory an output goes into must exist before any work is done, so a bad -o costs
 // nothing and leaves nothing behind.
@@ -82,11 +135,20 @@ int runRender(const RenderOptions& o) {
     const std::string stem =
         o.scene.empty() ? "whitted" : std::filesystem::path(o.scene).stem().string();
     const std::string exrPath = !o.output.empty() ? o.output : (o.png.empty() ? stem + ".exr" : "");
+
+    // Frames: the scene's animation, or the default orbit (as in `sightline bench`) for a scene
+    // without one.
+    const bool animated = !o.frames.empty();
+    const int frameLimit = scene.animation ? scene.animation->frames : kMaxAnimationFrames;
+    const auto [first, last] = animated ? parseFrameRange(o.frames, frameLimit) : std::pair{0, 0};
+    auto nameOf = [&](const std::string& flag, const std::string& path, int frame) {
+        return animated ? frameFileName(flag, path, frame) : path;
+    };
     if (!exrPath.empty()) {
-        checkWritable("-o", exrPath);
+        checkWritable("-o", nameOf("-o", exrPath, first));
     }
     if (!o.png.empty()) {
-        checkWritable("--png", o.png);
+        checkWritable("--png", nameOf("--png", o.png, first));
     }
 
     RenderSettings settings;
@@ -95,38 +157,56 @@ int runRender(const RenderOptions& o) {
     settings.maxDepth = scene.maxDepth;
     settings.rtPath = o.rtPath;
     std::unique_ptr<Renderer> renderer = method->create();
-    renderer->setScene(scene, settings);
-
-    const Camera camera(scene.camera, scene.width, scene.height);
-    Framebuffer image(scene.width, scene.height);
-    FrameStats stats;
-    renderer->renderFrame(camera, image, stats);
-
-    if (!exrPath.empty()) {
-        writeExr(exrPath, image, exrOptions);
+    auto base = std::make_shared<const Scene>(std::move(scene));
+    AnimationPlayer player(base,
+                           animated ? chooseAnimationMode(*base, false) : AnimationMode::Static);
+    Framebuffer image(base->width, base->height);
+    const char* sceneName = o.scene.empty() ? "scenes/whitted.json (built in)" : o.scene.c_str();
+    if (animated) {
+        std::printf("%s: frames %d-%d of %s animation at %g fps%s\n", sceneName, first, last,
+                    player.mode() == AnimationMode::Scene ? "the scene's" : "the default orbit",
+                    player.fps(), player.rebuildsPerFrame() ? ", scene rebuilt per frame" : "");
     }
-    if (!o.png.empty()) {
-        writePng(o.png, image);
-    }
-
-    std::printf("%s: %dx%d, method %s, frame %.2f ms",
-                o.scene.empty() ? "scenes/whitted.json (built in)" : o.scene.c_str(), scene.width,
-                scene.height, method->name, stats.wallMs);
-    if (!exrPath.empty()) {
-        std::printf(" -> %s", exrPath.c_str());
-    }
-    if (!o.png.empty()) {
-        std::printf("%s%s", exrPath.empty() ? " -> " : ", ", o.png.c_str());
-    }
-    std::printf("\n");
-    if (o.stats) {
-        const double seconds = stats.wallMs * 1e-3;
-        std::printf("frame 0: %.3f ms; rays: primary %llu, shadow %llu, reflection %llu, "
-                    "refraction %llu; %.2f Mrays/s\n",
-                    stats.wallMs, (unsigned long long)stats.primaryRays,
-                    (unsigned long long)stats.shadowRays, (unsigned long long)stats.reflectionRays,
-                    (unsigned long long)stats.refractionRays,
-                    seconds > 0 ? double(stats.totalRays()) / seconds * 1e-6 : 0.0);
+    for (int frame = first; frame <= last; ++frame) {
+        const auto start = std::chrono::steady_clock::now();
+        const Camera camera(player.prepare(frame, *renderer, settings), base->width, base->height);
+        FrameStats stats;
+        renderer->renderFrame(camera, image, stats);
+        const double totalMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        const std::string exrFile = exrPath.empty() ? "" : nameOf("-o", exrPath, frame);
+        const std::string pngFile = o.png.empty() ? "" : nameOf("--png", o.png, frame);
+        if (!exrFile.empty()) {
+            writeExr(exrFile, image, exrOptions);
+        }
+        if (!pngFile.empty()) {
+            writePng(pngFile, image);
+        }
+        if (animated) {
+            std::printf("frame %d (t = %.4f s): %.2f ms (render %.2f ms)", frame,
+                        player.timeOfFrame(frame), totalMs, stats.wallMs);
+        } else {
+            std::printf("%s: %dx%d, method %s, frame %.2f ms", sceneName, base->width, base->height,
+                        method->name, stats.wallMs);
+        }
+        if (!exrFile.empty()) {
+            std::printf(" -> %s", exrFile.c_str());
+        }
+        if (!pngFile.empty()) {
+            std::printf("%s%s", exrFile.empty() ? " -> " : ", ", pngFile.c_str());
+        }
+        std::printf("\n");
+        if (o.stats) {
+            const double seconds = stats.wallMs * 1e-3;
+            std::printf("frame %d: %.3f ms; rays: primary %llu, shadow %llu, reflection %llu, "
+                        "refraction %llu; %.2f Mrays/s\n",
+                        frame, stats.wallMs, (unsigned long long)stats.primaryRays,
+                        (unsigned long long)stats.shadowRays,
+                        (unsigned long long)stats.reflectionRays,
+                        (unsigned long long)stats.refractionRays,
+                        seconds > 0 ? double(stats.totalRays()) / seconds * 1e-6 : 0.0);
+        }
     }
     return 0;
 }
@@ -141,7 +221,8 @@ void printMethodList() {
 
 void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     auto o = std::make_shared<RenderOptions>();
-    CLI::App* cmd = app.add_subcommand("render", "render one frame of a scene to EXR / PNG");
+    CLI::App* cmd =
+        app.add_subcommand("render", "render a frame (or frames) of a scene to EXR / PNG");
     cmd->add_option("scene", o->scene, "scene file (default: the built-in scenes/whitted.json)");
     cmd->add_option("-o,--output", o->output, "EXR file to write (default: SCENE-STEM.exr)");
     cmd->add_option("--method", o->method, "visible-surface method, or 'list'");
@@ -162,6 +243,9 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_flag("--float", o->floatColor, "write R, G, B, A as 32-bit float instead of half");
     cmd->add_option("--png", o->png, "also write an sRGB PNG preview");
     cmd->add_flag("--stats", o->stats, "print frame time, rays by type and Mrays/s");
+    cmd->add_option("--frames", o->frames,
+                    "render frames A-B of the animation (default orbit without one); -o and "
+                    "--png then take a frame number (%04d, or out.exr -> out_0000.exr)");
     cmd->callback([o, &run] { run = [o] { return runRender(*o); }; });
 }
 

@@ -2,6 +2,7 @@
 // tracer from the analytic shapes, the hidden-surface methods from their tessellation.
 #pragma once
 
+#include "core/Animation.h"
 #include "core/Bounds.h"
 #include "core/Camera.h"
 #include "core/Material.h"
@@ -11,6 +12,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -54,10 +56,11 @@ const char* shapeKindName(ShapeKind kind);
 
 struct SceneObject {
     Shape shape;
-    Transform renderFromObject; // object space → world space
-    int material = 0;           // index into Scene::materials
-    std::string name;           // optional, for messages and `sightline info`
-    std::string pointer;        // JSON pointer of the object in its file, for messages
+    Transform renderFromObject;   // object space → world space
+    int material = 0;             // index into Scene::materials
+    std::string name;             // optional, for messages and `sightline info`
+    std::string pointer;          // JSON pointer of the object in its file, for messages
+    std::vector<MotionOp> motion; // applied after renderFromObject (core/Animation.h)
 
     ShapeKind kind() const { return ShapeKind(shape.index()); }
     // Object-space bounds (infinite for a plane).
@@ -84,6 +87,8 @@ struct Scene {
     std::vector<PointLight> lights;
     std::vector<Material> materials; // index 0 is the default material
     std::vector<SceneObject> objects;
+    // The scene's animation ("animation" in the file); none for a still scene.
+    std::optional<AnimationDesc> animation;
 
     // The box around every bounded object (planes excluded); empty when there are none.
     Box3d boundedExtent() const;

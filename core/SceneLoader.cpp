@@ -34,6 +34,10 @@ private:
     Transform readTransform(const JsonNode& node);
     Box3d readBox(const JsonNode& node, const JsonNode& minNode, const JsonNode& maxNode);
     MeshShape readMesh(const JsonNode& node);
+    void readAnimation(const JsonNode& node, Scene& scene);
+    CameraPath readCameraPath(const JsonNode& node, const CameraDesc& base);
+    std::vector<MotionOp> readMotion(const JsonNode& node);
+    double readSpeed(const JsonNode& node);
 
     std::filesystem::path m_path;
     std::string m_file;
@@ -44,7 +48,7 @@ private:
 Scene SceneReader::read(const nlohmann::json& document) {
     const JsonNode root(document, "", m_file);
     root.expectObject({"format", "image", "camera", "background", "ambient", "max_depth", "lights",
-                       "materials", "objects"});
+                       "materials", "objects", "animation"});
     const JsonNode format = root.at("format");
     if (format.string() != kFormat) {
         format.fail("unsupported format '" + format.string() + "' (expected '" + kFormat + "')");
@@ -76,6 +80,16 @@ Scene SceneReader::read(const nlohmann::json& document) {
     const JsonNode objects = root.at("objects");
     for (std::size_t i = 0, n = objects.arraySize(); i < n; ++i) {
         scene.objects.push_back(readObject(objects.element(i)));
+    }
+    if (root.has("animation")) {
+        readAnimation(root.at("animation"), scene);
+    } else {
+        for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+            if (!scene.objects[i].motion.empty()) {
+                objects.element(i).at("motion").fail(
+                    "motion needs a top-level \"animation\" (frames, fps)");
+            }
+        }
     }
     return scene;
 }
@@ -235,7 +249,7 @@ SceneObject SceneReader::readObject(const JsonNode& node) {
     object.pointer = node.pointer();
 
     if (type == "plane") {
-        node.expectObject({"type", "name", "material", "transform", "normal", "offset"});
+        node.expectObject({"type", "name", "material", "transform", "normal", "offset", "motion"});
         PlaneShape p;
         const JsonNode normalNode = node.at("normal");
         const Vec3d n = normalNode.vec3();
@@ -247,7 +261,7 @@ SceneObject SceneReader::readObject(const JsonNode& node) {
         p.offset = node.number("offset", 0.0) / len;
         object.shape = p;
     } else if (type == "sphere") {
-        node.expectObject({"type", "name", "material", "transform", "center", "radius"});
+        node.expectObject({"type", "name", "material", "transform", "center", "radius", "motion"});
         SphereShape s;
         s.center = node.vec3("center", Vec3d(0));
         const JsonNode radius = node.at("radius");
@@ -257,10 +271,11 @@ SceneObject SceneReader::readObject(const JsonNode& node) {
         }
         object.shape = s;
     } else if (type == "box") {
-        node.expectObject({"type", "name", "material", "transform", "min", "max"});
+        node.expectObject({"type", "name", "material", "transform", "min", "max", "motion"});
         object.shape = BoxShape{readBox(node, node.at("min"), node.at("max"))};
     } else if (type == "quadric") {
-        node.expectObject({"type", "name", "material", "transform", "coefficients", "bounds"});
+        node.expectObject(
+            {"type", "name", "material", "transform", "coefficients", "bounds", "motion"});
         QuadricShape q;
         const JsonNode coefficients = node.at("coefficients");
         if (coefficients.arraySize() != 10) {
@@ -283,7 +298,7 @@ SceneObject SceneReader::readObject(const JsonNode& node) {
         q.bounds = readBox(bounds, bounds.at("min"), bounds.at("max"));
         object.shape = q;
     } else if (type == "mesh") {
-        node.expectObject({"type", "name", "material", "transform", "file", "smooth"});
+        node.expectObject({"type", "name", "material", "transform", "file", "smooth", "motion"});
         object.shape = readMesh(node);
     } else {
         typeNode.fail("unknown object type '" + type +
@@ -303,6 +318,9 @@ SceneObject SceneReader::readObject(const JsonNode& node) {
     }
     if (node.has("transform")) {
         object.renderFromObject = readTransform(node.at("transform"));
+    }
+    if (node.has("motion")) {
+        object.motion = readMotion(node.at("motion"));
     }
     return object;
 }
@@ -336,6 +354,146 @@ Transform SceneReader::readTransform(const JsonNode& node) {
         }
     }
     return t;
+}
+
+// Angular and linear speeds: bounded so that a position after the longest animation
+// (kMaxAnimationFrames at 1 fps) stays far inside float range.
+double SceneReader::readSpeed(const JsonNode& node) {
+    return node.numberIn(-kMaxAnimationSpeed, kMaxAnimationSpeed);
+}
+
+std::vector<MotionOp> SceneReader::readMotion(const JsonNode& node) {
+    std::vector<MotionOp> ops;
+    for (std::size_t i = 0, n = node.arraySize(); i < n; ++i) {
+        const JsonNode step = node.element(i);
+        step.expectObject({"rotate", "translate", "orbit"});
+        if (step.raw().size() != 1) {
+            step.fail("each motion step has exactly one of rotate, translate, orbit");
+        }
+        MotionOp op;
+        auto readAxis = [&](const JsonNode& parent) {
+            if (!parent.has("axis")) {
+                return Vec3d(0, 1, 0);
+            }
+            const JsonNode axisNode = parent.at("axis");
+            const Vec3d axis = axisNode.vec3();
+            if (!(glm::length(axis) > 0)) {
+                axisNode.fail("the rotation axis must not be zero");
+            }
+            return axis;
+        };
+        if (step.has("rotate")) {
+            const JsonNode r = step.at("rotate");
+            r.expectObject({"axis", "point", "deg_per_s"});
+            op.kind = MotionOp::Kind::Rotate;
+            op.axis = readAxis(r);
+            op.aboutPivot = !r.has("point");
+            op.point = r.vec3("point", Vec3d(0));
+            op.degPerSecond = readSpeed(r.at("deg_per_s"));
+        } else if (step.has("translate")) {
+            const JsonNode t = step.at("translate");
+            t.expectObject({"velocity"});
+            op.kind = MotionOp::Kind::Translate;
+            const JsonNode v = t.at("velocity");
+            op.velocity = v.vec3();
+            for (int a = 0; a < 3; ++a) {
+                if (!(std::abs(op.velocity[a]) <= kMaxAnimationSpeed)) {
+                    v.fail("velocity components must be at most " +
+                           nlohmann::json(kMaxAnimationSpeed).dump() + " in magnitude");
+                }
+            }
+        } else {
+            const JsonNode o = step.at("orbit");
+            o.expectObject({"center", "axis", "deg_per_s"});
+            op.kind = MotionOp::Kind::Orbit;
+            op.point = o.at("center").vec3();
+            op.axis = readAxis(o);
+            op.degPerSecond = readSpeed(o.at("deg_per_s"));
+        }
+        ops.push_back(op);
+    }
+    return ops;
+}
+
+CameraPath SceneReader::readCameraPath(const JsonNode& node, const CameraDesc& base) {
+    node.expectObject({"orbit", "keys", "interpolation"});
+    CameraPath path;
+    if (node.has("orbit") == node.has("keys")) {
+        node.fail("the camera path has exactly one of orbit, keys");
+    }
+    if (node.has("orbit")) {
+        if (node.has("interpolation")) {
+            node.at("interpolation").fail("interpolation applies to keys, not to an orbit");
+        }
+        const JsonNode o = node.at("orbit");
+        o.expectObject({"center", "axis", "deg_per_s"});
+        path.kind = CameraPath::Kind::Orbit;
+        path.center = o.vec3("center", base.lookAt);
+        path.axis = o.vec3("axis", base.up);
+        if (!(glm::length(path.axis) > 0)) {
+            o.at("axis").fail("the rotation axis must not be zero");
+        }
+        path.degPerSecond = readSpeed(o.at("deg_per_s"));
+        return path;
+    }
+    path.kind = CameraPath::Kind::Keys;
+    if (node.has("interpolation")) {
+        const JsonNode interp = node.at("interpolation");
+        const std::string name = interp.string();
+        if (name == "catmull-rom") {
+            path.catmullRom = true;
+        } else if (name != "linear") {
+            interp.fail("unknown interpolation '" + name + "' (expected linear or catmull-rom)");
+        }
+    }
+    const JsonNode keys = node.at("keys");
+    if (keys.arraySize() == 0) {
+        keys.fail("expected at least one key");
+    }
+    for (std::size_t i = 0, n = keys.arraySize(); i < n; ++i) {
+        const JsonNode k = keys.element(i);
+        k.expectObject({"time", "eye", "look_at", "up", "fov_y"});
+        CameraKey key;
+        const JsonNode time = k.at("time");
+        key.time = time.numberIn(0, 1e9);
+        if (!path.keys.empty() && !(key.time > path.keys.back().time)) {
+            time.fail("key times must increase strictly (previous key at " +
+                      nlohmann::json(path.keys.back().time).dump() + " s)");
+        }
+        key.camera.eye = k.at("eye").vec3();
+        key.camera.lookAt = k.at("look_at").vec3();
+        key.camera.up = k.vec3("up", base.up);
+        key.camera.fovY = k.has("fov_y") ? k.at("fov_y").numberIn(0, 180, true, true) : base.fovY;
+        validateCamera(key.camera, m_file, k.pointer());
+        path.keys.push_back(key);
+    }
+    return path;
+}
+
+void SceneReader::readAnimation(const JsonNode& node, Scene& scene) {
+    node.expectObject({"frames", "fps", "camera"});
+    AnimationDesc a;
+    a.frames = int(node.at("frames").integerIn(1, kMaxAnimationFrames));
+    if (node.has("fps")) {
+        a.fps = node.at("fps").numberIn(1, 1000);
+    }
+    if (node.has("camera")) {
+        const JsonNode camera = node.at("camera");
+        a.camera = readCameraPath(camera, scene.camera);
+        // Between keys (or after a turn of the orbit) the camera could degenerate (eye on
+        // look_at, up along the view): check the camera of every frame, so a loaded animation
+        // always renders.
+        for (int f = 0; f < a.frames; ++f) {
+            const double t = a.timeOfFrame(f);
+            try {
+                validateCamera(a.camera.at(scene.camera, t), m_file, camera.pointer());
+            } catch (const InputError& e) {
+                throw InputError(std::string(e.what()) + " at frame " + std::to_string(f) +
+                                 " (t = " + nlohmann::json(t).dump() + " s)");
+            }
+        }
+    }
+    scene.animation = a;
 }
 
 std::string readFile(const std::filesystem::path& path) {

@@ -357,6 +357,66 @@ std::vector<ErrorCase> errorCases() {
          "expected an integer in [0, 64], got 1000"});
     add({"NonExistentSceneFile", std::nullopt, "", "cannot read scene file"});
 
+    // --- Animation (docs/scene-format.md, "Animation")
+    add({"AnimationUnknownKey", patched(R"({"animation": {"frames": 10, "speed": 2}})"),
+         "/animation/speed", "unknown key 'speed'"});
+    add({"AnimationWithoutFrames", patched(R"({"animation": {"fps": 30}})"), "/animation",
+         "missing required field 'frames'"});
+    add({"AnimationTooManyFrames", patched(R"({"animation": {"frames": 1000000000}})"),
+         "/animation/frames", "expected an integer in [1, 100000]"});
+    add({"AnimationZeroFps", patched(R"({"animation": {"frames": 10, "fps": 0}})"),
+         "/animation/fps", "is outside [1"});
+    add({"AnimationFramesAsString", patched(R"({"animation": {"frames": "10"}})"),
+         "/animation/frames", "expected an integer"});
+    add({"CameraPathBothOrbitAndKeys",
+         patched(R"({"animation": {"frames": 2, "camera": {"orbit": {"deg_per_s": 1},
+                     "keys": [{"time": 0, "eye": [0, 1, -5], "look_at": [0, 0, 0]}]}}})"),
+         "/animation/camera", "exactly one of orbit, keys"});
+    add({"CameraPathOrbitWithoutSpeed",
+         patched(R"({"animation": {"frames": 2, "camera": {"orbit": {"axis": [0, 1, 0]}}}})"),
+         "/animation/camera/orbit", "missing required field 'deg_per_s'"});
+    add({"CameraKeysNotIncreasing", patched(R"({"animation": {"frames": 2, "camera": {"keys": [
+                     {"time": 1, "eye": [0, 1, -5], "look_at": [0, 0, 0]},
+                     {"time": 1, "eye": [0, 2, -5], "look_at": [0, 0, 0]}]}}})"),
+         "/animation/camera/keys/1/time", "key times must increase strictly"});
+    add({"CameraKeyEyeOnLookAt", patched(R"({"animation": {"frames": 2, "camera": {"keys": [
+                     {"time": 0, "eye": [0, 0, 0], "look_at": [0, 0, 0]}]}}})"),
+         "/animation/camera/keys/0", "eye and look_at coincide"});
+    // Each key is fine, but half-way the eye passes through look_at.
+    add({"CameraKeysDegenerateBetweenKeys",
+         patched(R"({"animation": {"frames": 30, "fps": 10, "camera": {"keys": [
+                     {"time": 0, "eye": [0, 0, -5], "look_at": [0, 0, 0]},
+                     {"time": 2, "eye": [0, 0, 5], "look_at": [0, 0, 0]}]}}})"),
+         "/animation/camera", "undefined at frame 10"});
+    add({"CameraKeysUnknownInterpolation",
+         patched(R"({"animation": {"frames": 2, "camera": {"interpolation": "cubic", "keys": [
+                     {"time": 0, "eye": [0, 1, -5], "look_at": [0, 0, 0]}]}}})"),
+         "/animation/camera/interpolation", "unknown interpolation 'cubic'"});
+    add({"MotionWithoutAnimation", withObjects(R"([{"type": "sphere", "radius": 1,
+                          "motion": [{"translate": {"velocity": [1, 0, 0]}}]}])"),
+         "/objects/0/motion", "motion needs a top-level"});
+    add({"MotionUnknownStep",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+                     "motion": [{"wobble": {}}]}]})"),
+         "/objects/0/motion/0/wobble", "unknown key 'wobble'"});
+    add({"MotionStepWithTwoKeys",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+                     "motion": [{"translate": {"velocity": [1, 0, 0]},
+                                 "orbit": {"center": [0, 0, 0], "deg_per_s": 1}}]}]})"),
+         "/objects/0/motion/0", "exactly one of rotate, translate, orbit"});
+    add({"MotionZeroRotationAxis",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+                     "motion": [{"rotate": {"axis": [0, 0, 0], "deg_per_s": 10}}]}]})"),
+         "/objects/0/motion/0/rotate/axis", "rotation axis must not be zero"});
+    add({"MotionSpeedTooLarge",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+                     "motion": [{"orbit": {"center": [0, 0, 0], "deg_per_s": 1e20}}]}]})"),
+         "/objects/0/motion/0/orbit/deg_per_s", "is outside [-1"});
+    add({"MotionVelocityTooLarge",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+                     "motion": [{"translate": {"velocity": [0, 1e9, 0]}}]}]})"),
+         "/objects/0/motion/0/translate/velocity", "velocity components must be at most"});
+
     // --- OBJ files: the pointer is the mesh's "file" member, and the OBJ's path follows.
     add({"ObjMissing", withObjects(R"([{"type": "mesh", "file": "models/missing.obj"}])"),
          "/objects/0/file", "missing.obj: cannot open OBJ file"});
