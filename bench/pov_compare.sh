@@ -8,8 +8,9 @@
 #     povray +W.. +H.. -A +WT<threads> +MV3.7 -D +FN +O/dev/null
 # and takes the median of POV-Ray's own "Trace Time" (its render statistics on stderr: tracing
 # only, without parsing and bounding), then runs
-#     sightline bench SCENE --sizes WxH --threads THREADS --frames FRAMES --json ...
-# (whose frame times likewise exclude loading and BVH building) and prints one line:
+#     sightline bench SCENE --static --sizes WxH --threads THREADS --frames FRAMES --json ...
+# (--static: the scene's own camera, the image POV-Ray renders, not the default orbit; its frame
+# times likewise exclude loading and BVH building) and prints one line:
 #     scene=... size=... threads=... max_depth=... povray_trace_ms=... sightline_median_ms=...
 #     ratio=...
 # where ratio = povray_trace_ms / sightline_median_ms (> 1: sightline is faster).
@@ -79,7 +80,7 @@ done
 povMedian=$(printf '%s\n' "${povMs[@]}" | sort -g |
     awk '{ v[NR] = $1 } END { if (NR % 2) print v[(NR + 1) / 2]; else printf "%.3f\n", (v[NR / 2] + v[NR / 2 + 1]) / 2 }')
 
-"$sightline" bench "$benchScene" --sizes "$size" --threads "$threads" --frames "$frames" \
+"$sightline" bench "$benchScene" --static --sizes "$size" --threads "$threads" --frames "$frames" \
     --json "$tmp/bench.json" > /dev/null 2> "$tmp/bench.err" || {
     echo "$0: sightline bench failed:" >&2
     cat "$tmp/bench.err" >&2

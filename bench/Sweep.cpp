@@ -1,0 +1,194 @@
+#include "bench/Sweep.h"
+
+#include "core/SceneError.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace sightline {
+
+const char* sweepGeneratorName(SweepGenerator g) {
+    switch (g) {
+    case SweepGenerator::Spheres:
+        return "spheres";
+    case SweepGenerator::Triangles:
+        return "triangles";
+    case SweepGenerator::Polyhedra:
+        return "polyhedra";
+    }
+    return "?";
+}
+
+std::optional<SweepGenerator> parseSweepGenerator(const std::string& name) {
+    for (SweepGenerator g :
+         {SweepGenerator::Spheres, SweepGenerator::Triangles, SweepGenerator::Polyhedra}) {
+        if (name == sweepGeneratorName(g)) {
+            return g;
+        }
+    }
+    return std::nullopt;
+}
+
+SweepRange parseSweepSpec(const std::string& text) {
+    long long lo = 0, hi = 0;
+    int used = 0;
+    if (std::sscanf(text.c_str(), "objects=%lld..%lld%n", &lo, &hi, &used) != 2 ||
+        used != int(text.size()) || lo < 1 || hi < lo || hi > kMaxSweepObjects) {
+        throw InputError("--sweep: '" + text + "' is not objects=LO..HI with 1 <= LO <= HI <= " +
+                         std::to_string(kMaxSweepObjects));
+    }
+    return {lo, hi};
+}
+
+std::vector<long long> sweepCounts(const SweepRange& range, int perDecade) {
+    std::vector<long long> out{range.lo};
+    const int steps = std::max(perDecade, 1);
+    for (int i = 1;; ++i) {
+        const double x = double(range.lo) * std::pow(10.0, double(i) / steps);
+        if (!(x < double(range.hi))) {
+            break;
+        }
+        const long long n = std::llround(x);
+        if (n > out.back() && n < range.hi) {
+            out.push_back(n);
+        }
+    }
+    if (range.hi > out.back()) {
+        out.push_back(range.hi);
+    }
+    return out;
+}
+
+namespace {
+
+// A uniformly random rotation: a unit quaternion from three uniforms (Shoemake 1992).
+Transform randomRotation(std::mt19937& rng) {
+    std::uniform_real_distribution<double> u(0, 1);
+    const double u1 = u(rng), u2 = 2 * kPi * u(rng), u3 = 2 * kPi * u(rng);
+    const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+    const double w = a * std::sin(u2), x = a * std::cos(u2), y = b * std::sin(u3),
+                 z = b * std::cos(u3);
+    // Axis-angle of the quaternion (w, x, y, z).
+    const double angle = 2 * std::acos(std::clamp(w, -1.0, 1.0));
+    const Vec3d axis(x, y, z);
+    return glm::length(axis) > 1e-12 ? Transform::rotate(axis, angle * 180 / kPi) : Transform{};
+}
+
+} // namespace
+
+Scene generateSweepScene(SweepGenerator g, long long n, int width, int height, std::uint32_t seed) {
+    Scene s;
+    s.width = width;
+    s.height = height;
+    s.camera.eye = {0, 0, -4.5};
+    s.camera.lookAt = {0, 0, 0};
+    s.camera.fovY = 45;
+    s.background = {0.05, 0.05, 0.1};
+    s.maxDepth = 0;
+    s.lights.push_back({Vec3d(-3, 5, -6), Vec3d(1)});
+    s.materials.push_back(Material{});
+    std::mt19937 rng(seed + std::uint32_t(g) * 7919u);
+    std::uniform_real_distribution<double> pos(-1, 1);
+    std::uniform_real_distribution<double> unit(0.5, 1);
+    // Every object's size ∝ N^(−1/3), so N objects fill the same fraction of the cube: about
+    // 11% for spheres ((4/3)π·0.6³ / 8).
+    const double r = 0.6 / std::cbrt(double(n));
+    if (g == SweepGenerator::Triangles) {
+        auto mesh = std::make_shared<TriangleMesh>();
+        mesh->positions.reserve(std::size_t(3 * n));
+        mesh->triangles.reserve(std::size_t(n));
+        for (long long i = 0; i < n; ++i) {
+            const Vec3d c(pos(rng), pos(rng), pos(rng));
+            const auto base = std::uint32_t(mesh->positions.size());
+            for (int v = 0; v < 3; ++v) {
+                const Vec3d d(pos(rng), pos(rng), pos(rng));
+                mesh->positions.push_back(Vec3f(c + 1.5 * r * d));
+            }
+            mesh->triangles.push_back({base, base + 1, base + 2});
+        }
+        SceneObject o;
+        o.shape = MeshShape{mesh, "generated", false};
+        o.name = "triangles";
+        s.objects.push_back(std::move(o));
+        return s;
+    }
+    s.objects.reserve(std::size_t(n));
+    for (long long i = 0; i < n; ++i) {
+        const Vec3d c(pos(rng), pos(rng), pos(rng));
+        SceneObject o;
+        if (g == SweepGenerator::Spheres) {
+            o.shape = SphereShape{c, r};
+        } else {
+            // A convex polyhedron: a box with random half-extents in [r/2, r], randomly turned.
+            const Vec3d half = r * Vec3d(unit(rng), unit(rng), unit(rng));
+            o.shape = BoxShape{Box3d{-half, half}};
+            o.renderFromObject = randomRotation(rng).then(Transform::translate(c));
+        }
+        s.objects.push_back(std::move(o));
+    }
+    return s;
+}
+
+double PowerFit::countAt(double t) const {
+    if (points < 2 || !(k > 0) || !(c > 0) || !(t > 0)) {
+        return 0;
+    }
+    return std::pow(t / c, 1.0 / k);
+}
+
+PowerFit fitPowerLaw(const std::vector<double>& counts, const std::vector<double>& times) {
+    PowerFit fit;
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < std::min(counts.size(), times.size()); ++i) {
+        if (counts[i] > 0 && times[i] > 0 && std::isfinite(times[i])) {
+            x.push_back(std::log(counts[i]));
+            y.push_back(std::log(times[i]));
+        }
+    }
+    const double m = double(x.size());
+    if (x.size() < 2) {
+        return fit;
+    }
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        mx += x[i];
+        my += y[i];
+    }
+    mx /= m;
+    my /= m;
+    double sxx = 0, sxy = 0, syy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        sxx += (x[i] - mx) * (x[i] - mx);
+        sxy += (x[i] - mx) * (y[i] - my);
+        syy += (y[i] - my) * (y[i] - my);
+    }
+    if (!(sxx > 0)) {
+        return fit; // all N equal: no slope
+    }
+    fit.points = int(x.size());
+    fit.k = sxy / sxx;
+    fit.c = std::exp(my - fit.k * mx);
+    fit.r2 = syy > 0 ? std::min(1.0, (sxy * sxy) / (sxx * syy)) : 1.0;
+    return fit;
+}
+
+long long largestWithin(const std::vector<long long>& counts, const std::vector<double>& times,
+                        double budget) {
+    std::vector<std::pair<long long, double>> byCount;
+    for (std::size_t i = 0; i < std::min(counts.size(), times.size()); ++i) {
+        byCount.emplace_back(counts[i], times[i]);
+    }
+    std::sort(byCount.begin(), byCount.end());
+    long long best = 0;
+    for (const auto& [n, t] : byCount) {
+        if (!(t <= budget)) {
+            break;
+        }
+        best = n;
+    }
+    return best;
+}
+
+} // namespace sightline

@@ -1,0 +1,58 @@
+// The complexity sweep of `sightline bench --sweep objects=LO..HI`: generated scenes of N random
+// objects (spheres, triangles or convex polyhedra) for N in a geometric series, and the fit of
+// the cost exponent k in t ≈ c·N^k — the empirical form of Sutherland, Sproull and Schumacker's
+// 1974 characterization of hidden-surface algorithms by how their cost grows with the scene.
+#pragma once
+
+#include "core/Scene.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sightline {
+
+enum class SweepGenerator { Spheres, Triangles, Polyhedra };
+
+const char* sweepGeneratorName(SweepGenerator g); // "spheres", "triangles", "polyhedra"
+std::optional<SweepGenerator> parseSweepGenerator(const std::string& name);
+
+struct SweepRange {
+    long long lo = 100;
+    long long hi = 100000;
+};
+
+// "objects=LO..HI" with 1 <= LO <= HI <= kMaxSweepObjects; throws InputError naming --sweep.
+constexpr long long kMaxSweepObjects = 10000000;
+SweepRange parseSweepSpec(const std::string& text);
+
+// LO, then LO·10^(i/perDecade) rounded, ..., always ending with HI; strictly increasing.
+std::vector<long long> sweepCounts(const SweepRange& range, int perDecade);
+
+// N random objects of the kind `g` in the cube [−1, 1]³, sized so that the fraction of the
+// cube they fill stays the same for every N (a sphere's radius ∝ N^(−1/3)), seen by a camera at
+// (0, 0, −4.5) looking at the origin, lit by one point light, with no reflection or refraction.
+// Triangles form one mesh object of N triangles. The same (g, n, seed) gives the same scene.
+Scene generateSweepScene(SweepGenerator g, long long n, int width, int height,
+                         std::uint32_t seed = 1974);
+
+// Least squares on (log N, log t): log t = log c + k·log N. Needs at least two distinct N and
+// positive times; otherwise `points` < 2 and k = c = 0.
+struct PowerFit {
+    double k = 0;
+    double c = 0;  // t(1), in the unit of the times
+    double r2 = 0; // coefficient of determination of the log-log fit
+    int points = 0;
+    // The N at which the fitted t(N) reaches `t`, or 0 without a fit or for k <= 0.
+    double countAt(double t) const;
+};
+PowerFit fitPowerLaw(const std::vector<double>& counts, const std::vector<double>& times);
+
+// The largest counts[i] such that it and every smaller count have times within `budget` (0 if
+// the smallest is over): a larger N that happens to pass after a smaller one failed does not
+// count, so one lucky frame cannot move the answer up. The counts need not be sorted.
+long long largestWithin(const std::vector<long long>& counts, const std::vector<double>& times,
+                        double budget);
+
+} // namespace sightline
