@@ -17,8 +17,8 @@
 // The raster kernels have their own files (Raster*). Bench files already covered elsewhere:
 // RayThroughput.cpp (native against Embree on the scene files).
 //
-//     build/bench/sightline-micro --benchmark_filter=Kernel --benchmark_min_time=0.05 \
-//         --benchmark_format=json > kernels.json
+//     build/bench/sightline-micro --benchmark_filter=Kernel --benchmark_min_time=0.05
+//         --benchmark_format=json > kernels.json      (one command line)
 #include "bench/Sweep.h"
 #include "core/Scene.h"
 #include "raytrace/FastIntersector.h"
@@ -65,6 +65,7 @@ struct OneObject {
 
     explicit OneObject(SceneObject object) {
         scene.camera.eye = {0, 0, -4};
+        scene.materials.push_back(Material{}); // material 0, the default
         scene.objects.push_back(std::move(object));
         geometry.build(scene);
         seed.build(scene, geometry);
