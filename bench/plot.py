@@ -33,7 +33,11 @@ def label(result):
     method = result["method"]
     if result.get("rt_path") not in (None, "fast"):
         method += "/" + result["rt_path"]
-    return "%s %s %s" % (scene, method, result["size"])
+    text = "%s %s %s" % (scene, method, result["size"])
+    animation = {"default-orbit": "orbit", "scene": "animated", "static": "static"}
+    if result.get("animation") in animation:
+        text += " [%s]" % animation[result["animation"]]
+    return text
 
 
 def budget_lines(ax, horizontal=True):
@@ -49,6 +53,7 @@ def plot_frame_times(results, out):
                 label=label(r))
     budget_lines(ax)
     ax.set_xlabel("timed frame")
+    ax.xaxis.get_major_locator().set_params(integer=True)
     ax.set_ylabel("frame time (ms)")
     ax.set_ylim(bottom=0)
     ax.set_title("Frame time per frame")
@@ -129,8 +134,13 @@ def main(argv):
         try:
             with open(path) as f:
                 doc = json.load(f)
-            results += doc["results"]
-            sweeps += doc.get("sweeps", [])
+            found = list(doc["results"])
+            for r in found:
+                for key in ("scene", "method", "size", "frame_ms", "median_ms", "p95_ms",
+                            "p99_ms"):
+                    r[key]  # a KeyError / TypeError names a file that is not a results file
+            results += found
+            sweeps += list(doc.get("sweeps", []))
         except (OSError, ValueError, KeyError, TypeError) as e:
             print("plot.py: %s: not a sightline bench results file (%s)" % (path, e),
                   file=sys.stderr)

@@ -3,7 +3,9 @@
 #
 #     bench/standard_run.sh [OUT_DIR]        (default out/bench)
 #
-# Writes OUT_DIR/*.json (sightline bench results) and OUT_DIR/povray.txt, and prints the tables.
+# Writes OUT_DIR/*.json (sightline bench results), OUT_DIR/povray.txt and the charts in
+# OUT_DIR/plots (frame_times.png, medians.png, sweep.png), and prints the tables. The scenes
+# without an animation are timed along the default camera orbit (docs/cli.md, bench).
 # Run it on an otherwise idle machine; it takes a few minutes.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -36,6 +38,22 @@ echo "== POV-Ray 3.7 side by side (its own 'Trace Time')"
     bench/pov_compare.sh scenes/quadrics.json 640x480 "$threads"
 } | tee "$out/povray.txt"
 
+echo "== complexity sweep: random spheres, triangles, polyhedra, N = 100..100000, 640x480, still camera"
+"$sightline" bench --sweep objects=100..100000 --sizes 640x480 --static \
+    --threads "$threads" --frames 10 --warmup 1 --json "$out/sweep.json"
+
+echo "== animation: the animated scene (objects move: scene rebuilt per frame), 640x480"
+"$sightline" bench scenes/animated.json --sizes 640x480 --threads "$threads" --frames 40 \
+    --json "$out/animated.json"
+
+echo "== charts (bench/plot.py, Debian's python3-matplotlib)"
+/usr/bin/python3 bench/plot.py "$out/whitted.json" "$out/quadrics.json" "$out/large.json" \
+    "$out/animated.json" "$out/sweep.json" --out "$out/plots"
+
 echo "== native against Embree on identical rays (one thread, Google Benchmark)"
 "${MICRO:-$root/build/bench/sightline-micro}" --benchmark_filter=Rays \
     --benchmark_out="$out/rays.json" --benchmark_out_format=json
+
+echo "== ray-casting kernels (one thread, Google Benchmark)"
+"${MICRO:-$root/build/bench/sightline-micro}" --benchmark_filter=Kernel \
+    --benchmark_out="$out/kernels.json" --benchmark_out_format=json

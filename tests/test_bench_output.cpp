@@ -13,8 +13,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <regex>
 #include <sstream>
+
+#include <sys/wait.h>
 
 namespace sightline {
 namespace {
@@ -251,6 +255,36 @@ TEST_F(BenchOutput, VsPovrayRecordsTheRatio) {
                 r["povray_trace_ms"].get<double>() / r["median_ms"].get<double>(), 1e-9);
     EXPECT_EQ(doc["povray"]["runs"], 1);
     EXPECT_NE(doc["povray"]["command"].get<std::string>().find("-A +WT1"), std::string::npos);
+}
+
+// bench/plot.py on a real results file with a sweep: every chart it promises is a PNG.
+TEST_F(BenchOutput, PlotDrawsTheCharts) {
+    if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0) {
+        GTEST_SKIP() << "Debian's python3-matplotlib is not installed";
+    }
+    test::writeText(dir() / "still.json", kStillScene);
+    runBench({(dir() / "still.json").string(), "--sizes", "8x6", "--frames", "3", "--warmup", "0"});
+    std::filesystem::rename(dir() / "out.json", dir() / "still-results.json");
+    runBench({"--sweep", "objects=10..30", "--sweep-scenes", "spheres", "--sizes", "8x6",
+              "--frames", "2", "--warmup", "0"});
+    const std::string command =
+        "/usr/bin/python3 " + std::string(SIGHTLINE_SOURCE_DIR) + "/bench/plot.py " +
+        (dir() / "still-results.json").string() + " " + (dir() / "out.json").string() + " --out " +
+        (dir() / "plots").string() + " > " + (dir() / "plot.txt").string() + " 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << test::readText(dir() / "plot.txt");
+    for (const char* name : {"frame_times.png", "medians.png", "sweep.png"}) {
+        const std::string png = test::readText(dir() / "plots" / name);
+        ASSERT_GT(png.size(), 8u) << name;
+        EXPECT_EQ(png.substr(1, 3), "PNG") << name;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir() / "plots" / "povray.png"));
+    // A file that is not a results file: exit status 2.
+    test::writeText(dir() / "bad.json", "{\"results\": 3}");
+    const std::string bad = "/usr/bin/python3 " + std::string(SIGHTLINE_SOURCE_DIR) +
+                            "/bench/plot.py " + (dir() / "bad.json").string() + " --out " +
+                            (dir() / "plots").string() + " > /dev/null 2>&1";
+    const int status = std::system(bad.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << status;
 }
 
 } // namespace
