@@ -328,6 +328,37 @@ TEST_F(AnimationCli, RenderFramesNamesFilesAndFollowsTheMotion) {
     EXPECT_TRUE(std::filesystem::exists(dir() / "f004.exr"));
 }
 
+TEST_F(AnimationCli, RenderFramesOfAStillSceneFollowTheDefaultOrbit) {
+    const auto scene = dir() / "still.json";
+    test::writeText(scene, R"({
+        "format": "sightline-scene/1",
+        "image": { "width": 64, "height": 48 },
+        "camera": { "eye": [0, 0, -5], "look_at": [0, 0, 0], "fov_y": 45 },
+        "lights": [ { "position": [0, 5, -5] } ],
+        "objects": [ { "type": "sphere", "center": [1, 0, 0], "radius": 0.3 } ]
+    })");
+    const test::CliResult r =
+        test::runCli({"render", scene.string(), "--frames", "30", "--aov", "id", "--threads", "1",
+                      "-o", (dir() / "orbit.exr").string()},
+                     dir());
+    ASSERT_EQ(r.status, 0) << r.err;
+    // Frame 30 at 30 fps: t = 1 s, the eye turned 45° about +y round look_at:
+    // eye = (−5 sin 45°, 0, −5 cos 45°). The sphere's centre in that camera's frame
+    // (f = −eye/|eye|, r = f × up), then the pinhole projection.
+    const double s45 = std::sqrt(0.5);
+    const Vec3d eye(-5 * s45, 0, -5 * s45);
+    const Vec3d f = glm::normalize(-eye);
+    const Vec3d right = glm::normalize(glm::cross(f, Vec3d(0, 1, 0)));
+    const Vec3d rel = Vec3d(1, 0, 0) - eye;
+    const double x = glm::dot(rel, right), z = glm::dot(rel, f);
+    const double tanHalf = std::tan(radians(22.5));
+    const double expectedX = 32 * (1 + x / (z * tanHalf * 64.0 / 48.0));
+    const auto c = idCentroid(dir() / "orbit_0030.exr");
+    EXPECT_NEAR(c[0], expectedX, 0.5);
+    EXPECT_NEAR(c[1], 24, 0.5);
+    EXPECT_NE(r.out.find("default orbit"), std::string::npos) << r.out;
+}
+
 TEST_F(AnimationCli, RenderFramesRejectsBadRanges) {
     const auto scene = dir() / "anim.json";
     test::writeText(scene, animatedSceneText());
