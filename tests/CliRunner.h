@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -100,6 +101,22 @@ inline CliResult runCli(const std::vector<std::string>& args,
     result.out = readText(outPath);
     result.err = readText(errPath);
     return result;
+}
+
+// A run on bad input: exit status 2, exactly one line on stderr that mentions `mention` (the
+// flag or file at fault), nothing on stdout.
+inline void expectBadInput(const std::vector<std::string>& args, const std::string& mention,
+                           const std::filesystem::path& captureDir) {
+    const CliResult r = runCli(args, captureDir);
+    std::string command;
+    for (const std::string& a : args) {
+        command += a + " ";
+    }
+    SCOPED_TRACE(command);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
 }
 
 } // namespace sightline::test

@@ -214,11 +214,7 @@ TEST_F(RasterEncodingCli, BadInputExitsTwoWithOneLine) {
     for (const auto& c : cases) {
         std::vector<std::string> args{"raster", "encode"};
         args.insert(args.end(), c.args.begin(), c.args.end());
-        const auto r = test::runCli(args, dir());
-        EXPECT_EQ(r.status, 2) << c.flag << ": " << r.err;
-        EXPECT_TRUE(r.out.empty()) << c.flag;
-        EXPECT_NE(r.err.find(c.flag), std::string::npos) << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        test::expectBadInput(args, c.flag, dir());
     }
 }
 

@@ -34,12 +34,7 @@ protected:
     void bad(const std::vector<std::string>& args, const std::string& mention) {
         std::vector<std::string> full{"raster"};
         full.insert(full.end(), args.begin(), args.end());
-        const auto r = test::runCli(full, dir());
-        SCOPED_TRACE(args.empty() ? "" : args[0] + " ... " + mention);
-        EXPECT_EQ(r.status, 2) << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
-        EXPECT_EQ(r.out, "");
+        test::expectBadInput(full, mention, dir());
     }
 };
 
