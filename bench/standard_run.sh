@@ -15,7 +15,11 @@ threads=${THREADS:-2}
 mkdir -p "$out"
 cd "$root"
 
-echo "== whitted: fast and seed paths, 640x480 and 1280x720, $threads threads"
+echo "== whitted with its own camera (the #3 target): fast and seed paths, 640x480 and 1280x720"
+"$sightline" bench scenes/whitted.json --static --rt-path fast,seed --sizes 640x480,1280x720 \
+    --threads "$threads" --frames 40 --json "$out/whitted-static.json"
+
+echo "== whitted along the default camera orbit: fast and seed paths, 640x480 and 1280x720"
 "$sightline" bench scenes/whitted.json --rt-path fast,seed --sizes 640x480,1280x720 \
     --threads "$threads" --frames 40 --json "$out/whitted.json" --csv "$out/whitted.csv"
 
@@ -57,3 +61,13 @@ echo "== native against Embree on identical rays (one thread, Google Benchmark)"
 echo "== ray-casting kernels (one thread, Google Benchmark)"
 "${MICRO:-$root/build/bench/sightline-micro}" --benchmark_filter=Kernel \
     --benchmark_out="$out/kernels.json" --benchmark_out_format=json
+
+echo "== 2D raster algorithms beside cairo (one thread, Google Benchmark)"
+"${MICRO:-$root/build/bench/sightline-micro}" --benchmark_filter=Raster \
+    --benchmark_min_time=0.2 --benchmark_out="$out/raster.json" --benchmark_out_format=json
+
+echo "== tile size: whitted at 640x480, still camera, tiles of 8, 16, 32 and 64 pixels"
+for tile in 8 16 32 64; do
+    "$sightline" bench scenes/whitted.json --sizes 640x480 --static --tile "$tile" \
+        --threads "$threads" --frames 20 --json "$out/tile-$tile.json" | tail -n 1
+done
