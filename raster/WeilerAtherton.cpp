@@ -71,6 +71,7 @@ struct Node {
     long double x = 0; // grid coordinates
     long double y = 0;
     bool vertex = false;          // an input vertex (grid point) rather than a crossing
+    GridPoint grid;               // the vertex, when `vertex`
     std::vector<Spoke> spokes[2]; // boundary directions of the subject (0) and the clip (1)
 };
 
@@ -186,6 +187,7 @@ private:
             n.x = static_cast<long double>(g.x);
             n.y = static_cast<long double>(g.y);
             n.vertex = true;
+            n.grid = g;
             m_nodes.push_back(n);
         }
         return it->second;
@@ -273,8 +275,27 @@ private:
         }
     }
 
+    // Rings of one region may touch in a point (a hole touching the outer boundary): that
+    // vertex becomes a node of the other ring's edge too, so the walk can part there.
+    void ringTouches(int polygon) {
+        for (EdgeRef& e : m_edges[polygon]) {
+            for (std::size_t r = 0; r < m_rings[polygon].size(); ++r) {
+                if (int(r) == e.ring) {
+                    continue;
+                }
+                for (const GridPoint& v : m_rings[polygon][r]) {
+                    if (orient(e.a, e.b, v) == 0 && strictlyBetween(e.a, e.b, v)) {
+                        insertVertex(polygon, e, v);
+                    }
+                }
+            }
+        }
+    }
+
     // #19 step 3: all intersections of subject and clip edges, exactly.
     void findIntersections() {
+        ringTouches(0);
+        ringTouches(1);
         for (EdgeRef& e : m_edges[0]) {
             const i64 exMin = std::min(e.a.x, e.b.x), exMax = std::max(e.a.x, e.b.x);
             const i64 eyMin = std::min(e.a.y, e.b.y), eyMax = std::max(e.a.y, e.b.y);
@@ -385,8 +406,8 @@ private:
             const Node& n = m_nodes[std::size_t(piece.from)];
             const auto& spokes = n.spokes[other];
             if (spokes.empty()) {
-                const GridPoint g = m_edges[polygon][std::size_t(piece.edge)].a;
-                piece.side = vertexInside(g, other) ? Side::Inside : Side::Outside;
+                // Off the other boundary: only input vertices (crossings lie on both).
+                piece.side = vertexInside(n.grid, other) ? Side::Inside : Side::Outside;
                 continue;
             }
             // On the other boundary at the start: a spoke along the piece makes it shared;

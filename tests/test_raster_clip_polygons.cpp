@@ -1,0 +1,473 @@
+// Polygon clipping (#17-#19): Sutherland-Hodgman and Weiler-Atherton, inner and outer, against
+// Boost.Geometry intersection / difference (area and number of polygons), on hand-picked cases
+// (inside, outside, surrounding, coinciding, touching at a vertex, sharing edges, vertices on
+// edges, holes) and on seeded random polygons with integer vertices, where vertices on edges and
+// collinear overlaps happen all the time.
+#include "raster/ClipAlgorithms.h"
+
+#include <gtest/gtest.h>
+
+// Boost 1.74's rescale policy (inside bg::intersection / difference) trips GCC 12's
+// -Wmaybe-uninitialized in Release builds: a false positive in the library, silenced for this
+// file only.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/geometry.hpp>
+#include <boost/geometry/geometries/multi_polygon.hpp>
+#include <boost/geometry/geometries/point_xy.hpp>
+#include <boost/geometry/geometries/polygon.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+namespace sightline {
+namespace {
+
+namespace bg = boost::geometry;
+using BPoint = bg::model::d2::point_xy<double>;
+using BPolygon = bg::model::polygon<BPoint>; // clockwise outer, counter-clockwise holes, closed
+using BMulti = bg::model::multi_polygon<BPolygon>;
+
+BPolygon toBoost(const PolygonWithHoles& p) {
+    BPolygon b;
+    for (const Vec2d& v : p.outer) {
+        bg::append(b.outer(), BPoint(v.x, v.y));
+    }
+    for (const Polygon2d& h : p.holes) {
+        b.inners().emplace_back();
+        for (const Vec2d& v : h) {
+            bg::append(b.inners().back(), BPoint(v.x, v.y));
+        }
+    }
+    bg::correct(b);
+    return b;
+}
+
+double ringArea(const Polygon2d& r) {
+    return signedArea(r);
+}
+
+double setArea(const PolygonSet& s) {
+    double a = 0;
+    for (const PolygonWithHoles& p : s) {
+        a += std::abs(ringArea(p.outer));
+        for (const Polygon2d& h : p.holes) {
+            a -= std::abs(ringArea(h));
+        }
+    }
+    return a;
+}
+
+// Outer rings clockwise, holes counter-clockwise (#19), no NaN.
+void expectNotesOrientation(const PolygonSet& s, const std::string& what) {
+    for (const PolygonWithHoles& p : s) {
+        EXPECT_LT(ringArea(p.outer), 0) << what << ": outer ring not clockwise";
+        for (const Polygon2d& h : p.holes) {
+            EXPECT_GT(ringArea(h), 0) << what << ": hole not counter-clockwise";
+        }
+        for (const Vec2d& v : p.outer) {
+            EXPECT_TRUE(std::isfinite(v.x) && std::isfinite(v.y)) << what;
+        }
+    }
+}
+
+struct Reference {
+    double area = 0;
+    std::size_t count = 0;
+};
+
+Reference boostClip(const PolygonWithHoles& subject, const PolygonWithHoles& clip, bool outer) {
+    BMulti out;
+    if (outer) {
+        bg::difference(toBoost(subject), toBoost(clip), out);
+    } else {
+        bg::intersection(toBoost(subject), toBoost(clip), out);
+    }
+    Reference r;
+    for (const BPolygon& p : out) {
+        const double a = bg::area(p);
+        if (a != 0) { // Boost may keep a zero-area sliver
+            r.area += a;
+            ++r.count;
+        }
+    }
+    return r;
+}
+
+// Area within `relTol` of Boost's (relative to the inputs' areas, so an empty result is judged
+// on the same scale) and, where `compareCount`, the same number of polygons.
+void expectLikeBoost(const PolygonSet& got, const PolygonWithHoles& subject,
+                     const PolygonWithHoles& clip, bool outer, bool compareCount, double relTol,
+                     const std::string& what) {
+    const Reference ref = boostClip(subject, clip, outer);
+    const double scale = std::abs(bg::area(toBoost(subject))) + std::abs(bg::area(toBoost(clip)));
+    EXPECT_NEAR(setArea(got), ref.area, relTol * scale) << what;
+    if (compareCount) {
+        EXPECT_EQ(got.size(), ref.count) << what;
+    }
+    expectNotesOrientation(got, what);
+}
+
+PolygonWithHoles rect(double x0, double y0, double x1, double y1) {
+    return {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+}
+
+PolygonWithHoles reversed(PolygonWithHoles p) {
+    std::reverse(p.outer.begin(), p.outer.end());
+    for (Polygon2d& h : p.holes) {
+        std::reverse(h.begin(), h.end());
+    }
+    return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hand-picked cases: expected areas and counts from geometry, and Boost as a second opinion.
+
+struct HandCase {
+    const char* name;
+    PolygonWithHoles subject;
+    PolygonWithHoles clip;
+    double innerArea;
+    std::size_t innerCount;
+    double outerArea;
+    std::size_t outerCount;
+    std::size_t outerHoles; // holes in the outer result, all polygons together
+};
+
+std::vector<HandCase> handCases() {
+    const PolygonWithHoles square = rect(0, 0, 4, 4);
+    const PolygonWithHoles u{{{0, 0}, {6, 0}, {6, 6}, {4, 6}, {4, 2}, {2, 2}, {2, 6}, {0, 6}}, {}};
+    const PolygonWithHoles ring{{{0, 0}, {10, 0}, {10, 10}, {0, 10}},
+                                {{{3, 3}, {7, 3}, {7, 7}, {3, 7}}}};
+    return {
+        {"overlapping squares", square, rect(2, 2, 6, 6), 4, 1, 12, 1, 0},
+        {"subject inside the window", rect(1, 1, 3, 3), square, 4, 1, 0, 0, 0},
+        {"subject outside the window", rect(5, 5, 7, 7), square, 0, 0, 4, 1, 0},
+        {"subject surrounds the window", square, rect(1, 1, 3, 3), 4, 1, 12, 1, 1},
+        {"coinciding polygons", square, square, 16, 1, 0, 0, 0},
+        {"coinciding, opposite orientation", square, reversed(square), 16, 1, 0, 0, 0},
+        {"sharing an edge from outside", rect(4, 0, 8, 4), square, 0, 0, 16, 1, 0},
+        {"sharing part of an edge", rect(4, 1, 8, 3), square, 0, 0, 8, 1, 0},
+        {"touching at a vertex", rect(4, 4, 6, 6), square, 0, 0, 4, 1, 0},
+        {"window is the left half (shared edges, same direction)", square, rect(0, 0, 2, 4), 8, 1,
+         8, 1, 0},
+        {"window inside, touching the boundary from inside", square, rect(0, 1, 2, 3), 4, 1, 12, 1,
+         0},
+        {"triangle vertex on the window edge, outside",
+         {{{2, 4}, {3, 6}, {1, 6}}, {}},
+         square,
+         0,
+         0,
+         2,
+         1,
+         0},
+        {"triangle vertex on the window edge, inside",
+         {{{2, 4}, {3, 2}, {1, 2}}, {}},
+         square,
+         2,
+         1,
+         0,
+         0,
+         0},
+        {"edge through two window corners",
+         {{{-2, -2}, {6, 6}, {-2, 6}}, {}},
+         square,
+         8,
+         1,
+         24,
+         1,
+         0},
+        {"diamond with vertices on all four edges",
+         {{{2, 0}, {4, 2}, {2, 4}, {0, 2}}, {}},
+         square,
+         8,
+         1,
+         0,
+         0,
+         0},
+        {"square minus inscribed diamond",
+         square,
+         {{{2, 0}, {4, 2}, {2, 4}, {0, 2}}, {}},
+         8,
+         1,
+         8,
+         4,
+         0},
+        {"bar across a U-shaped window: two pieces", rect(-1, 3, 7, 5), u, 8, 2, 8, 3, 0},
+        {"U-shaped subject, bar window", u, rect(-1, 3, 7, 5), 8, 2, 20, 3, 0},
+        {"U against its own notch (shared edges, opposite direction)", u, rect(2, 2, 4, 6), 0, 0,
+         28, 1, 0},
+        {"window covers the hole of the subject", ring, rect(2, 2, 8, 8), 20, 1, 64, 1, 1},
+        {"window inside the hole", ring, rect(4, 4, 6, 6), 0, 0, 84, 1, 1},
+        {"window across the ring", ring, rect(-1, 4, 11, 6), 12, 2, 72, 2, 0},
+        {"subject in the window's hole", rect(4, 4, 6, 6), ring, 0, 0, 4, 1, 0},
+    };
+}
+
+TEST(RasterClipPolygons, WeilerAthertonHandCases) {
+    for (const HandCase& c : handCases()) {
+        for (int variant = 0; variant < 4; ++variant) {
+            const PolygonWithHoles s = variant & 1 ? reversed(c.subject) : c.subject;
+            const PolygonWithHoles w = variant & 2 ? reversed(c.clip) : c.clip;
+            const std::string what = std::string(c.name) + " variant " + std::to_string(variant);
+            const PolygonSet inner = weilerAtherton(s, w, false);
+            EXPECT_NEAR(setArea(inner), c.innerArea, 1e-12) << what;
+            EXPECT_EQ(inner.size(), c.innerCount) << what;
+            expectLikeBoost(inner, s, w, false, true, 1e-9, what + " inner vs boost");
+            const PolygonSet outer = weilerAtherton(s, w, true);
+            EXPECT_NEAR(setArea(outer), c.outerArea, 1e-12) << what;
+            EXPECT_EQ(outer.size(), c.outerCount) << what;
+            std::size_t holes = 0;
+            for (const auto& p : outer) {
+                holes += p.holes.size();
+            }
+            EXPECT_EQ(holes, c.outerHoles) << what;
+            expectLikeBoost(outer, s, w, true, true, 1e-9, what + " outer vs boost");
+        }
+    }
+}
+
+TEST(RasterClipPolygons, WeilerAthertonTraceEntriesAndLists) {
+    ClipTrace trace;
+    weilerAtherton(rect(0, 0, 4, 4), rect(2, 2, 6, 6), false, &trace);
+    int crossings = 0, entries = 0, rings = 0;
+    std::string lists;
+    for (const TraceStep& s : trace) {
+        crossings += s.step == "intersection";
+        entries += s.step == "entry point";
+        if (s.step == "ring") {
+            ++rings;
+            lists = s.labels[0].second;
+        }
+    }
+    EXPECT_EQ(crossings, 2);
+    EXPECT_EQ(entries, 1);
+    EXPECT_EQ(rings, 1);
+    EXPECT_NE(lists.find('S'), std::string::npos); // walked the subject list ...
+    EXPECT_NE(lists.find('C'), std::string::npos); // ... and the clip list
+}
+
+TEST(RasterClipPolygons, WeilerAthertonBadInputEndsInAnErrorOrAResult) {
+    EXPECT_THROW(weilerAtherton({{{0, 0}, {1, 1}, {2, 2}}, {}}, rect(0, 0, 1, 1), false),
+                 std::invalid_argument);
+    EXPECT_THROW(weilerAtherton(rect(0, 0, 1, 1), {{{0, 0}, {1, 0}}, {}}, true),
+                 std::invalid_argument);
+    // A self-intersecting bow tie is outside the contract; the walk is bounded, so it returns
+    // or throws, it does not hang.
+    const PolygonWithHoles bowtie{{{0, 0}, {4, 4}, {4, 0}, {0, 5}}, {}};
+    for (const bool outer : {false, true}) {
+        try {
+            weilerAtherton(bowtie, rect(1, -1, 3, 5), outer);
+        } catch (const std::runtime_error&) {
+        }
+    }
+    // Zero area (the symmetric bow tie) is refused outright.
+    EXPECT_THROW(weilerAtherton({{{0, 0}, {4, 4}, {4, 0}, {0, 4}}, {}}, rect(1, -1, 3, 5), false),
+                 std::invalid_argument);
+}
+
+TEST(RasterClipPolygons, SutherlandHodgmanHandCases) {
+    for (const HandCase& c : handCases()) {
+        const ConvexityReport rep = analyzeConvexity(c.clip.outer);
+        if (rep.shape != PolygonShape::Convex || !c.clip.holes.empty() ||
+            !c.subject.holes.empty()) {
+            continue;
+        }
+        for (int variant = 0; variant < 4; ++variant) {
+            const PolygonWithHoles s = variant & 1 ? reversed(c.subject) : c.subject;
+            const PolygonWithHoles w = variant & 2 ? reversed(c.clip) : c.clip;
+            const std::string what = std::string(c.name) + " variant " + std::to_string(variant);
+            const ConvexWindow window(w.outer);
+            const Polygon2d inner = sutherlandHodgman(s.outer, window);
+            EXPECT_NEAR(std::abs(ringArea(inner)), c.innerArea, 1e-12) << what;
+            if (analyzeConvexity(s.outer).shape == PolygonShape::Convex) {
+                EXPECT_EQ(inner.empty() ? 0u : 1u, c.innerCount) << what;
+            }
+            if (!inner.empty()) {
+                EXPECT_LT(ringArea(inner), 0) << what << ": not clockwise";
+            }
+            const PolygonSet outer = sutherlandHodgmanOuter(s.outer, window);
+            EXPECT_NEAR(setArea(outer), c.outerArea, 1e-12) << what;
+            expectNotesOrientation(outer, what);
+        }
+    }
+}
+
+TEST(RasterClipPolygons, SutherlandHodgmanTraceCases) {
+    ClipTrace trace;
+    sutherlandHodgman({{0, 0}, {4, 0}, {4, 4}, {0, 4}}, ConvexWindow::fromRect({2, 2, 6, 6}),
+                      &trace);
+    std::set<std::string> cases;
+    for (const TraceStep& s : trace) {
+        for (const auto& [k, v] : s.labels) {
+            if (k == "case") {
+                cases.insert(v);
+            }
+        }
+    }
+    EXPECT_EQ(cases.size(), 4u); // all four cases of the notes' figure occur
+}
+
+// ---------------------------------------------------------------------------------------------
+// Seeded random cases
+
+Polygon2d randomStar(std::mt19937& rng, int n, double cx, double cy, int rMin, int rMax) {
+    std::uniform_real_distribution<double> angle(0, 2 * kPi);
+    std::uniform_int_distribution<int> radius(rMin, rMax);
+    std::vector<double> angles(static_cast<std::size_t>(n));
+    for (double& a : angles) {
+        a = angle(rng);
+    }
+    std::sort(angles.begin(), angles.end());
+    Polygon2d p;
+    for (const double a : angles) {
+        const double r = radius(rng);
+        const Vec2d v(std::round(cx + r * std::cos(a)), std::round(cy + r * std::sin(a)));
+        if (p.empty() || p.back() != v) {
+            p.push_back(v);
+        }
+    }
+    while (p.size() > 1 && p.back() == p.front()) {
+        p.pop_back();
+    }
+    return p;
+}
+
+bool valid(const PolygonWithHoles& p) {
+    if (p.outer.size() < 3) {
+        return false;
+    }
+    for (const Polygon2d& h : p.holes) {
+        if (h.size() < 3) {
+            return false;
+        }
+    }
+    const BPolygon b = toBoost(p);
+    return bg::is_valid(b) && bg::area(b) > 0;
+}
+
+PolygonWithHoles randomRegion(std::mt19937& rng, bool allowHole) {
+    std::uniform_int_distribution<int> centre(-6, 6);
+    PolygonWithHoles p;
+    const double cx = centre(rng), cy = centre(rng);
+    p.outer = randomStar(rng, 3 + int(rng() % 10), cx, cy, 6, 16);
+    if (allowHole && rng() % 3 == 0) {
+        p.holes.push_back(randomStar(rng, 3 + int(rng() % 5), cx, cy, 1, 4));
+    }
+    if (rng() % 2 == 0) {
+        p = reversed(p);
+    }
+    return p;
+}
+
+TEST(RasterClipPolygons, WeilerAthertonRandomAgainstBoost) {
+    std::mt19937 rng(1901);
+    int tested = 0;
+    for (int iter = 0; iter < 3000; ++iter) {
+        const PolygonWithHoles s = randomRegion(rng, true);
+        const PolygonWithHoles c = randomRegion(rng, true);
+        if (!valid(s) || !valid(c)) {
+            continue;
+        }
+        for (const bool outer : {false, true}) {
+            const PolygonSet got = weilerAtherton(s, c, outer);
+            expectLikeBoost(got, s, c, outer, true, 1e-9,
+                            std::string(outer ? "outer" : "inner") + " case " +
+                                std::to_string(iter));
+        }
+        ++tested;
+    }
+    EXPECT_GT(tested, 2000);
+}
+
+// Arbitrary doubles. Boost 1.74 rescales doubles to an integer grid inside its overlay, which
+// costs it about 1e-7 of relative area here, so Boost judges the polygon count and the area to
+// 1e-6; the area to 1e-9 comes from an independent route: the clip region split into convex
+// pieces (#17), the subject clipped by each with Sutherland-Hodgman (#18), the areas summed
+// (difference: the subject's area minus that).
+TEST(RasterClipPolygons, WeilerAthertonRandomDoublesAgainstBoost) {
+    std::mt19937 rng(1902);
+    std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+    int tested = 0;
+    for (int iter = 0; iter < 1000; ++iter) {
+        PolygonWithHoles s = randomRegion(rng, false);
+        PolygonWithHoles c = randomRegion(rng, false);
+        for (PolygonWithHoles* p : {&s, &c}) {
+            for (Vec2d& v : p->outer) {
+                v += Vec2d(jitter(rng), jitter(rng));
+            }
+        }
+        if (!valid(s) || !valid(c)) {
+            continue;
+        }
+        double viaSplit = 0;
+        for (const Polygon2d& piece : splitIntoConvex(c.outer)) {
+            viaSplit += std::abs(signedArea(sutherlandHodgman(s.outer, ConvexWindow(piece))));
+        }
+        const double scale = std::abs(signedArea(s.outer)) + std::abs(signedArea(c.outer));
+        for (const bool outer : {false, true}) {
+            const std::string what =
+                std::string(outer ? "outer" : "inner") + " case " + std::to_string(iter);
+            const PolygonSet got = weilerAtherton(s, c, outer);
+            const double expected = outer ? std::abs(signedArea(s.outer)) - viaSplit : viaSplit;
+            EXPECT_NEAR(setArea(got), expected, 1e-9 * scale) << what;
+            expectLikeBoost(got, s, c, outer, true, 1e-6, what);
+        }
+        ++tested;
+    }
+    EXPECT_GT(tested, 800);
+}
+
+TEST(RasterClipPolygons, SutherlandHodgmanRandomAgainstBoost) {
+    std::mt19937 rng(1801);
+    std::uniform_int_distribution<int> coord(-14, 14);
+    int tested = 0;
+    for (int iter = 0; iter < 3000; ++iter) {
+        PolygonWithHoles s = randomRegion(rng, false);
+        bg::model::multi_point<BPoint> points;
+        for (int i = 0; i < 7; ++i) {
+            bg::append(points, BPoint(coord(rng), coord(rng)));
+        }
+        BPolygon hull;
+        bg::convex_hull(points, hull);
+        PolygonWithHoles c;
+        for (std::size_t i = 0; i + 1 < hull.outer().size(); ++i) {
+            c.outer.emplace_back(hull.outer()[i].x(), hull.outer()[i].y());
+        }
+        if (rng() % 2 == 0) {
+            c = reversed(c);
+        }
+        if (!valid(s) || !valid(c) || analyzeConvexity(c.outer).shape != PolygonShape::Convex) {
+            continue;
+        }
+        const ConvexWindow window(c.outer);
+        const bool convexSubject = analyzeConvexity(s.outer).shape == PolygonShape::Convex;
+        const Polygon2d inner = sutherlandHodgman(s.outer, window);
+        PolygonSet innerSet;
+        if (!inner.empty()) {
+            innerSet.push_back({inner, {}});
+        }
+        // One ring per result: the polygon count matches Boost only for a convex subject (a
+        // non-convex one can fall apart, which S-H joins with bridges: the notes' drawback).
+        expectLikeBoost(innerSet, s, c, false, convexSubject, 1e-9,
+                        "inner case " + std::to_string(iter));
+        // The outer pieces are cut along window edge lines, so only the area is comparable.
+        expectLikeBoost(sutherlandHodgmanOuter(s.outer, window), s, c, true, false, 1e-9,
+                        "outer case " + std::to_string(iter));
+        ++tested;
+    }
+    EXPECT_GT(tested, 2000);
+}
+
+TEST(RasterClipPolygons, FacadeChecksInput) {
+    const PolygonWithHoles square = rect(0, 0, 4, 4);
+    const PolygonWithHoles l{{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 4}, {0, 4}}, {}};
+    EXPECT_THROW(clipPolygon(PolygonClipAlgorithm::SutherlandHodgman, square, l, false),
+                 std::invalid_argument);
+    EXPECT_NO_THROW(clipPolygon(PolygonClipAlgorithm::WeilerAtherton, square, l, false));
+    EXPECT_EQ(clipPolygon(PolygonClipAlgorithm::SutherlandHodgman, l, square, false).size(), 1u);
+}
+
+} // namespace
+} // namespace sightline
