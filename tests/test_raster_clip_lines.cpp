@@ -4,9 +4,13 @@
 // arithmetic, the visible part is [min t, max t]), the same brute force in long double for
 // arbitrary doubles, agreement of all four clippers, and Boost.Geometry (is_convex, convex hull
 // area, area, covered_by) for the convexity test and the convex split.
+#include "CliRunner.h"
+#include "TempDirTest.h"
 #include "raster/ClipAlgorithms.h"
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include <boost/geometry.hpp>
 #include <boost/geometry/algorithms/is_convex.hpp>
@@ -683,6 +687,80 @@ TEST(RasterConvexWindow, SplitRandomAgainstBoost) {
         ++tested;
     }
     EXPECT_GT(tested, 300);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Through the real CLI (INTERFACES.md): JSON on stdout; bad input one line on stderr naming the
+// flag, exit 2.
+
+class RasterClipLineCli : public test::TempDirTest {
+protected:
+    nlohmann::json ok(const std::vector<std::string>& args) {
+        const test::CliResult r = test::runCli(args, dir());
+        EXPECT_EQ(r.status, 0) << r.err;
+        EXPECT_EQ(r.err, "");
+        return nlohmann::json::parse(r.out);
+    }
+    void bad(const std::vector<std::string>& args, const std::string& flag) {
+        const test::CliResult r = test::runCli(args, dir());
+        EXPECT_EQ(r.status, 2) << r.out;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
+        EXPECT_EQ(r.out, "");
+    }
+};
+
+TEST_F(RasterClipLineCli, EveryAlgorithm) {
+    for (const char* algo : {"simple", "cohen-sutherland", "midpoint", "cyrus-beck"}) {
+        const auto j = ok(
+            {"raster", "clip-line", "--algo", algo, "--window", "0,0 10,5", "--line", "-5,2,15,2"});
+        ASSERT_EQ(j["segments"].size(), 1u) << algo;
+        EXPECT_NEAR(j["segments"][0][0].get<double>(), 0, 1e-9) << algo;
+        EXPECT_NEAR(j["segments"][0][2].get<double>(), 10, 1e-9) << algo;
+        const auto outer = ok({"raster", "clip-line", "--algo", algo, "--window", "0,0 10,5",
+                               "--line", "-5,2,15,2", "--outer"});
+        EXPECT_EQ(outer["segments"].size(), 2u) << algo;
+        const auto traced = ok({"raster", "clip-line", "--algo", algo, "--window", "0,0 10,5",
+                                "--line", "-5,2,15,2", "--trace"});
+        ASSERT_TRUE(traced.contains("trace")) << algo;
+        EXPECT_FALSE(traced["trace"].empty()) << algo;
+        EXPECT_TRUE(traced["trace"][0].contains("step")) << algo;
+    }
+    const auto cb = ok({"raster", "clip-line", "--algo", "cyrus-beck", "--window",
+                        "0,0 4,0 4,4 0,4", "--line", "2,-2,2,6", "--trace"});
+    EXPECT_NEAR(cb["segments"][0][1].get<double>(), 0, 1e-12);
+    EXPECT_NEAR(cb["segments"][0][3].get<double>(), 4, 1e-12);
+    EXPECT_EQ(cb["trace"][0]["group"], "lower"); // bottom edge, normal (0, 4): D > 0
+    const auto missed = ok({"raster", "clip-line", "--algo", "simple", "--window", "0,0 10,5",
+                            "--line", "20,20,30,30"});
+    EXPECT_TRUE(missed["segments"].empty());
+    const auto simple = ok({"raster", "clip-line", "--algo", "simple", "--window", "0,0 10,5",
+                            "--line", "-1,6,11,-1", "--trace"});
+    EXPECT_EQ(simple["trace"][0]["T1"], "1001");
+}
+
+TEST_F(RasterClipLineCli, BadInput) {
+    const std::vector<std::string> base{"raster", "clip-line", "--algo"};
+    bad({"raster", "clip-line", "--algo", "cyrus-beck", "--window", "0,0 4,0 1,1 0,4", "--line",
+         "0,0,1,1"},
+        "--window"); // not convex
+    bad({"raster", "clip-line", "--algo", "cohen-sutherland", "--window", "5,0 1,5", "--line",
+         "0,0,1,1"},
+        "--window"); // xmin > xmax
+    bad({"raster", "clip-line", "--algo", "simple", "--window", "0,0 4,0 4,4", "--line", "0,0,1,1"},
+        "--window"); // not a rectangle
+    bad({"raster", "clip-line", "--algo", "midpoint", "--window", "0,0 a,4", "--line", "0,0,1,1"},
+        "--window"); // malformed
+    bad({"raster", "clip-line", "--algo", "cyrus-beck", "--window", "0,0 1,1 2,2", "--line",
+         "0,0,1,1"},
+        "--window"); // degenerate
+    bad({"raster", "clip-line", "--algo", "simple", "--window", "0,0 4,4", "--line", "0,0,1"},
+        "--line");
+    bad({"raster", "clip-line", "--algo", "liang", "--window", "0,0 4,4", "--line", "0,0,1,1"},
+        "--algo");
+    bad({"raster", "clip-line", "--algo", "midpoint", "--window", "0,0 4,4", "--line", "0,0,1,1",
+         "--epsilon", "0"},
+        "--epsilon");
 }
 
 } // namespace

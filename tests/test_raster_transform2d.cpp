@@ -2,9 +2,15 @@
 // notes' closed forms, x1 = x + dx; x1 = kx x + (1 - kx) xm; x1 = xc + (x - xc) cos + (y - yc) sin,
 // y1 = yc + (y - yc) cos - (x - xc) sin; the commuting pairs of the notes' table; det = 1 for a
 // rotation; thousands of seeded random points and parameters.
+#include "CliRunner.h"
+#include "TempDirTest.h"
 #include "raster/Transform2d.h"
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 
 #include <cmath>
 #include <random>
@@ -103,6 +109,25 @@ TEST(RasterTransform2d, CommutingPairsOfTheNotes) {
     const Transform2d t = Transform2d::translate(1, 0), r = Transform2d::rotate(kPi / 2);
     EXPECT_GT(glm::length((t * r).apply({0, 0}) - (r * t).apply({0, 0})), 0.5);
     EXPECT_THROW(Transform2d::scale(0, 1).inverse(), std::domain_error);
+}
+
+class RasterTransformCli : public test::TempDirTest {};
+
+TEST_F(RasterTransformCli, ComposesFirstToLast) {
+    const test::CliResult r = test::runCli({"raster", "transform", "--points", "1,0 2,2", "--op",
+                                            "rotate:90", "--op", "translate:1,1"},
+                                           dir());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    // (1, 0) rotated by 90 degrees (clockwise, #43) is (0, -1), then moved by (1, 1).
+    EXPECT_NEAR(j["points"][0][0].get<double>(), 1, 1e-12);
+    EXPECT_NEAR(j["points"][0][1].get<double>(), 0, 1e-12);
+    EXPECT_NEAR(j["matrix"][2][0].get<double>(), 1, 1e-12); // translation in the bottom row
+    const test::CliResult b =
+        test::runCli({"raster", "transform", "--points", "1,0", "--op", "shear:1"}, dir());
+    EXPECT_EQ(b.status, 2);
+    EXPECT_NE(b.err.find("--op"), std::string::npos);
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1);
 }
 
 } // namespace
