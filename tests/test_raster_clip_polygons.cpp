@@ -423,6 +423,61 @@ TEST(RasterClipPolygons, WeilerAthertonRandomDoublesAgainstBoost) {
     EXPECT_GT(tested, 800);
 }
 
+// A tiny grid: rectilinear polygons made of unit cells, so edges overlap, vertices sit on the
+// other polygon's edges and the polygons touch at corners in most cases.
+PolygonWithHoles randomCellPolygon(std::mt19937& rng) {
+    // A random monotone staircase: the cells below a random height profile over x = 0..5.
+    std::uniform_int_distribution<int> height(1, 4);
+    std::uniform_int_distribution<int> shift(-1, 1);
+    const int x0 = shift(rng), y0 = shift(rng);
+    Polygon2d p{{double(x0), double(y0)}};
+    int x = x0;
+    int prevH = -1;
+    const int width = 2 + int(rng() % 4);
+    std::vector<int> heights;
+    for (int i = 0; i < width; ++i) {
+        heights.push_back(height(rng));
+    }
+    p.emplace_back(double(x0 + width), double(y0));
+    for (int i = width - 1; i >= 0; --i) {
+        x = x0 + i + 1;
+        if (heights[std::size_t(i)] != prevH) {
+            if (prevH >= 0) {
+                p.emplace_back(double(x), double(y0 + prevH));
+            }
+            p.emplace_back(double(x), double(y0 + heights[std::size_t(i)]));
+            prevH = heights[std::size_t(i)];
+        }
+    }
+    p.emplace_back(double(x0), double(y0 + prevH));
+    PolygonWithHoles region{removeDuplicateVertices(p), {}};
+    return rng() % 2 == 0 ? reversed(region) : region;
+}
+
+TEST(RasterClipPolygons, WeilerAthertonDegenerateGridAgainstBoost) {
+    std::mt19937 rng(1903);
+    int tested = 0;
+    int partial = 0;
+    for (int iter = 0; iter < 1500; ++iter) {
+        const PolygonWithHoles s = randomCellPolygon(rng);
+        const PolygonWithHoles c = randomCellPolygon(rng);
+        if (!valid(s) || !valid(c)) {
+            continue;
+        }
+        for (const bool outer : {false, true}) {
+            const PolygonSet got = weilerAtherton(s, c, outer);
+            expectLikeBoost(got, s, c, outer, true, 1e-9,
+                            std::string(outer ? "outer" : "inner") + " case " +
+                                std::to_string(iter));
+            const double a = setArea(got);
+            partial += !outer && a > 0 && a < std::abs(signedArea(s.outer));
+        }
+        ++tested;
+    }
+    EXPECT_GT(tested, 1400);
+    EXPECT_GT(partial, 400); // overlaps that really cut, not just inside/outside
+}
+
 TEST(RasterClipPolygons, SutherlandHodgmanRandomAgainstBoost) {
     std::mt19937 rng(1801);
     std::uniform_int_distribution<int> coord(-14, 14);
