@@ -6,6 +6,7 @@
 #include "raster/Raster.h"
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -38,27 +39,32 @@ struct TraceStep {
     std::string step;
     std::vector<std::pair<std::string, double>> numbers;
     std::vector<std::pair<std::string, std::string>> labels;
+    bool active = true; // false for the sink used when tracing is off: nothing is stored
 
-    TraceStep& num(std::string name, double value) {
-        numbers.emplace_back(std::move(name), value);
+    TraceStep& num(const char* name, double value) {
+        if (active) {
+            numbers.emplace_back(name, value);
+        }
         return *this;
     }
-    TraceStep& label(std::string name, std::string value) {
-        labels.emplace_back(std::move(name), std::move(value));
+    TraceStep& label(const char* name, std::string_view value) {
+        if (active) {
+            labels.emplace_back(name, std::string(value));
+        }
         return *this;
     }
 };
 
 using ClipTrace = std::vector<TraceStep>;
 
-// Adds a step when tracing is on; returns a dummy step otherwise so call sites stay simple.
-inline TraceStep& traceStep(ClipTrace* trace, std::string name) {
-    thread_local TraceStep sink;
+// Adds a step when tracing is on; otherwise returns an inactive sink so call sites stay simple
+// and the untraced path allocates nothing. (Callers still guard costly labels with `if`.)
+inline TraceStep& traceStep(ClipTrace* trace, const char* name) {
     if (trace == nullptr) {
-        sink = TraceStep{};
+        thread_local TraceStep sink{{}, {}, {}, false};
         return sink;
     }
-    trace->push_back(TraceStep{std::move(name), {}, {}});
+    trace->push_back(TraceStep{name, {}, {}, true});
     return trace->back();
 }
 

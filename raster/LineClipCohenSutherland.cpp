@@ -16,8 +16,10 @@ LineClipResult clipLineCohenSutherland(const ClipRect& w, const Segment2d& line,
         const unsigned c1 = endCode(w, s.p1) & ~done1;
         const unsigned c2 = endCode(w, s.p2) & ~done2;
         TraceStep& t = traceStep(trace, "step");
-        t.num("x1", s.p1.x).num("y1", s.p1.y).num("x2", s.p2.x).num("y2", s.p2.y);
-        t.label("T1", codeText(c1)).label("T2", codeText(c2));
+        if (trace != nullptr) {
+            t.num("x1", s.p1.x).num("y1", s.p1.y).num("x2", s.p2.x).num("y2", s.p2.y);
+            t.label("T1", codeText(c1)).label("T2", codeText(c2));
+        }
         if ((c1 | c2) == 0) {
             t.label("result", "visible");
             result.visible = true;
@@ -41,8 +43,10 @@ LineClipResult clipLineCohenSutherland(const ClipRect& w, const Segment2d& line,
             const double y = bit == kCodeBottom ? w.ymin : w.ymax;
             cut = Vec2d(line.p1.x + d.x * ((y - line.p1.y) / d.y), y);
         }
-        t.label("edge", codeText(bit)).num("cut_x", cut.x).num("cut_y", cut.y);
-        t.label("replaced", first ? "P1" : "P2");
+        if (trace != nullptr) {
+            t.label("edge", codeText(bit)).num("cut_x", cut.x).num("cut_y", cut.y);
+            t.label("replaced", first ? "P1" : "P2");
+        }
         (first ? s.p1 : s.p2) = cut;
         (first ? done1 : done2) |= bit;
     }

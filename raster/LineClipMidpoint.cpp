@@ -58,8 +58,10 @@ LineClipResult clipLineMidpoint(const ClipRect& w, const Segment2d& line, double
             decision = "subdivide";
         }
         TraceStep& t = traceStep(trace, "piece");
-        t.num("x1", piece.a.x).num("y1", piece.a.y).num("x2", piece.b.x).num("y2", piece.b.y);
-        t.label("T1", codeText(ca)).label("T2", codeText(cb)).label("decision", decision);
+        if (trace != nullptr) {
+            t.num("x1", piece.a.x).num("y1", piece.a.y).num("x2", piece.b.x).num("y2", piece.b.y);
+            t.label("T1", codeText(ca)).label("T2", codeText(cb)).label("decision", decision);
+        }
         if (accept) {
             if (piece.ta < tLow) {
                 tLow = piece.ta;
