@@ -9,8 +9,9 @@ namespace sightline {
 namespace {
 
 // One pass: the ring against the line through f with inner normal n (visible: n . (R - f) >= 0,
-// the notes' test (b)). Cases per subject edge S -> P: 1 both invisible: nothing; 2 S visible,
-// P invisible... (the notes number them by figure): we record in, out, crossing per case.
+// the notes' test (b); on the line counts as visible). The notes' four cases for a subject edge
+// S -> A (A is written P here): (1) both invisible: add nothing; (2) S invisible, A visible:
+// add I and A; (3) both visible: add A; (4) S visible, A invisible: add I.
 void clipAgainstLine(const Polygon2d& in, const Vec2d& f, const Vec2d& n, Polygon2d& out,
                      ClipTrace* trace, std::size_t edge) {
     out.clear();
@@ -29,16 +30,16 @@ void clipAgainstLine(const Polygon2d& in, const Vec2d& f, const Vec2d& n, Polygo
         const char* caseName = "";
         if (sVisible && pVisible) {
             out.push_back(p);
-            caseName = "both visible: add P";
+            caseName = "3: both visible, add P";
         } else if (sVisible) {
             out.push_back(crossing());
-            caseName = "leaves: add I";
+            caseName = "4: leaves, add I";
         } else if (pVisible) {
             out.push_back(crossing());
             out.push_back(p);
-            caseName = "enters: add I and P";
+            caseName = "2: enters, add I and P";
         } else {
-            caseName = "both invisible: add nothing";
+            caseName = "1: both invisible, add nothing";
         }
         if (trace != nullptr) {
             traceStep(trace, "edge")
