@@ -122,7 +122,8 @@ std::vector<Vec2d> innerNormals(const Polygon2d& convex, int orientation) {
     for (std::size_t i = 0; i < convex.size(); ++i) {
         const Vec2d c = convex[next(i, convex.size())] - convex[i];
         const Vec2d left(-c.y, c.x);
-        normals.push_back(orientation > 0 ? left : -left);
+        // + 0.0 turns a negative zero into zero (the normals are printed).
+        normals.push_back((orientation > 0 ? left : -left) + Vec2d(0.0));
     }
     return normals;
 }
