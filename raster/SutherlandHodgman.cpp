@@ -57,9 +57,25 @@ void clipAgainstLine(const Polygon2d& in, const Vec2d& f, const Vec2d& n, Polygo
     }
 }
 
-// Clockwise output (#19's convention), or empty if nothing with area is left.
+// Clockwise output (#19's convention), or empty if nothing with area is left. An intersection
+// that lands (within rounding) on a vertex would repeat it: points closer than 1e-12 of the
+// coordinates' magnitude to the previous one are merged.
 Polygon2d finish(const Polygon2d& ring) {
-    Polygon2d r = removeDuplicateVertices(ring);
+    double largest = 0;
+    for (const Vec2d& v : ring) {
+        largest = std::max({largest, std::abs(v.x), std::abs(v.y)});
+    }
+    const double tol = 1e-12 * largest;
+    Polygon2d r;
+    r.reserve(ring.size());
+    for (const Vec2d& v : ring) {
+        if (r.empty() || glm::length(v - r.back()) > tol) {
+            r.push_back(v);
+        }
+    }
+    while (r.size() > 1 && glm::length(r.back() - r.front()) <= tol) {
+        r.pop_back();
+    }
     const double area = signedArea(r);
     if (r.size() < 3 || area == 0 || !std::isfinite(area)) {
         return {};

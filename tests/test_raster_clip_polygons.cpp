@@ -478,6 +478,51 @@ TEST(RasterClipPolygons, WeilerAthertonDegenerateGridAgainstBoost) {
     EXPECT_GT(partial, 400); // overlaps that really cut, not just inside/outside
 }
 
+// Corners of a ring: duplicates and vertices where it goes straight on removed.
+Polygon2d corners(const Polygon2d& ring) {
+    Polygon2d p = removeDuplicateVertices(ring);
+    Polygon2d out;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec2d a = p[(i + p.size() - 1) % p.size()], b = p[i], c = p[(i + 1) % p.size()];
+        const Vec2d u = b - a, v = c - b;
+        if (std::abs(u.x * v.y - u.y * v.x) > 1e-9 * glm::length(u) * glm::length(v)) {
+            out.push_back(b);
+        }
+    }
+    return out;
+}
+
+// Convex subject and window: the one result polygon has the same corners as Boost's.
+void expectSameVertices(const Polygon2d& got, const PolygonWithHoles& subject,
+                        const PolygonWithHoles& clip, const std::string& what) {
+    BMulti out;
+    bg::intersection(toBoost(subject), toBoost(clip), out);
+    ASSERT_EQ(out.size(), 1u) << what;
+    Polygon2d ref;
+    for (std::size_t i = 0; i + 1 < out[0].outer().size(); ++i) {
+        ref.emplace_back(out[0].outer()[i].x(), out[0].outer()[i].y());
+    }
+    const Polygon2d a = corners(got), b = corners(ref);
+    ASSERT_EQ(a.size(), b.size()) << what << [&] {
+        std::string t = " got";
+        for (const Vec2d& v : got) {
+            t += " " + std::to_string(v.x) + "," + std::to_string(v.y);
+        }
+        t += " boost";
+        for (const Vec2d& v : ref) {
+            t += " " + std::to_string(v.x) + "," + std::to_string(v.y);
+        }
+        return t;
+    }();
+    for (const Vec2d& v : a) {
+        double best = 1e300;
+        for (const Vec2d& w : b) {
+            best = std::min(best, glm::length(v - w));
+        }
+        EXPECT_LE(best, 1e-9) << what << " vertex " << v.x << "," << v.y;
+    }
+}
+
 TEST(RasterClipPolygons, SutherlandHodgmanRandomAgainstBoost) {
     std::mt19937 rng(1801);
     std::uniform_int_distribution<int> coord(-14, 14);
@@ -511,6 +556,9 @@ TEST(RasterClipPolygons, SutherlandHodgmanRandomAgainstBoost) {
         // non-convex one can fall apart, which S-H joins with bridges: the notes' drawback).
         expectLikeBoost(innerSet, s, c, false, convexSubject, 1e-9,
                         "inner case " + std::to_string(iter));
+        if (convexSubject && !inner.empty()) {
+            expectSameVertices(inner, s, c, "vertices, case " + std::to_string(iter));
+        }
         // The outer pieces are cut along window edge lines, so only the area is comparable.
         expectLikeBoost(sutherlandHodgmanOuter(s.outer, window), s, c, true, false, 1e-9,
                         "outer case " + std::to_string(iter));
