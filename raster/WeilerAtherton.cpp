@@ -17,9 +17,8 @@
 // at its start node; the walk follows exactly the pieces that belong to the result. Vertex
 // intersections and coincident edges are then ordinary cases, and the walk is bounded by the
 // number of pieces: it ends or throws, it never loops.
+#include "raster/GridPredicates.h"
 #include "raster/PolygonClipping.h"
-
-#include <boost/multiprecision/cpp_int.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -30,33 +29,7 @@ namespace sightline {
 
 namespace {
 
-using i64 = std::int64_t;
-__extension__ typedef __int128 i128;
-using i256 = boost::multiprecision::int256_t;
-
-struct GridPoint {
-    i64 x = 0;
-    i64 y = 0;
-    friend auto operator<=>(const GridPoint&, const GridPoint&) = default;
-};
-
-i128 cross(i64 ax, i64 ay, i64 bx, i64 by) {
-    return i128(ax) * by - i128(ay) * bx;
-}
-i128 dot(i64 ax, i64 ay, i64 bx, i64 by) {
-    return i128(ax) * bx + i128(ay) * by;
-}
-int sign(i128 v) {
-    return v > 0 ? 1 : v < 0 ? -1 : 0;
-}
-int orient(const GridPoint& a, const GridPoint& b, const GridPoint& c) {
-    return sign(cross(b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y));
-}
-// p strictly between a and b on the (known) line through them.
-bool strictlyBetween(const GridPoint& a, const GridPoint& b, const GridPoint& p) {
-    return dot(p.x - a.x, p.y - a.y, b.x - a.x, b.y - a.y) > 0 &&
-           dot(p.x - b.x, p.y - b.y, a.x - b.x, a.y - b.y) > 0;
-}
+using namespace grid;
 
 // A direction leaving a node along a boundary: along an edge that starts there (outgoing), or
 // back along an edge that ends there (incoming).
@@ -114,33 +87,6 @@ struct Piece {
     Side side = Side::Outside;
     int edge = 0;
 };
-
-// Angle class of w relative to the reference r: 1 for (0, pi), 0 for 0, -1 for (-pi, 0),
-// -2 for straight back (treated as the smallest angle, -pi).
-int angleClass(i64 rx, i64 ry, i64 wx, i64 wy) {
-    const i128 c = cross(rx, ry, wx, wy);
-    if (c > 0) {
-        return 1;
-    }
-    if (c < 0) {
-        return -1;
-    }
-    return dot(rx, ry, wx, wy) > 0 ? 0 : -2;
-}
-
-// Whether the counter-clockwise angle from r to w1 is smaller than from r to w2, angles taken
-// in [-pi, pi) with straight back as -pi.
-bool angleLess(i64 rx, i64 ry, i64 w1x, i64 w1y, i64 w2x, i64 w2y) {
-    const int c1 = angleClass(rx, ry, w1x, w1y);
-    const int c2 = angleClass(rx, ry, w2x, w2y);
-    if (c1 != c2) {
-        return c1 < c2;
-    }
-    if (c1 == 0 || c1 == -2) {
-        return false;
-    }
-    return cross(w1x, w1y, w2x, w2y) > 0;
-}
 
 class Clipper {
 public:
@@ -369,7 +315,7 @@ private:
         for (std::size_t k = 0; k < m_edges[polygon].size(); ++k) {
             EdgeRef& e = m_edges[polygon][k];
             std::sort(e.inserts.begin(), e.inserts.end(), [](const Insert& p, const Insert& q) {
-                return i256(p.num) * i256(q.den) < i256(q.num) * i256(p.den);
+                return fractionLess(p.num, p.den, q.num, q.den);
             });
             int from = e.startNode;
             const i64 dx = e.b.x - e.a.x, dy = e.b.y - e.a.y;
@@ -433,35 +379,6 @@ private:
                 piece.side = nearest->outgoing ? Side::Inside : Side::Outside;
             }
         }
-    }
-
-    // Whether w1 comes before w2 turning clockwise from r (angles in (0, 2 pi) clockwise).
-    static bool cwLess(i64 rx, i64 ry, i64 w1x, i64 w1y, i64 w2x, i64 w2y) {
-        // Clockwise angle from r to w equals the counter-clockwise angle from w to r; rank by
-        // the counter-clockwise angle from r (in [0, 2 pi)), reversed.
-        const auto ccwRank = [&](i64 wx, i64 wy) {
-            const i128 c = cross(rx, ry, wx, wy);
-            const i128 d = dot(rx, ry, wx, wy);
-            if (c == 0 && d > 0) {
-                return 0; // angle 0 (not used: shared)
-            }
-            if (c > 0) {
-                return 1; // (0, pi)
-            }
-            if (c == 0) {
-                return 2; // pi
-            }
-            return 3; // (pi, 2 pi)
-        };
-        const int k1 = ccwRank(w1x, w1y);
-        const int k2 = ccwRank(w2x, w2y);
-        if (k1 != k2) {
-            return k1 > k2; // larger ccw angle = smaller cw angle
-        }
-        if (k1 == 2 || k1 == 0) {
-            return false;
-        }
-        return cross(w1x, w1y, w2x, w2y) < 0; // w1 ccw-after w2 within the same half
     }
 
     struct Directed {
