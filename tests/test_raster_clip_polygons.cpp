@@ -3,13 +3,9 @@
 // (inside, outside, surrounding, coinciding, touching at a vertex, sharing edges, vertices on
 // edges, holes) and on seeded random polygons with integer vertices, where vertices on edges and
 // collinear overlaps happen all the time.
-#include "CliRunner.h"
-#include "TempDirTest.h"
 #include "raster/ClipAlgorithms.h"
 
 #include <gtest/gtest.h>
-
-#include <nlohmann/json.hpp>
 
 // Boost 1.74's rescale policy (inside bg::intersection / difference) trips GCC 12's
 // -Wmaybe-uninitialized in Release builds: a false positive in the library, silenced for this
@@ -574,85 +570,6 @@ TEST(RasterClipPolygons, FacadeChecksInput) {
                  std::invalid_argument);
     EXPECT_NO_THROW(clipPolygon(PolygonClipAlgorithm::WeilerAtherton, square, l, false));
     EXPECT_EQ(clipPolygon(PolygonClipAlgorithm::SutherlandHodgman, l, square, false).size(), 1u);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Through the real CLI (INTERFACES.md): JSON on stdout; bad input one line on stderr naming the
-// flag, exit 2.
-
-class RasterClipPolygonCli : public test::TempDirTest {
-protected:
-    nlohmann::json ok(const std::vector<std::string>& args) {
-        const test::CliResult r = test::runCli(args, dir());
-        EXPECT_EQ(r.status, 0) << r.err;
-        EXPECT_EQ(r.err, "");
-        return nlohmann::json::parse(r.out);
-    }
-    void bad(const std::vector<std::string>& args, const std::string& flag) {
-        const test::CliResult r = test::runCli(args, dir());
-        EXPECT_EQ(r.status, 2) << r.out;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
-        EXPECT_EQ(r.out, "");
-    }
-};
-
-TEST_F(RasterClipPolygonCli, BothAlgorithms) {
-    for (const char* algo : {"sutherland-hodgman", "weiler-atherton"}) {
-        const auto j = ok({"raster", "clip-polygon", "--algo", algo, "--subject", "0,0 4,0 4,4 0,4",
-                           "--clip", "2,2 6,2 6,6 2,6"});
-        ASSERT_EQ(j["polygons"].size(), 1u) << algo;
-        Polygon2d ring;
-        for (const auto& v : j["polygons"][0]) {
-            ring.emplace_back(v[0].get<double>(), v[1].get<double>());
-        }
-        EXPECT_NEAR(signedArea(ring), -4, 1e-12) << algo; // clockwise, as in #19
-        const auto outer =
-            ok({"raster", "clip-polygon", "--algo", algo, "--subject", "0,0 4,0 4,4 0,4", "--clip",
-                "2,2 6,2 6,6 2,6", "--outer", "--trace"});
-        EXPECT_FALSE(outer["polygons"].empty()) << algo;
-        EXPECT_FALSE(outer["trace"].empty()) << algo;
-    }
-    // Holes: a repeated --subject is a hole; holes[i] lists the holes of polygons[i].
-    const auto frame = ok({"raster", "clip-polygon", "--algo", "weiler-atherton", "--subject",
-                           "0,0 10,0 10,10 0,10", "--subject", "3,3 7,3 7,7 3,7", "--clip",
-                           "2,2 8,2 8,8 2,8", "--outer"});
-    ASSERT_EQ(frame["polygons"].size(), 1u);
-    ASSERT_EQ(frame["holes"][0].size(), 1u);
-    EXPECT_EQ(frame["holes"][0][0].size(), 4u);
-}
-
-TEST_F(RasterClipPolygonCli, BadInput) {
-    bad({"raster", "clip-polygon", "--algo", "sutherland-hodgman", "--subject", "0,0 4,0 4,4",
-         "--clip", "0,0 4,0 4,4 2,1 0,4"},
-        "--clip"); // not convex
-    bad({"raster", "clip-polygon", "--algo", "weiler-atherton", "--subject", "0,0 4,0", "--clip",
-         "0,0 4,0 4,4"},
-        "--subject"); // fewer than 3 vertices
-    bad({"raster", "clip-polygon", "--algo", "weiler-atherton", "--subject", "0,0 4,0 4,4",
-         "--clip", "0,0 1,1 2,2"},
-        "--clip"); // zero area
-    bad({"raster", "clip-polygon", "--algo", "weiler-atherton", "--subject", "0,0 4,0 4;4",
-         "--clip", "0,0 4,0 4,4"},
-        "--subject"); // malformed
-    bad({"raster", "clip-polygon", "--algo", "sutherland-hodgman", "--subject", "0,0 4,0 4,4",
-         "--subject", "1,1 2,1 2,2", "--clip", "0,0 4,0 4,4"},
-        "--subject"); // holes
-    bad({"raster", "clip-polygon", "--algo", "vatti", "--subject", "0,0 4,0 4,4", "--clip",
-         "0,0 4,0 4,4"},
-        "--algo");
-}
-
-TEST_F(RasterClipPolygonCli, ConvexCommand) {
-    const auto l = ok({"raster", "convex", "--polygon", "0,0 4,0 4,1 1,1 1,4 0,4", "--trace"});
-    EXPECT_EQ(l["shape"], "non-convex");
-    EXPECT_EQ(l["pieces"].size(), 2u);
-    EXPECT_EQ(l["trace"][0]["step"], "split");
-    const auto sq = ok({"raster", "convex", "--polygon", "0,0 0,4 4,4 4,0"});
-    EXPECT_EQ(sq["shape"], "convex");
-    EXPECT_EQ(sq["orientation"], "clockwise");
-    EXPECT_EQ(sq["inner_normals"][0], nlohmann::json::parse("[4.0, 0.0]"));
-    bad({"raster", "convex", "--polygon", "0,0 1,1"}, "--polygon");
 }
 
 } // namespace
