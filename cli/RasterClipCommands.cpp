@@ -153,7 +153,8 @@ int runClipPolygon(const ClipPolygonOptions& o) {
     try {
         result = clipPolygon(algorithm, subject, clip, o.outer, o.trace ? &trace : nullptr);
     } catch (const std::invalid_argument& e) {
-        fail("--subject", o.subject[0], e.what());
+        const bool clipRing = std::string(e.what()).find("clip ring") != std::string::npos;
+        fail(clipRing ? "--clip" : "--subject", clipRing ? o.clip[0] : o.subject[0], e.what());
     }
     json out = {{"polygons", json::array()}};
     bool anyHoles = false;

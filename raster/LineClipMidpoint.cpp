@@ -41,7 +41,10 @@ LineClipResult clipLineMidpoint(const ClipRect& w, const Segment2d& line, double
         const unsigned ca = endCode(w, piece.a);
         const unsigned cb = endCode(w, piece.b);
         const Vec2d d = piece.b - piece.a;
-        const bool small = glm::dot(d, d) <= eps2;
+        // Also "small" when the midpoint rounds onto an end: adjacent doubles cannot be split,
+        // whatever epsilon asks for (else a tiny epsilon would subdivide forever).
+        const Vec2d mid = (piece.a + piece.b) * 0.5;
+        const bool small = glm::dot(d, d) <= eps2 || mid == piece.a || mid == piece.b;
         bool accept = false;
         const char* decision = "";
         if ((ca | cb) == 0) {
@@ -76,7 +79,7 @@ LineClipResult clipLineMidpoint(const ClipRect& w, const Segment2d& line, double
         if (decision[0] != 's') {
             continue;
         }
-        const Vec2d m = (piece.a + piece.b) * 0.5;
+        const Vec2d m = mid;
         const double tm = (piece.ta + piece.tb) * 0.5;
         t.num("xm", m.x).num("ym", m.y);
         stack.push_back({m, piece.b, tm, piece.tb});

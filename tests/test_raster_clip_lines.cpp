@@ -313,6 +313,11 @@ TEST(RasterClipLines, MidpointWithinEpsilon) {
         EXPECT_LE(glm::length(r.segment.p2 - (s.p1 + d * double(f.t1))), eps);
     }
     EXPECT_THROW(clipLineMidpoint(kRect, {{0, 0}, {1, 1}}, 0), std::invalid_argument);
+    // A tolerance below the spacing of doubles ends at adjacent doubles, exactly.
+    const LineClipResult tiny = clipLineMidpoint(kRect, {{-7.3, 1.1}, {13.9, 3.7}}, 1e-300);
+    ASSERT_TRUE(tiny.visible);
+    EXPECT_NEAR(tiny.segment.p1.x, 0, 1e-14);
+    EXPECT_NEAR(tiny.segment.p2.x, 10, 1e-14);
 }
 
 TEST(RasterClipLines, OuterClipping) {
