@@ -1,8 +1,107 @@
-// Placeholder: the card subcommands of `sightline raster` land here.
+// `sightline raster card -o CARD.png` (INTERFACES.md): every algorithm of raster/ drawn on one
+// labelled test card (raster/TestCard.h), written as an 8-bit RGB PNG through an AtomicFile
+// (complete or absent). stdout: {"card": PATH, "panels": N, "width": W, "height": H}.
+// Bad input (no -o, a directory that does not exist or cannot be written): one line, exit 2.
+#include "cli/RasterArgs.h"
 #include "cli/RasterCommand.h"
+#include "core/AtomicFile.h"
+#include "core/SceneError.h"
+#include "raster/TestCard.h"
+
+#include <nlohmann/json.hpp>
+#include <stb_image_write.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace sightline {
 
-void addRasterCardCommand(CLI::App& /*raster*/, std::function<int()>& /*run*/) {}
+namespace {
+
+struct CardOptions {
+    std::string output;
+};
+
+void appendBytes(void* context, void* data, int size) {
+    auto* bytes = static_cast<std::vector<unsigned char>*>(context);
+    const auto* begin = static_cast<const unsigned char*>(data);
+    bytes->insert(bytes->end(), begin, begin + size);
+}
+
+// The card's colours are display colours already: they go to the PNG as they are (no sRGB
+// transfer, unlike core/PngWriter's linear framebuffers), so a decoded pixel equals the card's.
+std::vector<unsigned char> encodePng(const Bitmap& image) {
+    std::vector<unsigned char> rgb;
+    rgb.reserve(image.values().size() * 3);
+    for (const std::uint32_t v : image.values()) {
+        rgb.push_back(static_cast<unsigned char>(v >> 24));
+        rgb.push_back(static_cast<unsigned char>(v >> 16));
+        rgb.push_back(static_cast<unsigned char>(v >> 8));
+    }
+    std::vector<unsigned char> png;
+    if (stbi_write_png_to_func(appendBytes, &png, image.width(), image.height(), 3, rgb.data(),
+                               image.width() * 3) == 0) {
+        throw std::runtime_error("PNG encoding of the test card failed");
+    }
+    return png;
+}
+
+void writeAtomically(const std::filesystem::path& path, const std::vector<unsigned char>& bytes) {
+    AtomicFile file(path);
+    errno = 0;
+    std::ofstream out(file.tempPath(), std::ios::binary | std::ios::trunc);
+    if (!out) {
+        throw InputError("-o: cannot write '" + path.string() + "'" +
+                         (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()));
+    }
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    out.close();
+    if (!out) {
+        throw InputError("-o: error writing '" + path.string() + "'");
+    }
+    try {
+        file.commit();
+    } catch (const std::runtime_error& e) {
+        throw InputError(std::string("-o: ") + e.what());
+    }
+}
+
+int runCard(const CardOptions& o) {
+    const std::filesystem::path path(o.output);
+    if (o.output.empty() || !path.has_filename()) {
+        throw InputError("-o: '" + o.output + "' is not a file name");
+    }
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) {
+        throw InputError("-o: the directory '" + dir.string() + "' does not exist");
+    }
+    if (std::filesystem::is_directory(path, ec)) {
+        throw InputError("-o: '" + path.string() + "' is a directory");
+    }
+    const TestCard card = renderTestCard(standardCardPanels());
+    writeAtomically(path, encodePng(card.image));
+    printRasterJson({{"card", o.output},
+                     {"panels", card.panels.size()},
+                     {"width", card.image.width()},
+                     {"height", card.image.height()}});
+    return 0;
+}
+
+} // namespace
+
+void addRasterCardCommand(CLI::App& raster, std::function<int()>& run) {
+    auto o = std::make_shared<CardOptions>();
+    CLI::App* cmd =
+        raster.add_subcommand("card", "draw every 2D algorithm on one labelled test card (PNG)");
+    cmd->add_option("-o,--output", o->output, "the PNG file to write")->required();
+    cmd->callback([o, &run] { run = [o] { return runCard(*o); }; });
+}
 
 } // namespace sightline
