@@ -86,7 +86,7 @@ struct TestCard {
 };
 
 // Card geometry: `columns` panels per row, each cell kCardCellWidth x kCardCellHeight.
-inline constexpr int kCardColumns = 6;
+inline constexpr int kCardColumns = 7;
 inline constexpr int kCardCellWidth = 260;
 inline constexpr int kCardCellHeight = 222;
 inline constexpr int kCardMargin = 8;

@@ -115,9 +115,9 @@ TEST(RasterCard, RendersDeterministicallyWithinSize) {
     const TestCard b = renderTestCard(standardCardPanels());
     EXPECT_TRUE(a.image == b.image);
     ASSERT_EQ(a.panels.size(), b.panels.size());
-    EXPECT_LE(a.image.width(), 1600);
-    EXPECT_LE(a.image.height(), 1200);
-    EXPECT_GE(a.panels.size(), 27u);
+    EXPECT_LE(a.image.width(), 2048);
+    EXPECT_LE(a.image.height(), 1600);
+    EXPECT_GE(a.panels.size(), 37u);
 }
 
 TEST(RasterCard, HasAPanelPerAlgorithmVariant) {
@@ -148,6 +148,16 @@ TEST(RasterCard, HasAPanelPerAlgorithmVariant) {
                                  "SEED SIMPLE 8",
                                  "SEED SCANLINE 4",
                                  "SEED SCANLINE 8",
+                                 "CLIP SIMPLE",
+                                 "COHEN-SUTHERLAND",
+                                 "CLIP MIDPOINT",
+                                 "CYRUS-BECK RECT",
+                                 "CYRUS-BECK HEXAGON",
+                                 "SUTHERLAND-HODGMAN",
+                                 "WEILER-ATHERTON IN",
+                                 "WEILER-ATHERTON OUT",
+                                 "CONVEX SPLIT",
+                                 "2D ROTATE + SCALE",
                                  "RUN-LENGTH RUNS",
                                  "CELL ENCODING 4X4",
                                  "RASTER ADDRESSING"}) {
