@@ -18,6 +18,7 @@ option(SIGHTLINE_NATIVE "Compile for the build machine's CPU (-march=native)" ON
 option(SIGHTLINE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SIGHTLINE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(SIGHTLINE_TESTS "Build the test suite" ON)
+option(SIGHTLINE_PACKET_AVX2 "Trace packets of 8 rays (AVX2) even where AVX-512 allows 16" OFF)
 
 # Warning flags for our code only: targets link sightline_warnings privately.
 add_library(sightline_warnings INTERFACE)
@@ -27,6 +28,9 @@ target_compile_options(sightline_warnings INTERFACE -Wall -Wextra -Wpedantic)
 add_library(sightline_options INTERFACE)
 if(SIGHTLINE_NATIVE)
   target_compile_options(sightline_options INTERFACE -march=native)
+endif()
+if(SIGHTLINE_PACKET_AVX2)
+  target_compile_definitions(sightline_options INTERFACE SIGHTLINE_PACKET_AVX2)
 endif()
 if(SIGHTLINE_SANITIZE)
   target_compile_options(sightline_options INTERFACE -fsanitize=address,undefined

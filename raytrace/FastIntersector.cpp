@@ -133,7 +133,7 @@ unsigned planeLanes(const Vec3f& normal, float offset, const RayPacket& packet, 
 
 void FastIntersector::intersectPacket(const RayPacket& packet, unsigned lanes, float* tMax,
                                       NearestHit* hits) const {
-    alignas(32) float t[RayPacket::kWidth];
+    alignas(RayPacket::kAlign) float t[RayPacket::kWidth];
     std::int32_t triangle[RayPacket::kWidth];
     for (const Plane& p : m_planes) {
         for (unsigned m = planeLanes(p.normal, p.offset, packet, lanes, tMax, t); m; m &= m - 1) {
@@ -156,7 +156,7 @@ void FastIntersector::intersectPacket(const RayPacket& packet, unsigned lanes, f
 
 void FastIntersector::visibilityPacket(const RayPacket& packet, unsigned lanes, const float* tMax,
                                        float* passed) const {
-    alignas(32) float t[RayPacket::kWidth];
+    alignas(RayPacket::kAlign) float t[RayPacket::kWidth];
     std::int32_t triangle[RayPacket::kWidth];
     for (int lane = 0; lane < RayPacket::kWidth; ++lane) {
         passed[lane] = 1.0f;

@@ -8,18 +8,34 @@
 
 #include "core/Ray.h"
 
-#if defined(__AVX2__) && defined(__FMA__)
-#define SIGHTLINE_PACKET_SIMD 1
+// The packet width follows the widest vector unit the build targets: sixteen lanes with
+// AVX-512, eight with AVX2 + FMA, and eight lanes answered one by one by the scalar kernels
+// elsewhere. SIGHTLINE_PACKET_AVX2=ON (CMake) keeps eight lanes on an AVX-512 machine, for
+// comparing the two.
+#if defined(__AVX512F__) && !defined(SIGHTLINE_PACKET_AVX2)
+#define SIGHTLINE_PACKET_SIMD 512
+#include <immintrin.h>
+#elif defined(__AVX2__) && defined(__FMA__)
+#define SIGHTLINE_PACKET_SIMD 256
 #include <immintrin.h>
 #endif
 
+#include <cstddef>
 #include <cstdint>
 
 namespace sightline {
 
-struct alignas(32) RayPacket {
-    static constexpr int kWidth = 8;
-    static constexpr unsigned kAllLanes = 0xffu;
+#if SIGHTLINE_PACKET_SIMD == 512
+inline constexpr int kPacketWidth = 16;
+#else
+inline constexpr int kPacketWidth = 8;
+#endif
+
+struct alignas(64) RayPacket {
+    static constexpr int kWidth = kPacketWidth;
+    static constexpr unsigned kAllLanes = (1u << kWidth) - 1u;
+    // Per-lane arrays beside a packet (tMax, results) are aligned like its own.
+    static constexpr std::size_t kAlign = 64;
 
     float ox[kWidth], oy[kWidth], oz[kWidth];
     float dx[kWidth], dy[kWidth], dz[kWidth];
@@ -46,12 +62,98 @@ struct alignas(32) RayPacket {
     }
 };
 
-#if defined(SIGHTLINE_PACKET_SIMD)
+#if SIGHTLINE_PACKET_SIMD == 512
 
-// Short names for the AVX2 operations the packet kernels use.
+// Short names for the vector operations the packet kernels use: V holds one float per lane, M
+// one truth value per lane (a mask register here, a vector of all-ones/zero lanes for AVX2).
+namespace simd {
+
+using V = __m512;
+using M = __mmask16;
+
+inline V load(const float* p) {
+    return _mm512_load_ps(p);
+}
+inline void store(float* p, V v) {
+    _mm512_store_ps(p, v);
+}
+inline V splat(float x) {
+    return _mm512_set1_ps(x);
+}
+inline V add(V a, V b) {
+    return _mm512_add_ps(a, b);
+}
+inline V sub(V a, V b) {
+    return _mm512_sub_ps(a, b);
+}
+inline V mul(V a, V b) {
+    return _mm512_mul_ps(a, b);
+}
+inline V div(V a, V b) {
+    return _mm512_div_ps(a, b);
+}
+inline V sqrt(V a) {
+    return _mm512_maskz_sqrt_ps(__mmask16(0xffff), a);
+}
+inline V fma(V a, V b, V c) {
+    return _mm512_fmadd_ps(a, b, c);
+}
+// a > b ? a : b and a < b ? a : b: a NaN in `a` keeps `b`, as the scalar kernels' ternaries do
+// (and as vmaxps/vminps order their operands).
+// (The zero-masking forms: GCC 12's plain _mm512_max_ps/_mm512_min_ps start from an
+// "undefined" vector and warn -Wmaybe-uninitialized, GCC bug 105593.)
+inline V max(V a, V b) {
+    return _mm512_maskz_max_ps(__mmask16(0xffff), a, b);
+}
+inline V min(V a, V b) {
+    return _mm512_maskz_min_ps(__mmask16(0xffff), a, b);
+}
+inline M lt(V a, V b) {
+    return _mm512_cmp_ps_mask(a, b, _CMP_LT_OQ);
+}
+inline M le(V a, V b) {
+    return _mm512_cmp_ps_mask(a, b, _CMP_LE_OQ);
+}
+inline M gt(V a, V b) {
+    return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ);
+}
+inline M ge(V a, V b) {
+    return _mm512_cmp_ps_mask(a, b, _CMP_GE_OQ);
+}
+inline M eq(V a, V b) {
+    return _mm512_cmp_ps_mask(a, b, _CMP_EQ_OQ);
+}
+inline M neq(V a, V b) {
+    return _mm512_cmp_ps_mask(a, b, _CMP_NEQ_UQ);
+}
+inline M andMask(M a, M b) {
+    return M(a & b);
+}
+inline M orMask(M a, M b) {
+    return M(a | b);
+}
+inline M allTrue() {
+    return M(0xffff);
+}
+// mask ? b : a, lane by lane.
+inline V select(M mask, V b, V a) {
+    return _mm512_mask_blend_ps(mask, a, b);
+}
+inline M selectMask(M mask, M b, M a) {
+    return M((mask & b) | (~mask & a));
+}
+inline unsigned bits(M mask) {
+    return unsigned(mask);
+}
+
+} // namespace simd
+
+#elif SIGHTLINE_PACKET_SIMD == 256
+
 namespace simd {
 
 using V = __m256;
+using M = __m256;
 
 inline V load(const float* p) {
     return _mm256_load_ps(p);
@@ -77,58 +179,67 @@ inline V div(V a, V b) {
 inline V sqrt(V a) {
     return _mm256_sqrt_ps(a);
 }
-// a > b ? a : b and a < b ? a : b: a NaN in `a` keeps `b`, as the scalar kernels' ternaries do.
+inline V fma(V a, V b, V c) {
+    return _mm256_fmadd_ps(a, b, c);
+}
 inline V max(V a, V b) {
     return _mm256_max_ps(a, b);
 }
 inline V min(V a, V b) {
     return _mm256_min_ps(a, b);
 }
-inline V lt(V a, V b) {
+inline M lt(V a, V b) {
     return _mm256_cmp_ps(a, b, _CMP_LT_OQ);
 }
-inline V le(V a, V b) {
+inline M le(V a, V b) {
     return _mm256_cmp_ps(a, b, _CMP_LE_OQ);
 }
-inline V gt(V a, V b) {
+inline M gt(V a, V b) {
     return _mm256_cmp_ps(a, b, _CMP_GT_OQ);
 }
-inline V ge(V a, V b) {
+inline M ge(V a, V b) {
     return _mm256_cmp_ps(a, b, _CMP_GE_OQ);
 }
-inline V eq(V a, V b) {
+inline M eq(V a, V b) {
     return _mm256_cmp_ps(a, b, _CMP_EQ_OQ);
 }
-inline V neq(V a, V b) {
+inline M neq(V a, V b) {
     return _mm256_cmp_ps(a, b, _CMP_NEQ_UQ);
 }
-inline V andMask(V a, V b) {
+inline M andMask(M a, M b) {
     return _mm256_and_ps(a, b);
 }
-inline V orMask(V a, V b) {
+inline M orMask(M a, M b) {
     return _mm256_or_ps(a, b);
 }
-inline V andNot(V mask, V b) {
-    return _mm256_andnot_ps(mask, b);
-} // ~mask & b
-// mask ? b : a, lane by lane.
-inline V select(V mask, V b, V a) {
+inline M allTrue() {
+    return _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+}
+inline V select(M mask, V b, V a) {
     return _mm256_blendv_ps(a, b, mask);
 }
-inline unsigned bits(V mask) {
+inline M selectMask(M mask, M b, M a) {
+    return _mm256_blendv_ps(a, b, mask);
+}
+inline unsigned bits(M mask) {
     return unsigned(_mm256_movemask_ps(mask));
-}
-// a·b + c·d + e·f
-inline V dot3(V a, V b, V c, V d, V e, V f) {
-    return _mm256_fmadd_ps(a, b, _mm256_fmadd_ps(c, d, mul(e, f)));
-}
-// min < t < max
-inline V surrounds(V t, V lo, V hi) {
-    return andMask(gt(t, lo), lt(t, hi));
 }
 
 } // namespace simd
 
+#endif
+
+#if defined(SIGHTLINE_PACKET_SIMD)
+namespace simd {
+// a·b + c·d + e·f
+inline V dot3(V a, V b, V c, V d, V e, V f) {
+    return fma(a, b, fma(c, d, mul(e, f)));
+}
+// min < t < max
+inline M surrounds(V t, V lo, V hi) {
+    return andMask(gt(t, lo), lt(t, hi));
+}
+} // namespace simd
 #endif
 
 } // namespace sightline

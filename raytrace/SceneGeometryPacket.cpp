@@ -1,9 +1,9 @@
 // SceneGeometry::intersectPacket: the per-shape tests of SceneGeometry.h for eight rays at once
-// (AVX2 + FMA). Each kernel is the scalar one written lane-wise — the same sphere formula
-// without cancellation, the same slab test with its NaN rules, the same stable quadratic and
-// bounds clip — so a lane's answer matches intersectObject on its ray to float rounding. Meshes,
-// whose own BVH the lanes would leave at once, run the scalar test lane by lane; so does every
-// shape on CPUs without AVX2.
+// (AVX-512 or AVX2 + FMA, RayPacket.h). Each kernel is the scalar one written lane-wise — the same
+// sphere formula without cancellation, the same slab test with its NaN rules, the same stable
+// quadratic and bounds clip — so a lane's answer matches intersectObject on its ray to float
+// rounding. Meshes, whose own BVH the lanes would leave at once, run the scalar test lane by lane;
+// so does every shape on CPUs without AVX2.
 #include "raytrace/SceneGeometry.h"
 
 namespace sightline {
@@ -36,13 +36,13 @@ PacketRays transformed(const Affine& f, const PacketRays& r, bool identity) {
 
 // The nearer of two ordered roots inside the range, else the farther; the mask says whether
 // that one is inside.
-V pickRoot(V t0, V t1, V tMin, V tMax, V& t) {
+M pickRoot(V t0, V t1, V tMin, V tMax, V& t) {
     t = select(surrounds(t0, tMin, tMax), t0, t1);
     return surrounds(t, tMin, tMax);
 }
 
 // |o + t d − c|² = r², as SceneGeometry::intersectObject.
-V sphere(const PacketRays& r, const Vec3f& centre, float radius2, V tMin, V tMax, V& t) {
+M sphere(const PacketRays& r, const Vec3f& centre, float radius2, V tMin, V tMax, V& t) {
     const V ocx = sub(r.ox, splat(centre.x));
     const V ocy = sub(r.oy, splat(centre.y));
     const V ocz = sub(r.oz, splat(centre.z));
@@ -55,7 +55,7 @@ V sphere(const PacketRays& r, const Vec3f& centre, float radius2, V tMin, V tMax
     const V py = sub(ocy, mul(s, r.dy));
     const V pz = sub(ocz, mul(s, r.dz));
     const V disc = mul(a, sub(splat(radius2), dot3(px, px, py, py, pz, pz)));
-    const V real = ge(disc, splat(0.0f));
+    const M real = ge(disc, splat(0.0f));
     const V root = sqrt(max(disc, splat(0.0f)));
     const V negB = sub(splat(0.0f), bh);
     const V q = select(lt(bh, splat(0.0f)), add(negB, root), sub(negB, root));
@@ -66,7 +66,7 @@ V sphere(const PacketRays& r, const Vec3f& centre, float radius2, V tMin, V tMax
 
 // The slab test of ShapeKernels.h, with its NaN rules: a NaN slab distance never moves the
 // running near/far values.
-V slabs(const PacketRays& r, const Vec3f& lo, const Vec3f& hi, V& tNear, V& tFar) {
+M slabs(const PacketRays& r, const Vec3f& lo, const Vec3f& hi, V& tNear, V& tFar) {
     tNear = splat(-kInfinity);
     tFar = splat(kInfinity);
     const V o[3] = {r.ox, r.oy, r.oz};
@@ -75,25 +75,24 @@ V slabs(const PacketRays& r, const Vec3f& lo, const Vec3f& hi, V& tNear, V& tFar
         const V inv = div(splat(1.0f), d[axis]);
         const V t0 = mul(sub(splat(lo[axis]), o[axis]), inv);
         const V t1 = mul(sub(splat(hi[axis]), o[axis]), inv);
-        const V swap = gt(t0, t1);
+        const M swap = gt(t0, t1);
         tNear = max(select(swap, t1, t0), tNear);
         tFar = min(select(swap, t0, t1), tFar);
     }
     return le(tNear, tFar);
 }
 
-V box(const PacketRays& r, const Vec3f& lo, const Vec3f& hi, V tMin, V tMax, V& t) {
+M box(const PacketRays& r, const Vec3f& lo, const Vec3f& hi, V tMin, V tMax, V& t) {
     V tNear, tFar;
-    const V hit = slabs(r, lo, hi, tNear, tFar);
+    const M hit = slabs(r, lo, hi, tNear, tFar);
     return andMask(hit, pickRoot(tNear, tFar, tMin, tMax, t));
 }
 
 // Inside the bounds box widened by insideBox's slack (constant per object).
-V insideSlackBox(const PacketRays& r, V t, const Vec3f& lo, const Vec3f& hi) {
+M insideSlackBox(const PacketRays& r, V t, const Vec3f& lo, const Vec3f& hi) {
     constexpr float kSlack = 1e-6f;
-    const V p[3] = {_mm256_fmadd_ps(t, r.dx, r.ox), _mm256_fmadd_ps(t, r.dy, r.oy),
-                    _mm256_fmadd_ps(t, r.dz, r.oz)};
-    V inside = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    const V p[3] = {fma(t, r.dx, r.ox), fma(t, r.dy, r.oy), fma(t, r.dz, r.oz)};
+    M inside = allTrue();
     for (int axis = 0; axis < 3; ++axis) {
         const float s = kSlack * std::max(1.0f, std::max(std::abs(lo[axis]), std::abs(hi[axis])));
         inside = andMask(
@@ -104,7 +103,7 @@ V insideSlackBox(const PacketRays& r, V t, const Vec3f& lo, const Vec3f& hi) {
 
 // The quadric of the notes' #36 in object space, clipped by its bounds; roots by the stable
 // form of Quadratic.h (a = 0 is the linear case).
-V quadric(const PacketRays& r, const float* q, const Vec3f& lo, const Vec3f& hi, V tMin, V tMax,
+M quadric(const PacketRays& r, const float* q, const Vec3f& lo, const Vec3f& hi, V tMin, V tMax,
           V& t) {
     const V q0 = splat(q[0]), q1 = splat(q[1]), q2 = splat(q[2]), q3 = splat(q[3]),
             q4 = splat(q[4]), q5 = splat(q[5]), q6 = splat(q[6]), q7 = splat(q[7]),
@@ -127,20 +126,20 @@ V quadric(const PacketRays& r, const float* q, const Vec3f& lo, const Vec3f& hi,
     const V qq = mul(splat(-0.5f), select(lt(b, zero), sub(b, root), add(b, root)));
     V t0 = div(qq, a);
     V t1 = div(c, qq);
-    const V doubleZero = eq(qq, zero);
+    const M doubleZero = eq(qq, zero);
     t0 = select(doubleZero, zero, t0);
     t1 = select(doubleZero, zero, t1);
-    V real = ge(disc, zero);
+    M real = ge(disc, zero);
     // Linear case.
-    const V linear = eq(a, zero);
+    const M linear = eq(a, zero);
     const V tLinear = div(sub(zero, c), b);
     t0 = select(linear, tLinear, t0);
     t1 = select(linear, tLinear, t1);
-    real = select(linear, neq(b, zero), real);
+    real = selectMask(linear, neq(b, zero), real);
     const V lo0 = min(t0, t1), hi0 = max(t0, t1);
     // The nearer root may be clipped away by the bounds.
-    const V ok0 = andMask(surrounds(lo0, tMin, tMax), insideSlackBox(r, lo0, lo, hi));
-    const V ok1 = andMask(surrounds(hi0, tMin, tMax), insideSlackBox(r, hi0, lo, hi));
+    const M ok0 = andMask(surrounds(lo0, tMin, tMax), insideSlackBox(r, lo0, lo, hi));
+    const M ok1 = andMask(surrounds(hi0, tMin, tMax), insideSlackBox(r, hi0, lo, hi));
     t = select(ok0, lo0, hi0);
     return andMask(real, orMask(ok0, ok1));
 }
@@ -169,7 +168,7 @@ unsigned SceneGeometry::intersectPacket(std::size_t index, const RayPacket& pack
     const V tMin = load(packet.tMin);
     const V tEnd = load(tMax);
     V t;
-    V hit;
+    M hit;
     switch (o.kind) {
     case ShapeKind::Sphere:
         hit = sphere(r, o.a, o.scalar, tMin, tEnd, t);

@@ -119,7 +119,7 @@ void visibilityPacket(const Path& path, const RayPacket& packet, unsigned lanes,
 template <typename RayOf, typename Query>
 void forEachPacket(std::size_t count, RayOf&& ray, Query&& query) {
     RayPacket packet;
-    alignas(32) float tMax[RayPacket::kWidth];
+    alignas(RayPacket::kAlign) float tMax[RayPacket::kWidth];
     for (std::size_t first = 0; first < count; first += RayPacket::kWidth) {
         const int lanes = int(std::min<std::size_t>(RayPacket::kWidth, count - first));
         for (int lane = 0; lane < lanes; ++lane) {

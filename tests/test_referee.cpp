@@ -184,12 +184,12 @@ TEST(Referee, PacketQueriesMatchDoublePrecision) {
                 }
                 packet.set(lane, ray, 0.0f);
             }
-            alignas(32) float tMax[RayPacket::kWidth];
+            alignas(RayPacket::kAlign) float tMax[RayPacket::kWidth];
             NearestHit hits[RayPacket::kWidth];
             std::fill(std::begin(tMax), std::end(tMax), kInfinity);
             native.intersectPacket(packet, RayPacket::kAllLanes, tMax, hits);
             // Shadow rays along each lane, ending halfway to (or beyond) the referee's hit.
-            alignas(32) float tEnd[RayPacket::kWidth];
+            alignas(RayPacket::kAlign) float tEnd[RayPacket::kWidth];
             RefereeHit refs[RayPacket::kWidth];
             for (int lane = 0; lane < RayPacket::kWidth; ++lane) {
                 const Ray ray = packet.ray(lane);

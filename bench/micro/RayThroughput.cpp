@@ -128,7 +128,7 @@ void Rays_NativePacket8(benchmark::State& state) {
     std::size_t hits = 0;
     for (auto _ : state) {
         RayPacket packet;
-        alignas(32) float tMax[RayPacket::kWidth];
+        alignas(RayPacket::kAlign) float tMax[RayPacket::kWidth];
         for (std::size_t first = 0; first < set.rays.size(); first += RayPacket::kWidth) {
             const int lanes =
                 int(std::min<std::size_t>(RayPacket::kWidth, set.rays.size() - first));
