@@ -167,12 +167,6 @@ nlohmann::json summarizeSweeps(const std::vector<Config>& configs) {
 }
 
 int runBench(const BenchOptions& o) {
-    if (std::string(SIGHTLINE_BUILD_TYPE) != "Release") {
-        std::fprintf(stderr,
-                     "WARNING: this is a %s build; its timings say nothing about "
-                     "Release performance\n",
-                     SIGHTLINE_BUILD_TYPE);
-    }
     const int threads = o.threads > 0 ? o.threads : int(std::thread::hardware_concurrency());
     std::vector<std::string> scenePaths = o.scenes;
     if (scenePaths.empty()) {
@@ -271,6 +265,14 @@ int runBench(const BenchOptions& o) {
                 }
             }
         }
+    }
+
+    // Once the input is known to be good (bad input gets its one line and nothing else).
+    if (std::string(SIGHTLINE_BUILD_TYPE) != "Release") {
+        std::fprintf(stderr,
+                     "WARNING: this is a %s build; its timings say nothing about "
+                     "Release performance\n",
+                     SIGHTLINE_BUILD_TYPE);
     }
 
     const int total = o.warmup + o.frames;

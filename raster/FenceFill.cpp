@@ -32,11 +32,16 @@ std::vector<Pixel> fillFence(const std::vector<Polygon2d>& contours, int width, 
             first = false;
         }
     }
-    const int fence = fill::clampColumn(std::llround(0.5 * (xMin + xMax)), width);
+    const fill::FillBox box = fill::fillBox(edges, width, height);
+    // Any fence gives the same image (each row has an even number of crossings, so moving the
+    // fence complements the span between old and new place an even number of times): keep it
+    // inside the box of the crossings, where the frame has storage, even for a polygon whose
+    // vertices lie far outside the image.
+    const int fence =
+        std::clamp(fill::clampColumn(std::llround(0.5 * (xMin + xMax)), width), box.x0, box.x1);
     if (trace != nullptr) {
         trace->fence = fence;
     }
-    const fill::FillBox box = fill::fillBox(edges, width, height);
     std::vector<std::uint8_t> frame(box.area(), 0);
     for (const fill::EdgeRecord& e : edges) {
         const int y0 = std::max(e.yStart, box.y0);

@@ -197,6 +197,11 @@ TEST(RasterFills, HandPickedEdgeCasesMatchTheOracle) {
          {{5.5, 6.5}, {9, 6.5}, {9, 1.5}, {5.5, 1.5}}},
         // a contour that runs along an edge and back (zero-area fold) plus a tail
         {{{1, 1}, {8, 1}, {8, 8}, {4.5, 4.5}, {8, 8}, {1, 8}}},
+        // wide far above the image, narrow inside it
+        {{{-40, -30}, {-20, -30}, {10.5, 3.5}, {11.5, 8.5}}},
+        // a spike far to the left between two scanlines: it crosses no pixel centre, so no
+        // crossing lies near the fence it pulls to the left
+        {{{2, 1}, {9, 1}, {9, 8}, {2, 8}, {1.9, 4.2}, {-30, 4.15}, {1.9, 4.1}}},
     };
     for (const auto& c : cases) {
         expectAllMatchOracle(c, 12, 11);
