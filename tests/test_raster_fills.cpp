@@ -201,7 +201,7 @@ TEST(RasterFills, HandPickedEdgeCasesMatchTheOracle) {
         {{{-40, -30}, {-20, -30}, {10.5, 3.5}, {11.5, 8.5}}},
         // a spike far to the left between two scanlines: it crosses no pixel centre, so no
         // crossing lies near the fence it pulls to the left
-        {{{2, 1}, {9, 1}, {9, 8}, {2, 8}, {1.9, 4.2}, {-30, 4.15}, {1.9, 4.1}}},
+        {{{2, 1}, {9, 1}, {9, 8}, {2, 8}, {1.875, 4.1875}, {-30, 4.125}, {1.875, 4.0625}}},
     };
     for (const auto& c : cases) {
         expectAllMatchOracle(c, 12, 11);
