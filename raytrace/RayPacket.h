@@ -1,7 +1,7 @@
-// Eight rays in structure-of-arrays form, traced together: SIMD over rays (Wald et al.,
-// "Interactive Rendering with Coherent Ray Tracing", 2001). The Whitted renderer gathers a
-// tile's rays of one generation (primary, shadow, reflected, refracted) into packets of
-// neighbours, so the eight lanes mostly take the same path through the BVH and the same
+// A packet of rays (16 or 8, below) in structure-of-arrays form, traced together: SIMD over rays
+// (Wald et al., "Interactive Rendering with Coherent Ray Tracing", 2001). The Whitted renderer
+// gathers a tile's rays of one generation (primary, shadow, reflected, refracted) into packets of
+// neighbours, so the lanes mostly take the same path through the BVH and the same
 // objects. Every lane's answer depends on its own ray only, never on its packet mates: the
 // image stays the same for any tile size and thread count.
 #pragma once

@@ -1,6 +1,6 @@
-// SceneGeometry::intersectPacket: the per-shape tests of SceneGeometry.h for eight rays at once
-// (AVX-512 or AVX2 + FMA, RayPacket.h). Each kernel is the scalar one written lane-wise — the same
-// sphere formula without cancellation, the same slab test with its NaN rules, the same stable
+// SceneGeometry::intersectPacket: the per-shape tests of SceneGeometry.h for a packet of rays at
+// once (AVX-512 or AVX2 + FMA, RayPacket.h). Each kernel is the scalar one written lane-wise — the
+// same sphere formula without cancellation, the same slab test with its NaN rules, the same stable
 // quadratic and bounds clip — so a lane's answer matches intersectObject on its ray to float
 // rounding. Meshes, whose own BVH the lanes would leave at once, run the scalar test lane by lane;
 // so does every shape on CPUs without AVX2.

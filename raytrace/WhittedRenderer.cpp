@@ -114,7 +114,7 @@ void visibilityPacket(const Path& path, const RayPacket& packet, unsigned lanes,
     }
 }
 
-// Runs `query(packet, lanes, tMax, first)` over `count` rays, eight neighbours at a time;
+// Runs `query(packet, lanes, tMax, first)` over `count` rays, a packet of neighbours at a time;
 // `ray(i)` gives ray i and its (0, tMax) extent.
 template <typename RayOf, typename Query>
 void forEachPacket(std::size_t count, RayOf&& ray, Query&& query) {

@@ -1,8 +1,8 @@
 // Native intersection against Embree on identical rays (Google Benchmark), one thread:
 // primary rays (camera, coherent), shadow rays (primary hits to the first light) and incoherent
 // secondary rays (random directions from primary hits), for whitted, spheres-10k and bunny at
-// 1280×720, native ray by ray and in the renderer's packets of eight. Embree runs rtcIntersect1 /
-// rtcOccluded1, 16-wide packets and the 1M stream API; items/s is rays per second.
+// 1280×720, native ray by ray and in the renderer's packets (RayPacket.h). Embree runs
+// rtcIntersect1 / rtcOccluded1, 16-wide packets and the 1M stream API; items/s is rays per second.
 //
 //     build/bench/sightline-micro --benchmark_filter=Rays
 #include "core/SceneLoader.h"
@@ -121,8 +121,8 @@ void Rays_Native(benchmark::State& state) {
     state.SetItemsProcessed(std::int64_t(state.iterations() * set.rays.size()));
 }
 
-// The renderer's own mode: eight neighbouring rays per packet, SIMD over rays.
-void Rays_NativePacket8(benchmark::State& state) {
+// The renderer's own mode: packets of neighbouring rays (16 lanes with AVX-512, 8 with AVX2).
+void Rays_NativePacket(benchmark::State& state) {
     Fixture& f = fixture(kScenes[state.range(0)]);
     const RaySet& set = raySet(f, int(state.range(1)));
     std::size_t hits = 0;
@@ -271,7 +271,7 @@ void rayArguments(benchmark::internal::Benchmark* b) {
 } // namespace
 
 BENCHMARK(Rays_Native)->Apply(rayArguments);
-BENCHMARK(Rays_NativePacket8)->Apply(rayArguments);
+BENCHMARK(Rays_NativePacket)->Apply(rayArguments);
 BENCHMARK(Rays_Embree1)->Apply(rayArguments);
 BENCHMARK(Rays_Embree16)->Apply(rayArguments);
 BENCHMARK(Rays_EmbreeStream)->Apply(rayArguments);
