@@ -30,11 +30,7 @@ protected:
         return nlohmann::json::parse(r.out);
     }
     void bad(const std::vector<std::string>& args, const std::string& flag) {
-        const test::CliResult r = test::runCli(args, dir());
-        EXPECT_EQ(r.status, 2) << r.out;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
-        EXPECT_EQ(r.out, "");
+        test::expectBadInput(args, flag, dir());
     }
 };
 
@@ -91,22 +87,7 @@ TEST_F(RasterClipLineCli, BadInput) {
         "--epsilon");
 }
 
-class RasterClipPolygonCli : public test::TempDirTest {
-protected:
-    nlohmann::json ok(const std::vector<std::string>& args) {
-        const test::CliResult r = test::runCli(args, dir());
-        EXPECT_EQ(r.status, 0) << r.err;
-        EXPECT_EQ(r.err, "");
-        return nlohmann::json::parse(r.out);
-    }
-    void bad(const std::vector<std::string>& args, const std::string& flag) {
-        const test::CliResult r = test::runCli(args, dir());
-        EXPECT_EQ(r.status, 2) << r.out;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
-        EXPECT_EQ(r.out, "");
-    }
-};
+class RasterClipPolygonCli : public RasterClipLineCli {};
 
 TEST_F(RasterClipPolygonCli, BothAlgorithms) {
     for (const char* algo : {"sutherland-hodgman", "weiler-atherton"}) {
