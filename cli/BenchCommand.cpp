@@ -12,6 +12,9 @@
 #include "core/SceneError.h"
 #include "core/SceneLoader.h"
 
+#include <OpenEXR/OpenEXRConfig.h>
+#include <embree3/rtcore_config.h>
+#include <glm/detail/setup.hpp>
 #include <nlohmann/json.hpp>
 #include <tbb/version.h>
 
@@ -114,7 +117,12 @@ nlohmann::json machineInfo(int threads) {
             {"compiler", "g++ " __VERSION__},
             {"build_type", SIGHTLINE_BUILD_TYPE},
             {"sightline", SIGHTLINE_VERSION},
-            {"libraries", {{"tbb", TBB_VERSION_STRING}}}};
+            {"libraries",
+             {{"tbb", TBB_VERSION_STRING},
+              {"embree", RTC_VERSION_STRING},
+              {"openexr", OPENEXR_VERSION_STRING},
+              {"glm", std::to_string(GLM_VERSION_MAJOR) + "." + std::to_string(GLM_VERSION_MINOR) +
+                          "." + std::to_string(GLM_VERSION_PATCH)}}}};
 }
 
 // Per (generator, method, path, size): the medians against N, the largest N within the 30 and
