@@ -112,6 +112,9 @@ private:
     }
     bool intersectMesh(const Object& o, const Ray& objectRay, Interval range, float& t,
                        std::int32_t& triangle) const;
+    // intersectPacket's scalar form: intersectObject for each lane in turn.
+    unsigned intersectLaneByLane(std::size_t i, const RayPacket& packet, unsigned lanes,
+                                 const float* tMax, float* tHit, std::int32_t* triangle) const;
     // The object-space point moved onto the analytic surface.
     Vec3f refineOnSurface(const Object& o, Vec3f p, std::int32_t triangle) const;
     // Unnormalised object-space normals at p: shading (smooth for meshes) and geometric.

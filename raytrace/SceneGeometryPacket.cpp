@@ -8,6 +8,20 @@
 
 namespace sightline {
 
+unsigned SceneGeometry::intersectLaneByLane(std::size_t index, const RayPacket& packet,
+                                            unsigned lanes, const float* tMax, float* tHit,
+                                            std::int32_t* triangle) const {
+    unsigned hits = 0;
+    for (unsigned m = lanes; m; m &= m - 1) {
+        const int lane = __builtin_ctz(m);
+        if (intersectObject(index, packet.ray(lane), {packet.tMin[lane], tMax[lane]}, tHit[lane],
+                            triangle[lane])) {
+            hits |= 1u << lane;
+        }
+    }
+    return hits;
+}
+
 #if defined(SIGHTLINE_PACKET_SIMD)
 
 namespace {
@@ -152,15 +166,7 @@ unsigned SceneGeometry::intersectPacket(std::size_t index, const RayPacket& pack
     const Object& o = m_objects[index];
     if (o.kind == ShapeKind::Mesh || o.kind == ShapeKind::Plane) {
         // The mesh's own BVH is traversed ray by ray.
-        unsigned hits = 0;
-        for (unsigned m = lanes; m; m &= m - 1) {
-            const int lane = __builtin_ctz(m);
-            if (intersectObject(index, packet.ray(lane), {packet.tMin[lane], tMax[lane]},
-                                tHit[lane], triangle[lane])) {
-                hits |= 1u << lane;
-            }
-        }
-        return hits;
+        return intersectLaneByLane(index, packet, lanes, tMax, tHit, triangle);
     }
     const PacketRays world{load(packet.ox), load(packet.oy), load(packet.oz),
                            load(packet.dx), load(packet.dy), load(packet.dz)};
@@ -189,15 +195,7 @@ unsigned SceneGeometry::intersectPacket(std::size_t index, const RayPacket& pack
 unsigned SceneGeometry::intersectPacket(std::size_t index, const RayPacket& packet, unsigned lanes,
                                         const float* tMax, float* tHit,
                                         std::int32_t* triangle) const {
-    unsigned hits = 0;
-    for (unsigned m = lanes; m; m &= m - 1) {
-        const int lane = __builtin_ctz(m);
-        if (intersectObject(index, packet.ray(lane), {packet.tMin[lane], tMax[lane]}, tHit[lane],
-                            triangle[lane])) {
-            hits |= 1u << lane;
-        }
-    }
-    return hits;
+    return intersectLaneByLane(index, packet, lanes, tMax, tHit, triangle);
 }
 
 #endif
