@@ -5,7 +5,9 @@ add_executable(sightline_tests ${TEST_SOURCES})
 target_link_libraries(sightline_tests PRIVATE sightline::core sightline::raytrace sightline::raster sightline::bench
                       sightline::hsr OpenEXR::OpenEXR PkgConfig::STB nlohmann_json::nlohmann_json
                       Boost::headers GTest::gtest_main sightline_warnings)
+# Boost 1.74's Geometry includes Boost's own deprecated headers, whose #pragma message is noise.
 target_compile_definitions(sightline_tests PRIVATE
+  BOOST_ALLOW_DEPRECATED_HEADERS
   SIGHTLINE_EXE="$<TARGET_FILE:sightline>"
   SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sightline_tests sightline)
