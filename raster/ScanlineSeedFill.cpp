@@ -21,23 +21,16 @@ SeedFillResult seedFillScanline(const Bitmap& image, Pixel seed, const SeedRegio
     if (!image.contains(seed.x, seed.y)) {
         throw std::invalid_argument("seed outside the image");
     }
-    // The fill colour lives in its own mask: one byte per pixel, row-major.
-    const std::size_t stride = std::size_t(image.width());
-    std::vector<std::uint8_t> filled(stride * std::size_t(image.height()), 0);
-    const auto isFilled = [&](int x, int y) {
-        return filled[std::size_t(y) * stride + std::size_t(x)] != 0;
-    };
-    const auto markFilled = [&](int x, int y) {
-        filled[std::size_t(y) * stride + std::size_t(x)] = 1;
-    };
+    FillMask mask(image);
     const auto fillable = [&](int x, int y) {
-        return region.inside(image, x, y) && !isFilled(x, y);
+        return region.inside(image, x, y) && !mask.filled(x, y);
     };
     SeedFillResult result;
     std::vector<Pixel> stack;
     stack.reserve(std::size_t(image.width()));
     // Reserve for a typical region, not the whole image (a 16384^2 PNG is allowed).
-    result.pixels.reserve(std::min<std::size_t>(stride * std::size_t(image.height()), 1u << 16));
+    result.pixels.reserve(
+        std::min<std::size_t>(std::size_t(image.width()) * std::size_t(image.height()), 1u << 16));
     const auto push = [&](int x, int y) {
         stack.push_back({x, y});
         ++result.pushes;
@@ -61,18 +54,18 @@ SeedFillResult seedFillScanline(const Bitmap& image, Pixel seed, const SeedRegio
             continue;
         }
         const int y = s.y;
-        markFilled(s.x, y);
+        mask.mark(s.x, y);
         result.pixels.push_back(s);
         int xLeft = s.x; // b)
         while (fillable(xLeft - 1, y)) {
             --xLeft;
-            markFilled(xLeft, y);
+            mask.mark(xLeft, y);
             result.pixels.push_back({xLeft, y});
         }
         int xRight = s.x; // c)
         while (fillable(xRight + 1, y)) {
             ++xRight;
-            markFilled(xRight, y);
+            mask.mark(xRight, y);
             result.pixels.push_back({xRight, y});
         }
         if (trace != nullptr) { // d)

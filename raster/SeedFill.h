@@ -65,6 +65,23 @@ struct SeedFillResult {
     std::size_t pops = 0;
 };
 
+// Which pixels a fill has set so far: the fill colour kept in its own mask, one byte per pixel,
+// row-major, so the image itself is only read.
+class FillMask {
+public:
+    explicit FillMask(const Bitmap& image)
+        : m_stride(std::size_t(image.width())),
+          m_filled(m_stride * std::size_t(image.height()), 0) {}
+    bool filled(int x, int y) const { return m_filled[index(x, y)] != 0; }
+    void mark(int x, int y) { m_filled[index(x, y)] = 1; }
+
+private:
+    std::size_t index(int x, int y) const { return std::size_t(y) * m_stride + std::size_t(x); }
+
+    std::size_t m_stride;
+    std::vector<std::uint8_t> m_filled;
+};
+
 // #10, the simple seed fill: a stack of pixels; pop a pixel, fill it, push each neighbour that
 // is inside and not yet filled. A seed outside the region fills nothing. Throws
 // std::invalid_argument when the seed lies outside the image.

@@ -41,20 +41,13 @@ SeedFillResult seedFillSimple(const Bitmap& image, Pixel seed, const SeedRegion&
     static constexpr int kDy[8] = {0, 1, 0, -1, -1, 1, 1, -1};
     const int neighbours = region.connectivity == SeedConnectivity::Eight ? 8 : 4;
 
-    // The fill colour lives in its own mask: one byte per pixel, row-major.
-    const std::size_t stride = std::size_t(image.width());
-    std::vector<std::uint8_t> filled(stride * std::size_t(image.height()), 0);
-    const auto isFilled = [&](int x, int y) {
-        return filled[std::size_t(y) * stride + std::size_t(x)] != 0;
-    };
-    const auto markFilled = [&](int x, int y) {
-        filled[std::size_t(y) * stride + std::size_t(x)] = 1;
-    };
+    FillMask mask(image);
     SeedFillResult result;
     std::vector<Pixel> stack;
     stack.reserve(std::size_t(image.width()) * 2u);
     // Reserve for a typical region, not the whole image (a 16384^2 PNG is allowed).
-    result.pixels.reserve(std::min<std::size_t>(stride * std::size_t(image.height()), 1u << 16));
+    result.pixels.reserve(
+        std::min<std::size_t>(std::size_t(image.width()) * std::size_t(image.height()), 1u << 16));
     const auto push = [&](int x, int y) {
         stack.push_back({x, y});
         ++result.pushes;
@@ -73,15 +66,15 @@ SeedFillResult seedFillSimple(const Bitmap& image, Pixel seed, const SeedRegion&
         if (trace != nullptr) {
             trace->events.push_back({SeedFillTrace::Op::Pop, p.x, p.y, 0, stack.size()});
         }
-        if (isFilled(p.x, p.y)) {
+        if (mask.filled(p.x, p.y)) {
             continue;
         }
-        markFilled(p.x, p.y); // b)
+        mask.mark(p.x, p.y); // b)
         result.pixels.push_back(p);
         for (int k = 0; k < neighbours; ++k) { // c)
             const int x = p.x + kDx[k];
             const int y = p.y + kDy[k];
-            if (region.inside(image, x, y) && !isFilled(x, y)) {
+            if (region.inside(image, x, y) && !mask.filled(x, y)) {
                 push(x, y);
             }
         }
