@@ -2,16 +2,41 @@
 // points, either orientation, sometimes with collinear vertices added).
 #pragma once
 
+#include "raster/Raster.h"
+
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
 namespace sightline::test {
+
+// A random star-shaped polygon around (cx, cy): n sorted random angles, integer radii in
+// [rMin, rMax], vertices rounded to integers (consecutive repeats dropped).
+inline Polygon2d randomStar(std::mt19937& rng, int n, double cx, double cy, int rMin, int rMax) {
+    std::uniform_real_distribution<double> angle(0, 2 * std::numbers::pi);
+    std::uniform_int_distribution<int> radius(rMin, rMax);
+    std::vector<double> angles(static_cast<std::size_t>(n));
+    for (double& a : angles) {
+        a = angle(rng);
+    }
+    std::sort(angles.begin(), angles.end());
+    Polygon2d p;
+    for (const double a : angles) {
+        const double r = radius(rng);
+        const Vec2d v(std::round(cx + r * std::cos(a)), std::round(cy + r * std::sin(a)));
+        if (p.empty() || p.back() != v) {
+            p.push_back(v);
+        }
+    }
+    return p;
+}
 
 namespace shapes {
 namespace bg = boost::geometry;

@@ -3,6 +3,7 @@
 // (inside, outside, surrounding, coinciding, touching at a vertex, sharing edges, vertices on
 // edges, holes) and on seeded random polygons with integer vertices, where vertices on edges and
 // collinear overlaps happen all the time.
+#include "RasterClipShapes.h"
 #include "raster/ClipAlgorithms.h"
 
 #include <gtest/gtest.h>
@@ -312,22 +313,9 @@ TEST(RasterClipPolygons, SutherlandHodgmanTraceCases) {
 // ---------------------------------------------------------------------------------------------
 // Seeded random cases
 
-Polygon2d randomStar(std::mt19937& rng, int n, double cx, double cy, int rMin, int rMax) {
-    std::uniform_real_distribution<double> angle(0, 2 * kPi);
-    std::uniform_int_distribution<int> radius(rMin, rMax);
-    std::vector<double> angles(static_cast<std::size_t>(n));
-    for (double& a : angles) {
-        a = angle(rng);
-    }
-    std::sort(angles.begin(), angles.end());
-    Polygon2d p;
-    for (const double a : angles) {
-        const double r = radius(rng);
-        const Vec2d v(std::round(cx + r * std::cos(a)), std::round(cy + r * std::sin(a)));
-        if (p.empty() || p.back() != v) {
-            p.push_back(v);
-        }
-    }
+// A random star (RasterClipShapes.h) as a ring whose last vertex is not its first.
+Polygon2d randomRing(std::mt19937& rng, int n, double cx, double cy, int rMin, int rMax) {
+    Polygon2d p = test::randomStar(rng, n, cx, cy, rMin, rMax);
     while (p.size() > 1 && p.back() == p.front()) {
         p.pop_back();
     }
@@ -351,9 +339,9 @@ PolygonWithHoles randomRegion(std::mt19937& rng, bool allowHole) {
     std::uniform_int_distribution<int> centre(-6, 6);
     PolygonWithHoles p;
     const double cx = centre(rng), cy = centre(rng);
-    p.outer = randomStar(rng, 3 + int(rng() % 10), cx, cy, 6, 16);
+    p.outer = randomRing(rng, 3 + int(rng() % 10), cx, cy, 6, 16);
     if (allowHole && rng() % 3 == 0) {
-        p.holes.push_back(randomStar(rng, 3 + int(rng() % 5), cx, cy, 1, 4));
+        p.holes.push_back(randomRing(rng, 3 + int(rng() % 5), cx, cy, 1, 4));
     }
     if (rng() % 2 == 0) {
         p = reversed(p);

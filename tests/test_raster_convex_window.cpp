@@ -76,26 +76,6 @@ TEST(RasterConvexWindow, HandCases) {
     }
 }
 
-// Random simple polygons: star-shaped around the origin (sorted angles), integer vertices.
-Polygon2d randomStar(std::mt19937& rng, int n, int rMin, int rMax) {
-    std::uniform_real_distribution<double> angle(0, 2 * kPi);
-    std::uniform_int_distribution<int> radius(rMin, rMax);
-    std::vector<double> angles(static_cast<std::size_t>(n));
-    for (double& a : angles) {
-        a = angle(rng);
-    }
-    std::sort(angles.begin(), angles.end());
-    Polygon2d p;
-    for (const double a : angles) {
-        const double r = radius(rng);
-        const Vec2d v(std::round(r * std::cos(a)), std::round(r * std::sin(a)));
-        if (p.empty() || p.back() != v) {
-            p.push_back(v);
-        }
-    }
-    return p;
-}
-
 bool simpleRing(const Polygon2d& p) {
     const BPolygon b = toBoost(p);
     return bg::is_valid(b) && std::abs(bg::area(b)) > 0;
@@ -111,7 +91,7 @@ TEST(RasterConvexWindow, RandomAgainstBoost) {
                 p.emplace_back(double(v[0]), double(v[1]));
             }
         } else {
-            p = randomStar(rng, 3 + int(rng() % 8), 3, 20);
+            p = test::randomStar(rng, 3 + int(rng() % 8), 0, 0, 3, 20);
         }
         if (removeDuplicateVertices(p).size() < 3 || !simpleRing(p)) {
             continue;
@@ -215,7 +195,7 @@ TEST(RasterConvexWindow, SplitRandomAgainstBoost) {
     std::mt19937 rng(1702);
     int tested = 0;
     for (int iter = 0; iter < 400; ++iter) {
-        Polygon2d p = randomStar(rng, 4 + int(rng() % 9), 2, 25);
+        Polygon2d p = test::randomStar(rng, 4 + int(rng() % 9), 0, 0, 2, 25);
         if (removeDuplicateVertices(p).size() < 3 || !simpleRing(p)) {
             continue;
         }
