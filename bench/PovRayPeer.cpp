@@ -1,7 +1,7 @@
 #include "bench/PovRayPeer.h"
 
 #include "bench/FrameStatistics.h"
-#include "core/PovExporter.h"
+#include "core/image/PovExporter.h"
 
 #include <cstdio>
 #include <cstdlib>

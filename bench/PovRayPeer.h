@@ -4,7 +4,7 @@
 // does from the shell. The scene goes through exportPov (`sightline export-pov`).
 #pragma once
 
-#include "core/Scene.h"
+#include "core/scene/Scene.h"
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #include "bench/Sweep.h"
 
-#include "core/SceneError.h"
+#include "core/scene/SceneError.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // 1974 characterization of hidden-surface algorithms by how their cost grows with the scene.
 #pragma once
 
-#include "core/Scene.h"
+#include "core/scene/Scene.h"
 
 #include <cstdint>
 #include <optional>

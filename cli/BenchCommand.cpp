@@ -7,10 +7,10 @@
 #include "cli/Commands.h"
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
-#include "core/AnimationPlayer.h"
-#include "core/AtomicFile.h"
-#include "core/SceneError.h"
-#include "core/SceneLoader.h"
+#include "core/image/AtomicFile.h"
+#include "core/scene/AnimationPlayer.h"
+#include "core/scene/SceneError.h"
+#include "core/scene/SceneLoader.h"
 
 #include <OpenEXR/OpenEXRConfig.h>
 #include <embree3/rtcore_config.h>
@@ -247,8 +247,13 @@ int runBench(const BenchOptions& o) {
             if (!method) {
                 throw InputError("--methods: unknown method '" + name + "' (see --method list)");
             }
-            const bool tracer = name.rfind("raytrace", 0) == 0;
-            for (const std::string& rtPath : tracer ? rtPaths : std::vector<std::string>{"-"}) {
+            // The ray tracer runs once per --rt-path; its Embree variant has one path, Embree.
+            const bool tracer = name == "raytrace";
+            const std::vector<std::string> paths = tracer ? rtPaths
+                                                   : name == "raytrace-embree"
+                                                       ? std::vector<std::string>{"embree"}
+                                                       : std::vector<std::string>{"-"};
+            for (const std::string& rtPath : paths) {
                 for (const auto& [w, h] : sizes) {
                     Config c;
                     c.entry = &entry;
@@ -258,13 +263,14 @@ int runBench(const BenchOptions& o) {
                     c.rtPath = rtPath;
                     c.width = w;
                     c.height = h;
-                    c.renderer = method->create();
+                    MethodOptions methodOptions;
+                    methodOptions.rtPath = tracer ? rtPath : "fast";
+                    c.renderer = method->create(methodOptions);
                     c.player = std::make_unique<AnimationPlayer>(
                         entry.scene, chooseAnimationMode(*entry.scene, still));
                     c.image = std::make_unique<Framebuffer>(w, h);
                     c.settings.threads = threads;
                     c.settings.tileSize = o.tile;
-                    c.settings.rtPath = tracer ? rtPath : "fast";
                     c.settings.maxDepth = o.maxDepth;
                     // Frame 0's scene, untimed: the per-scene set-up of a still scene or one
                     // where only the camera moves is not part of any frame.

@@ -2,9 +2,9 @@
 // comparisons (bench/pov_compare.sh). The file is written whole or not at all.
 #include "cli/Commands.h"
 #include "cli/SceneInput.h"
-#include "core/AtomicFile.h"
-#include "core/PovExporter.h"
-#include "core/SceneError.h"
+#include "core/image/AtomicFile.h"
+#include "core/image/PovExporter.h"
+#include "core/scene/SceneError.h"
 
 #include <cstdio>
 #include <filesystem>

@@ -9,10 +9,12 @@ const std::vector<MethodInfo>& methods() {
         {"raytrace",
          "Whitted ray tracer, native intersector (--rt-path fast: BVH; seed: the notes' #36 "
          "method)",
-         [] { return std::make_unique<WhittedRenderer>(); }},
+         [](const MethodOptions& o) {
+             return std::make_unique<WhittedRenderer>(parseTracePath(o.rtPath));
+         }},
         {"raytrace-embree",
          "the same Whitted renderer and shading, every ray answered by Intel Embree 3 (AVX2)",
-         [] { return std::make_unique<WhittedRenderer>(true); }},
+         [](const MethodOptions&) { return std::make_unique<WhittedRenderer>(TracePath::Embree); }},
     };
     return list;
 }

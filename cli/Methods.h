@@ -2,19 +2,26 @@
 // (INTERFACES.md, `--method`). The CLI is the one place that links both raytrace/ and hsr/.
 #pragma once
 
-#include "core/Renderer.h"
+#include "core/render/Renderer.h"
 
 #include <functional>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
 namespace sightline {
 
+// The flags of `render` and `bench` that belong to one method or one family of methods; each
+// method's factory takes what concerns it and ignores the rest.
+struct MethodOptions {
+    std::string rtPath = "fast"; // the ray tracer's intersection path: fast, seed or embree
+};
+
 struct MethodInfo {
     const char* name;
     const char* description;
-    std::function<std::unique_ptr<Renderer>()> create;
+    std::function<std::unique_ptr<Renderer>(const MethodOptions&)> create;
 };
 
 const std::vector<MethodInfo>& methods();

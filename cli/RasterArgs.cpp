@@ -1,6 +1,6 @@
 #include "cli/RasterArgs.h"
 
-#include "core/SceneError.h"
+#include "core/scene/SceneError.h"
 
 #include <charconv>
 #include <cmath>

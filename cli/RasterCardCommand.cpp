@@ -4,8 +4,8 @@
 // Bad input (no -o, a directory that does not exist or cannot be written): one line, exit 2.
 #include "cli/RasterArgs.h"
 #include "cli/RasterCommand.h"
-#include "core/AtomicFile.h"
-#include "core/SceneError.h"
+#include "core/image/AtomicFile.h"
+#include "core/scene/SceneError.h"
 #include "raster/TestCard.h"
 
 #include <nlohmann/json.hpp>
@@ -35,7 +35,7 @@ void appendBytes(void* context, void* data, int size) {
 }
 
 // The card's colours are display colours already: they go to the PNG as they are (no sRGB
-// transfer, unlike core/PngWriter's linear framebuffers), so a decoded pixel equals the card's.
+// transfer, unlike core/image/PngWriter's linear framebuffers), so a decoded pixel equals the card's.
 std::vector<unsigned char> encodePng(const Bitmap& image) {
     std::vector<unsigned char> rgb;
     rgb.reserve(image.values().size() * 3);

@@ -3,7 +3,7 @@
 // Bad input -> InputError naming the flag (one line on stderr, exit 2).
 #include "cli/RasterArgs.h"
 #include "cli/RasterCommand.h"
-#include "core/SceneError.h"
+#include "core/scene/SceneError.h"
 #include "raster/ClipAlgorithms.h"
 
 #include <algorithm>

@@ -8,7 +8,7 @@
 // (defining it would duplicate every stbi_ symbol of libstb).
 #include "cli/RasterArgs.h"
 #include "cli/RasterCommand.h"
-#include "core/SceneError.h"
+#include "core/scene/SceneError.h"
 #include "raster/FillAlgorithms.h"
 #include "raster/RasterEncoding.h"
 #include "raster/SeedFill.h"

@@ -3,7 +3,7 @@
 // `--trace` adds the notes' decision variables of every step. Bad input: one line, exit 2.
 #include "cli/RasterArgs.h"
 #include "cli/RasterCommand.h"
-#include "core/SceneError.h"
+#include "core/scene/SceneError.h"
 #include "raster/LineAlgorithms.h"
 
 #include <muParser.h>

@@ -2,11 +2,11 @@
 #include "cli/Commands.h"
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
-#include "core/AnimationPlayer.h"
-#include "core/ExrWriter.h"
-#include "core/PngWriter.h"
-#include "core/SceneError.h"
-#include "core/SceneLoader.h"
+#include "core/image/ExrWriter.h"
+#include "core/image/PngWriter.h"
+#include "core/scene/AnimationPlayer.h"
+#include "core/scene/SceneError.h"
+#include "core/scene/SceneLoader.h"
 
 #include <cctype>
 #include <chrono>
@@ -155,8 +155,9 @@ int runRender(const RenderOptions& o) {
     settings.threads = o.threads;
     settings.tileSize = o.tile;
     settings.maxDepth = scene.maxDepth;
-    settings.rtPath = o.rtPath;
-    std::unique_ptr<Renderer> renderer = method->create();
+    MethodOptions methodOptions;
+    methodOptions.rtPath = o.rtPath;
+    std::unique_ptr<Renderer> renderer = method->create(methodOptions);
     auto base = std::make_shared<const Scene>(std::move(scene));
     AnimationPlayer player(base,
                            animated ? chooseAnimationMode(*base, false) : AnimationMode::Static);
@@ -188,7 +189,7 @@ int runRender(const RenderOptions& o) {
                         player.timeOfFrame(frame), totalMs, stats.wallMs);
         } else {
             std::printf("%s: %dx%d, method %s, frame %.2f ms", sceneName, base->width, base->height,
-                        method->name, stats.wallMs);
+                        renderer->name(), stats.wallMs);
         }
         if (!exrFile.empty()) {
             std::printf(" -> %s", exrFile.c_str());

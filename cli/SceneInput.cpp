@@ -1,7 +1,7 @@
 #include "cli/SceneInput.h"
 
 #include "DefaultScene.h"
-#include "core/SceneLoader.h"
+#include "core/scene/SceneLoader.h"
 
 namespace sightline {
 

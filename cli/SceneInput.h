@@ -1,7 +1,7 @@
 // Loading the scene a command names, or the built-in default scene when it names none.
 #pragma once
 
-#include "core/Scene.h"
+#include "core/scene/Scene.h"
 
 #include <string>
 

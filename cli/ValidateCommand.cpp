@@ -8,9 +8,9 @@
 // outside grazing rays exceeds 1e-4 for exact primitives or 1e-3 for tessellated ones.
 #include "cli/Commands.h"
 #include "cli/SceneInput.h"
-#include "core/AtomicFile.h"
-#include "core/RandomDirection.h"
-#include "core/SceneError.h"
+#include "core/image/AtomicFile.h"
+#include "core/math/RandomDirection.h"
+#include "core/scene/SceneError.h"
 #include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
 #include "raytrace/SpawnOffset.h"

@@ -1,7 +1,7 @@
 // sightline: render scenes, benchmark and validate visible-surface methods (INTERFACES.md).
 // Exit status: 0 success, 2 bad input (one line on stderr naming file, place, problem), 1 other.
 #include "cli/Commands.h"
-#include "core/SceneError.h"
+#include "core/scene/SceneError.h"
 
 #include <iostream>
 

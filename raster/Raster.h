@@ -4,7 +4,7 @@
 // - a Bitmap is a small row-major image of 32-bit values (colours or labels) for the fills.
 #pragma once
 
-#include "core/Math.h"
+#include "core/math/Math.h"
 
 #include <cstdint>
 #include <vector>

@@ -7,7 +7,7 @@
 // translation sits in the bottom row.
 #pragma once
 
-#include "core/Math.h"
+#include "core/math/Math.h"
 
 #include <array>
 

@@ -3,8 +3,8 @@
 // it into the 8-wide tree that rays traverse.
 #pragma once
 
-#include "core/Interval.h"
-#include "core/Ray.h"
+#include "core/math/Interval.h"
+#include "core/math/Ray.h"
 
 #include <array>
 #if defined(__SSE__)

@@ -1,6 +1,6 @@
 #include "raytrace/EmbreeIntersector.h"
 
-#include "core/Tessellation.h"
+#include "core/geometry/Tessellation.h"
 
 #include <bit>
 #include <stdexcept>

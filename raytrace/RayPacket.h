@@ -6,7 +6,7 @@
 // image stays the same for any tile size and thread count.
 #pragma once
 
-#include "core/Ray.h"
+#include "core/math/Ray.h"
 
 // The packet width follows the widest vector unit the build targets: sixteen lanes with
 // AVX-512, eight with AVX2 + FMA, and eight lanes answered one by one by the scalar kernels

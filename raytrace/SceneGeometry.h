@@ -7,9 +7,9 @@
 // (and the triangle); `hitRecord` computes point and normals for that one hit.
 #pragma once
 
-#include "core/Interval.h"
-#include "core/Ray.h"
-#include "core/Scene.h"
+#include "core/math/Interval.h"
+#include "core/math/Ray.h"
+#include "core/scene/Scene.h"
 #include "raytrace/Quadratic.h"
 #include "raytrace/RayPacket.h"
 #include "raytrace/ShapeKernels.h"

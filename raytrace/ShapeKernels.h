@@ -1,7 +1,7 @@
 // The per-shape ray tests, inline so that they compile into the BVH traversal loops.
 #pragma once
 
-#include "core/Math.h"
+#include "core/math/Math.h"
 
 #include <algorithm>
 #include <utility>

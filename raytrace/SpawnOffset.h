@@ -9,7 +9,7 @@
 // at large scales or light leaks at small ones.
 #pragma once
 
-#include "core/Math.h"
+#include "core/math/Math.h"
 
 #include <bit>
 #include <cstdint>

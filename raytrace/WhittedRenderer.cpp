@@ -1,8 +1,8 @@
 #include "raytrace/WhittedRenderer.h"
 
+#include "core/shading/Optics.h"
 #include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
-#include "raytrace/Optics.h"
 #include "raytrace/SeedIntersector.h"
 #include "raytrace/SpawnOffset.h"
 
@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
+#include <string>
 
 namespace sightline {
 
@@ -25,24 +26,46 @@ struct WhittedRenderer::TileScratch {
     std::vector<std::uint32_t> objectId; // 0: the primary ray missed
 };
 
-WhittedRenderer::WhittedRenderer(bool embree)
-    : m_embree(embree),
-      m_scratch(std::make_unique<tbb::enumerable_thread_specific<TileScratch>>()) {}
+TracePath parseTracePath(std::string_view name) {
+    for (TracePath p : {TracePath::Fast, TracePath::Seed, TracePath::Embree}) {
+        if (name == tracePathName(p)) {
+            return p;
+        }
+    }
+    throw std::invalid_argument("unknown ray-tracing path '" + std::string(name) +
+                                "' (expected fast, seed or embree)");
+}
+
+const char* tracePathName(TracePath path) {
+    switch (path) {
+    case TracePath::Seed:
+        return "seed";
+    case TracePath::Embree:
+        return "embree";
+    case TracePath::Fast:
+        break;
+    }
+    return "fast";
+}
+
+WhittedRenderer::WhittedRenderer(TracePath path)
+    : m_path(path), m_scratch(std::make_unique<tbb::enumerable_thread_specific<TileScratch>>()) {}
 
 WhittedRenderer::~WhittedRenderer() = default;
 
 void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_scene = &scene;
     m_geometry.build(scene);
-    if (m_embree || settings.rtPath == "embree") {
+    switch (m_path) {
+    case TracePath::Embree:
         m_intersector = std::make_unique<EmbreeIntersector>();
-    } else if (settings.rtPath == "fast") {
-        m_intersector = std::make_unique<FastIntersector>();
-    } else if (settings.rtPath == "seed") {
+        break;
+    case TracePath::Seed:
         m_intersector = std::make_unique<SeedIntersector>();
-    } else {
-        throw std::invalid_argument("unknown ray-tracing path '" + settings.rtPath +
-                                    "' (expected fast, seed or embree)");
+        break;
+    case TracePath::Fast:
+        m_intersector = std::make_unique<FastIntersector>();
+        break;
     }
     m_intersector->build(scene, m_geometry);
     m_tiles = std::make_unique<TileScheduler>(settings.threads, settings.tileSize);

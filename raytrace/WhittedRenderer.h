@@ -4,24 +4,34 @@
 // seed method) is chosen per scene; shading is the same for both.
 #pragma once
 
-#include "core/Renderer.h"
+#include "core/render/Renderer.h"
+#include "core/render/TileScheduler.h"
 #include "raytrace/Intersector.h"
-#include "raytrace/TileScheduler.h"
 
 #include <tbb/enumerable_thread_specific.h>
 
 #include <memory>
+#include <string_view>
 #include <vector>
 
 namespace sightline {
 
+// Which intersector answers the rays: the BVH fast path, the notes' #36 method step by step, or
+// Intel Embree (the raytrace-embree method).
+enum class TracePath { Fast, Seed, Embree };
+
+// "fast", "seed" or "embree"; std::invalid_argument for anything else.
+TracePath parseTracePath(std::string_view name);
+const char* tracePathName(TracePath path);
+
 class WhittedRenderer final : public Renderer {
 public:
-    // `embree`: always trace through Embree (the raytrace-embree method), whatever the
-    // settings' rtPath says.
-    explicit WhittedRenderer(bool embree = false);
+    explicit WhittedRenderer(TracePath path = TracePath::Fast);
     ~WhittedRenderer() override;
-    const char* name() const override { return m_embree ? "raytrace-embree" : "raytrace"; }
+    const char* name() const override {
+        return m_path == TracePath::Embree ? "raytrace-embree" : "raytrace";
+    }
+    TracePath path() const { return m_path; }
     void setScene(const Scene& scene, const RenderSettings& settings) override;
     void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) override;
 
@@ -69,7 +79,7 @@ private:
     void renderTiles(const Path& path, const Camera& camera, Framebuffer& target,
                      FrameStats& stats);
 
-    bool m_embree = false;
+    TracePath m_path = TracePath::Fast;
     const Scene* m_scene = nullptr;
     SceneGeometry m_geometry;
     std::unique_ptr<Intersector> m_intersector;

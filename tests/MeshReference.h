@@ -1,7 +1,7 @@
 // The brute-force oracle for meshes: every triangle tested in double precision.
 #pragma once
 
-#include "core/TriangleMesh.h"
+#include "core/geometry/TriangleMesh.h"
 
 namespace sightline::test {
 

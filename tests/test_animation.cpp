@@ -1,10 +1,11 @@
-// Animation (core/Animation.h): motion operators and camera paths at given times against closed
+// Animation (core/scene/Animation.h): motion operators and camera paths at given times against closed
 // forms (Rodrigues' rotation formula in long double, v·t, circles), the loader's reading of the
 // "animation" / "motion" keys, and `sightline render --frames` through the real CLI: the file
 // names and that each frame shows the object where its motion puts it.
-#include "core/Animation.h"
-#include "core/AnimationPlayer.h"
-#include "core/SceneLoader.h"
+#include "core/scene/Animation.h"
+#include "core/scene/AnimationPlayer.h"
+#include "core/scene/SceneAnimation.h"
+#include "core/scene/SceneLoader.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDirTest.h"
 

@@ -1,5 +1,5 @@
 // Camera rays against directions computed by hand from INTERFACES.md's formula.
-#include "core/Camera.h"
+#include "core/math/Camera.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-// EXR output (core/ExrWriter) and the all-or-nothing file replacement under it (core/AtomicFile).
-#include "core/AtomicFile.h"
-#include "core/ExrWriter.h"
-#include "core/Framebuffer.h"
+// EXR output (core/image/ExrWriter) and the all-or-nothing file replacement under it (core/image/AtomicFile).
+#include "core/image/AtomicFile.h"
+#include "core/image/ExrWriter.h"
+#include "core/image/Framebuffer.h"
 
 #include "tests/TempDirTest.h"
 

@@ -1,8 +1,8 @@
 // Ray–shape intersection against analytic answers: re-intersection of spawned rays at scales
 // 1e-3..1e4 (pbrt's shapes test), tangent and grazing rays, rays starting inside, rays parallel
 // to faces and planes; and the seed path against the fast path on random rays.
-#include "core/RandomDirection.h"
-#include "core/SceneLoader.h"
+#include "core/math/RandomDirection.h"
+#include "core/scene/SceneLoader.h"
 #include "raytrace/FastIntersector.h"
 #include "raytrace/SeedIntersector.h"
 #include "raytrace/SpawnOffset.h"

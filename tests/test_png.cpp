@@ -1,6 +1,6 @@
-// PNG output (core/PngWriter): 8-bit sRGB RGB, checked by decoding with stb_image.
-#include "core/Framebuffer.h"
-#include "core/PngWriter.h"
+// PNG output (core/image/PngWriter): 8-bit sRGB RGB, checked by decoding with stb_image.
+#include "core/image/Framebuffer.h"
+#include "core/image/PngWriter.h"
 
 #include "tests/TempDirTest.h"
 

@@ -1,7 +1,7 @@
-// `sightline export-pov` (core/PovExporter): the SDL text for known inputs, and an end-to-end
+// `sightline export-pov` (core/image/PovExporter): the SDL text for known inputs, and an end-to-end
 // oracle that renders one scene with sightline and with POV-Ray and compares the images, which
 // proves the z mirror, the camera and the object matrices together.
-#include "core/PovExporter.h"
+#include "core/image/PovExporter.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // The third referee: where the native fast path and Embree disagree on a ray, a brute-force
 // intersector in double precision over every object of the scene decides, and the native answer
 // must be the right one (outside grazing rays).
-#include "core/Camera.h"
-#include "core/RandomDirection.h"
-#include "core/SceneLoader.h"
+#include "core/math/Camera.h"
+#include "core/math/RandomDirection.h"
+#include "core/scene/SceneLoader.h"
 #include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
 #include "tests/MeshReference.h"

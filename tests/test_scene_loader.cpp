@@ -1,9 +1,9 @@
 // The scene loader on valid input (INTERFACES.md, docs/scene-format.md): every field of a
 // complete scene lands in the Scene model with the right value, defaults are the documented
 // ones, transforms apply first to last, meshes load relative to the scene file and are shared.
-#include "core/Camera.h"
-#include "core/SceneError.h"
-#include "core/SceneLoader.h"
+#include "core/math/Camera.h"
+#include "core/scene/SceneError.h"
+#include "core/scene/SceneLoader.h"
 
 #include "tests/TempDirTest.h"
 

@@ -3,7 +3,7 @@
 // parser and the generated scenes against what their documentation promises.
 #include "bench/Sweep.h"
 
-#include "core/SceneError.h"
+#include "core/scene/SceneError.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-// Tessellation (core/Tessellation.h) against independent oracles: exact distances where the
+// Tessellation (core/geometry/Tessellation.h) against independent oracles: exact distances where the
 // surface has a closed form (sphere, circular cone), analytic areas, and otherwise the
 // foot-point iteration on the implicit surface written out by hand here, never from the
 // coefficient array or the implementation's own error estimate.
-#include "core/Tessellation.h"
+#include "core/geometry/Tessellation.h"
 
 #include <gtest/gtest.h>
 

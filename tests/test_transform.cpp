@@ -1,5 +1,5 @@
 // Transforms against closed forms (#21): rotations, order of composition, inverses, normals.
-#include "core/Transform.h"
+#include "core/math/Transform.h"
 
 #include <gtest/gtest.h>
 

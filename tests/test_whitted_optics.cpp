@@ -1,8 +1,8 @@
 // The Whitted tracer against closed forms: Lambert and specular shading of a sphere lit from
 // the eye (#37), reflection and refraction (#40, #42), shadows through transparent occluders.
-#include "core/SceneLoader.h"
+#include "core/scene/SceneLoader.h"
+#include "core/shading/Optics.h"
 #include "raytrace/FastIntersector.h"
-#include "raytrace/Optics.h"
 #include "raytrace/SpawnOffset.h"
 #include "raytrace/WhittedRenderer.h"
 
@@ -12,8 +12,9 @@ using namespace sightline;
 
 namespace {
 
-Framebuffer render(const Scene& scene, const RenderSettings& settings) {
-    WhittedRenderer renderer;
+Framebuffer render(const Scene& scene, const RenderSettings& settings,
+                   TracePath path = TracePath::Fast) {
+    WhittedRenderer renderer(path);
     renderer.setScene(scene, settings);
     const Camera camera(scene.camera, scene.width, scene.height);
     Framebuffer fb(scene.width, scene.height);
@@ -47,7 +48,7 @@ Scene sphereLitFromEye(double ks) {
 TEST(WhittedAnalytic, CentrePixelOfSphereLitFromTheEye) {
     const Scene scene = sphereLitFromEye(0);
     WhittedRenderer caster;
-    caster.setScene(scene, RenderSettings{1, 8, -1, "fast"});
+    caster.setScene(scene, RenderSettings{1, 8, -1});
     const Camera camera(scene.camera, scene.width, scene.height);
     Framebuffer fb(scene.width, scene.height);
     FrameStats stats;
@@ -75,7 +76,7 @@ TEST(WhittedAnalytic, LambertFalloffAwayFromTheCentre) {
     // ray–sphere intersection in double.
     const Scene scene = sphereLitFromEye(0);
     const Camera camera(scene.camera, scene.width, scene.height);
-    const Framebuffer fb = render(scene, {2, 5, -1, "fast"});
+    const Framebuffer fb = render(scene, {2, 5, -1});
     int hits = 0;
     for (int y = 0; y < scene.height; ++y) {
         for (int x = 0; x < scene.width; ++x) {
@@ -96,7 +97,7 @@ TEST(WhittedAnalytic, LambertFalloffAwayFromTheCentre) {
 
 TEST(WhittedOptics, SpecularPeakWhereReflectionMeetsTheEye) {
     // Light at the eye, centre pixel: n = L = V, so R·V = 1 and the specular term is ks·1.
-    const Framebuffer fb = render(sphereLitFromEye(0.4), {1, 16, -1, "fast"});
+    const Framebuffer fb = render(sphereLitFromEye(0.4), {1, 16, -1});
     const Vec4f c = fb.rgba(16, 16);
     EXPECT_NEAR(c.x, 0.8f * 0.5f + 0.4f, 1e-3);
     EXPECT_NEAR(c.y, 0.8f * 0.6f + 0.4f, 1e-3);
@@ -177,7 +178,7 @@ TEST(WhittedOptics, TotalInternalReflectionInsideADenseSphere) {
     s.materials[1].reflect = 0.1;
     s.materials[1].ior = 2.4;
     s.maxDepth = 12;
-    const Framebuffer fb = render(s, {2, 8, -1, "fast"});
+    const Framebuffer fb = render(s, {2, 8, -1});
     for (const Vec4f& c : fb.rgbaPlane()) {
         EXPECT_TRUE(isFinite(c));
     }
@@ -206,7 +207,7 @@ TEST(WhittedOptics, TransparentOccluderPassesItsTransmitOfTheLight) {
         sphere.material = 1;
         s.objects.push_back(sphere);
         s.maxDepth = 0;
-        const Framebuffer fb = render(s, {1, 8, -1, "fast"});
+        const Framebuffer fb = render(s, {1, 8, -1});
         // The centre pixel sees the floor (the sphere is behind the camera's eye at y = 10).
         EXPECT_EQ(fb.objectId(10, 10), 1u);
         EXPECT_NEAR(fb.rgba(10, 10).x, 0.1 + transmit * 0.7, 1e-3) << transmit;
@@ -223,13 +224,14 @@ TEST(WhittedOptics, NoNanOrInfInAnyChannelOfAnyScene) {
         Scene scene = loadScene(entry.path());
         scene.width = 64;
         scene.height = 48;
-        for (const char* path : {"fast", "seed"}) {
-            if (std::string(path) == "seed" && scene.objects.size() > 100) {
+        for (const TracePath path : {TracePath::Fast, TracePath::Seed}) {
+            if (path == TracePath::Seed && scene.objects.size() > 100) {
                 continue; // the seed path is O(objects) per ray
             }
-            const Framebuffer fb = render(scene, {2, 16, -1, path});
+            const Framebuffer fb = render(scene, {2, 16, -1}, path);
             for (std::size_t i = 0; i < fb.pixelCount(); ++i) {
-                ASSERT_TRUE(isFinite(fb.rgbaPlane()[i])) << entry.path() << " " << path;
+                ASSERT_TRUE(isFinite(fb.rgbaPlane()[i]))
+                    << entry.path() << " " << tracePathName(path);
                 ASSERT_TRUE(isFinite(fb.normalPlane()[i])) << entry.path();
                 const float z = fb.depthPlane()[i];
                 ASSERT_TRUE(z > 0 && (std::isfinite(z) || fb.objectIdPlane()[i] == 0))
@@ -245,9 +247,9 @@ TEST(WhittedOptics, DefaultSceneIsBitIdenticalForAnyThreadsAndTiles) {
     Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes/whitted.json");
     scene.width = 160;
     scene.height = 120;
-    const Framebuffer a = render(scene, {1, 64, -1, "fast"});
+    const Framebuffer a = render(scene, {1, 64, -1});
     for (auto [threads, tile] : {std::pair{2, 7}, std::pair{2, 16}, std::pair{1, 1}}) {
-        const Framebuffer b = render(scene, {threads, tile, -1, "fast"});
+        const Framebuffer b = render(scene, {threads, tile, -1});
         EXPECT_EQ(a.rgbaPlane(), b.rgbaPlane()) << threads << " " << tile;
         EXPECT_EQ(a.depthPlane(), b.depthPlane());
         EXPECT_EQ(a.normalPlane(), b.normalPlane());
@@ -277,7 +279,7 @@ TEST(WhittedOptics, NoAcneAtSceneScalesFrom1e3To1e4) {
         for (SceneObject& o : scene.objects) {
             o.renderFromObject = o.renderFromObject.then(Transform::scale(Vec3d(s)));
         }
-        return render(scene, {2, 16, -1, "fast"});
+        return render(scene, {2, 16, -1});
     };
     const Framebuffer reference = scaled(1.0);
     for (double s : {1e-3, 1e-2, 10.0, 1e3, 1e4}) {
@@ -306,8 +308,8 @@ TEST(WhittedOptics, EmbreeAndNativeRendersSeeTheSameObjects) {
         Scene scene = loadScene(entry.path());
         scene.width = 160;
         scene.height = 120;
-        const Framebuffer native = render(scene, {2, 16, -1, "fast"});
-        const Framebuffer embree = render(scene, {2, 16, -1, "embree"});
+        const Framebuffer native = render(scene, {2, 16, -1});
+        const Framebuffer embree = render(scene, {2, 16, -1}, TracePath::Embree);
         std::size_t same = 0, sameDepth = 0;
         for (std::size_t i = 0; i < native.pixelCount(); ++i) {
             same += native.objectIdPlane()[i] == embree.objectIdPlane()[i];

@@ -20,7 +20,7 @@
 //     build/bench/sightline-micro --benchmark_filter=Kernel --benchmark_min_time=0.05
 //         --benchmark_format=json > kernels.json      (one command line)
 #include "bench/Sweep.h"
-#include "core/Scene.h"
+#include "core/scene/Scene.h"
 #include "raytrace/FastIntersector.h"
 #include "raytrace/SceneGeometry.h"
 #include "raytrace/SeedIntersector.h"

@@ -5,7 +5,7 @@
 // rtcIntersect1 / rtcOccluded1, 16-wide packets and the 1M stream API; items/s is rays per second.
 //
 //     build/bench/sightline-micro --benchmark_filter=Rays
-#include "core/SceneLoader.h"
+#include "core/scene/SceneLoader.h"
 #include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
 #include "raytrace/SpawnOffset.h"

@@ -8,8 +8,8 @@
 //
 // With SIGHTLINE_FUZZ_CHECK_MESSAGES=1 in the environment the target also checks the contract
 // of the messages (INTERFACES.md): one line, starting with the scene file's path.
-#include "core/SceneError.h"
-#include "core/SceneLoader.h"
+#include "core/scene/SceneError.h"
+#include "core/scene/SceneLoader.h"
 
 #include <cstdint>
 #include <cstdio>
