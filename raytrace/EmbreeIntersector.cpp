@@ -1,6 +1,6 @@
 #include "raytrace/EmbreeIntersector.h"
 
-#include "core/geometry/Tessellation.h"
+#include "core/geometry/SceneTessellation.h"
 
 #include <bit>
 #include <stdexcept>
@@ -94,12 +94,8 @@ void EmbreeIntersector::build(const Scene& scene, const SceneGeometry& geometry)
         rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
     }
 
-    // Planes become a square far larger than everything else, centred on the scene.
-    Box3d extent = scene.boundedExtent();
-    extent.expand(scene.camera.eye);
-    const double reach = 1e3 * std::max(1.0, glm::length(extent.extent()));
-    const Box3d planeExtent{extent.center() - Vec3d(reach), extent.center() + Vec3d(reach)};
-
+    const TessellationPolicy policy; // the default chord error: this is the reference path
+    const Box3d planeExtent = planeClipExtent(scene);
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& o = scene.objects[i];
         m_kinds.push_back(o.kind());
@@ -114,20 +110,12 @@ void EmbreeIntersector::build(const Scene& scene, const SceneGeometry& geometry)
             v[1] = float(s.center.y);
             v[2] = float(s.center.z);
             v[3] = float(s.radius);
-        } else if (const auto* mesh = std::get_if<MeshShape>(&o.shape)) {
-            // Keep the file's triangle order: Embree's primID then names the mesh triangle.
-            TriangleMesh world;
-            world.triangles = mesh->mesh->triangles;
-            for (const Vec3f& p : mesh->mesh->positions) {
-                world.positions.push_back(Vec3f(o.renderFromObject.point(Vec3d(p))));
-            }
-            g = triangleGeometry(m_device, world);
         } else {
-            const double size = o.bounded() ? glm::length(o.worldBounds().extent()) : 1.0;
-            const double chord = kEmbreeChordError * size;
-            const bool curved = o.kind() == ShapeKind::Sphere || o.kind() == ShapeKind::Quadric;
-            m_chordError[i] = curved ? chord : 0.0;
-            g = triangleGeometry(m_device, tessellate(o, chord, planeExtent));
+            // Boxes, meshes (in the file's triangle order: Embree's primID then names the mesh
+            // triangle), planes and tessellated curved shapes, as every polygon method sees them.
+            TessellatedObject t = tessellateObject(scene, i, policy, planeExtent);
+            m_chordError[i] = t.chordError;
+            g = triangleGeometry(m_device, t.mesh);
         }
         rtcCommitGeometry(g);
         const bool transparent = geometry.transmit(i) > 0.0f;

@@ -2,10 +2,10 @@
 // native paths, over its own geometry built from the same Scene (the way Mitsuba keeps
 // scene_native and scene_embree side by side):
 //   - spheres under a similarity transform as RTC_GEOMETRY_TYPE_SPHERE_POINT (exact);
-//   - boxes and meshes as triangles (exact), planes as two triangles clipped to a large box
-//     around the scene (Embree has no infinite primitives);
-//   - quadrics, and spheres under a non-uniform scale, as core's tessellation with a stated
-//     chord error (kEmbreeChordError of the object's size).
+//   - everything else as core's tessellateScene policy makes it (core/geometry/
+//     SceneTessellation.h): boxes and meshes exact, planes clipped to a large cube around the
+//     scene (Embree has no infinite primitives), quadrics and spheres under a non-uniform scale
+//     with the default chord error (kDefaultRelativeChordError of the object's size).
 // Embree's geometry ID is the object's index, so hits name objects directly; the hit record is
 // then built by SceneGeometry, exactly as for the native paths, so shading is shared.
 // Embree's results differ slightly across ISAs: the device is pinned to AVX2 (isa=avx2).
@@ -18,9 +18,6 @@
 #include <vector>
 
 namespace sightline {
-
-// Chord error of tessellated shapes, relative to the diagonal of the object's world box.
-constexpr double kEmbreeChordError = 1e-3;
 
 // Our ray and open t interval as Embree's ray-hit record, ready for rtcIntersect1.
 RTCRayHit embreeRayHit(const Ray& ray, Interval range);

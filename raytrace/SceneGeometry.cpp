@@ -1,5 +1,6 @@
 #include "raytrace/SceneGeometry.h"
 
+#include "core/shading/Shading.h"
 #include "raytrace/ShapeKernels.h"
 
 #include <algorithm>
@@ -210,15 +211,6 @@ void SceneGeometry::objectNormals(const Object& o, const Vec3f& p, std::int32_t 
     shading = geometric = o.a;
 }
 
-namespace {
-
-Vec3f normalizedOr(const Vec3f& n, const Vec3f& fallback) {
-    const float len = glm::length(n);
-    return len > 0.0f && std::isfinite(len) ? n * (1.0f / len) : fallback;
-}
-
-} // namespace
-
 HitRecord SceneGeometry::hitRecord(const Ray& ray, const NearestHit& hit) const {
     const Object& o = m_objects[std::size_t(hit.object)];
     HitRecord rec;
@@ -245,21 +237,13 @@ HitRecord SceneGeometry::hitRecord(const Ray& ray, const NearestHit& hit) const 
             rec.position = p;
         }
     }
-    // A zero gradient (a cone's apex) has no normal: face the ray instead of producing NaN.
-    geometric = normalizedOr(geometric, -ray.direction);
-    rec.entering = glm::dot(geometric, ray.direction) < 0.0f;
-    if (!rec.entering) {
-        geometric = -geometric;
-    }
-    rec.geometricNormal = geometric;
-    if (o.kind == ShapeKind::Mesh && !o.mesh->normals.empty()) {
-        // Interpolated normals can face away from the ray at silhouettes: keep them on the
-        // geometric normal's side.
-        shading = normalizedOr(shading, geometric);
-        rec.normal = glm::dot(shading, geometric) < 0.0f ? -shading : shading;
-    } else {
-        rec.normal = geometric;
-    }
+    // Faced to the ray as core's shading defines it (the N channel of every method).
+    const FacedNormals faced = o.kind == ShapeKind::Mesh && !o.mesh->normals.empty()
+                                   ? faceNormals(geometric, shading, ray.direction)
+                                   : faceNormals(geometric, ray.direction);
+    rec.normal = faced.normal;
+    rec.geometricNormal = faced.geometricNormal;
+    rec.entering = faced.entering;
     return rec;
 }
 

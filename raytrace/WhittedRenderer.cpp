@@ -71,41 +71,12 @@ void WhittedRenderer::setScene(const Scene& scene, const RenderSettings& setting
     m_tiles = std::make_unique<TileScheduler>(settings.threads, settings.tileSize);
     m_maxDepth = settings.maxDepth >= 0 ? settings.maxDepth : scene.maxDepth;
 
-    m_materials.clear();
-    for (const Material& m : scene.materials) {
-        MaterialF f{Vec3f(m.color),
-                    float(m.ka),
-                    float(m.kd),
-                    float(m.ks),
-                    float(m.shininess),
-                    float(m.reflect),
-                    float(m.transmit),
-                    float(m.ior),
-                    bool(m.pattern),
-                    {Vec3f(0), Vec3f(0)},
-                    1.0f};
-        if (m.pattern) {
-            f.checkerColors[0] = Vec3f(m.pattern->colors[0]);
-            f.checkerColors[1] = Vec3f(m.pattern->colors[1]);
-            f.checkerSize = float(m.pattern->size);
-        }
-        m_materials.push_back(f);
-    }
-    m_objectMaterial.clear();
-    for (const SceneObject& o : scene.objects) {
-        m_objectMaterial.push_back(&m_materials[std::size_t(o.material)]);
-    }
-    m_lights.clear();
-    for (const PointLight& l : scene.lights) {
-        m_lights.push_back({Vec3f(l.position), Vec3f(l.color)});
-    }
-    m_ambient = Vec3f(scene.ambient);
+    m_shading = SceneShading(scene);
     // Scenes smaller than about ten units get a proportionally smaller absolute spawn step.
     const Box3d extent = scene.boundedExtent();
     const Vec3d e = extent.extent();
     const double size = extent.empty() ? 10.0 : std::max({e.x, e.y, e.z});
     m_spawnScale = float(std::clamp(size / 10.0, 1e-20, 1.0));
-    m_background = Vec3f(scene.background);
 }
 
 namespace {
@@ -164,13 +135,11 @@ template <typename Path>
 void WhittedRenderer::shade(const Path& path, const RayTask& task, const HitRecord& hit,
                             Vec3f& radiance, TileScratch& scratch, RayCounts& counts) const {
     const Ray& ray = task.ray;
-    const MaterialF& m = *m_objectMaterial[hit.object];
+    const ShadingMaterial& m = m_shading.objectMaterial(hit.object);
     const Vec3f& n = hit.normal;
-    const Vec3f c = m.checker ? m.checkerColors[CheckerPattern::cell(
-                                    hit.position, hit.geometricNormal, m.checkerSize)]
-                              : m.color;
+    const Vec3f c = surfaceColor(m, hit.position, hit.geometricNormal);
     // #37: I = Ia·ka·C + Σ Il·(kd·C·(n·L) + ks·(R·V)^n), each light only where visible.
-    radiance += task.weight * (m_ambient * (m.ka * c));
+    radiance += task.weight * ambientTerm(m_shading.ambient(), m, c);
     const Vec3f view = -ray.direction;
     // Spawned rays start off the surface on the side they leave by (see SpawnOffset.h), beyond
     // any tolerance of the path's own geometry.
@@ -180,26 +149,17 @@ void WhittedRenderer::shade(const Path& path, const RayTask& task, const HitReco
         return offsetRayOrigin(hit.position + margin * n, n, m_spawnScale);
     };
     const Vec3f shadowOrigin = spawnOrigin(1.0f);
-    for (const LightF& light : m_lights) {
+    for (const ShadingLight& light : m_shading.lights()) {
         Vec3f toLight = light.position - shadowOrigin;
         const float distance = glm::length(toLight);
         toLight *= 1.0f / distance; // one division, not three
-        const float cosTheta = glm::dot(n, toLight);
-        // A light behind the surface (by either normal) cannot light it.
-        if (cosTheta <= 0.0f || glm::dot(hit.geometricNormal, toLight) <= 0.0f) {
+        const std::optional<Vec3f> local = localTerm(m, c, n, hit.geometricNormal, toLight, view);
+        if (!local) {
             continue;
-        }
-        Vec3f local = m.kd * cosTheta * c;
-        if (m.ks > 0.0f) {
-            const Vec3f r = 2.0f * cosTheta * n - toLight; // #40: R = 2(n·L)n − L
-            const float cosAlpha = glm::dot(r, view);
-            if (cosAlpha > 0.0f) {
-                local += Vec3f(m.ks * std::pow(cosAlpha, m.shininess));
-            }
         }
         ++counts.shadow;
         scratch.shadows.push_back(
-            {{shadowOrigin, toLight}, distance, task.weight * light.color * local, task.pixel});
+            {{shadowOrigin, toLight}, distance, task.weight * light.color * *local, task.pixel});
     }
     if (task.depth >= m_maxDepth) {
         return;
@@ -265,7 +225,7 @@ void WhittedRenderer::renderTile(const Path& path, const Camera& camera, const T
             const RayTask& task = s.rays[i];
             Vec3f& radiance = s.radiance[task.pixel];
             if (s.hits[i].object < 0) {
-                radiance += task.weight * m_background;
+                radiance += task.weight * m_shading.background();
                 continue;
             }
             const HitRecord hit = m_geometry.hitRecord(task.ray, s.hits[i]);
@@ -296,7 +256,7 @@ void WhittedRenderer::renderTile(const Path& path, const Camera& camera, const T
         for (int x = tile.x0; x < tile.x1; ++x) {
             const std::size_t p = std::size_t((y - tile.y0) * width + (x - tile.x0));
             if (s.objectId[p] == 0) {
-                target.setMiss(x, y, m_background);
+                target.setMiss(x, y, m_shading.background());
             } else {
                 target.setHit(x, y, s.radiance[p], s.depth[p], s.normal[p], s.objectId[p]);
             }

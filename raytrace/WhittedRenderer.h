@@ -6,6 +6,7 @@
 
 #include "core/render/Renderer.h"
 #include "core/render/TileScheduler.h"
+#include "core/shading/Shading.h"
 #include "raytrace/Intersector.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -39,14 +40,6 @@ private:
     // Per-tile ray counts, added to the frame's totals once per tile.
     struct RayCounts {
         std::uint64_t shadow = 0, reflection = 0, refraction = 0;
-    };
-    // Shading constants in float, one per scene material.
-    struct MaterialF {
-        Vec3f color;
-        float ka, kd, ks, shininess, reflect, transmit, ior;
-        bool checker;
-        Vec3f checkerColors[2];
-        float checkerSize;
     };
     // The ray tree is traced breadth first, one generation at a time, so that each
     // generation's rays can go through the intersector in packets. A ray carries the product
@@ -84,21 +77,10 @@ private:
     SceneGeometry m_geometry;
     std::unique_ptr<Intersector> m_intersector;
     std::unique_ptr<TileScheduler> m_tiles;
-    std::vector<MaterialF> m_materials;             // by scene material index
-    std::vector<const MaterialF*> m_objectMaterial; // by object index
-    struct LightF {
-        Vec3f position, color;
-    };
-    std::vector<LightF> m_lights;
-    Vec3f m_ambient{0};
-    Vec3f m_background{0};
+    SceneShading m_shading;
     int m_maxDepth = 5;
     float m_spawnScale = 1; // see offsetRayOrigin
     std::unique_ptr<tbb::enumerable_thread_specific<TileScratch>> m_scratch;
 };
-
-// Contributions whose weight along the ray tree falls below this are not traced (Hall's
-// adaptive depth control): they are below what a half-float or 8-bit output can show.
-constexpr float kMinRayWeight = 1.0f / 512.0f;
 
 } // namespace sightline

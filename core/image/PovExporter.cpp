@@ -21,7 +21,7 @@
 // the scene's image size; rendering at another aspect ratio makes POV-Ray print a warning.
 //
 // Settings. `max_trace_level maxDepth + 1` (POV-Ray counts the primary ray as level 1),
-// `adc_bailout 1/512` (our kMinRayWeight in raytrace/WhittedRenderer.h, so both trace the same
+// `adc_bailout 1/512` (our kMinRayWeight in core/shading/Shading.h, so both trace the same
 // ray tree), `assumed_gamma 1.0` (linear colours, like ours), `ambient_light` the scene's ambient
 // intensity, `background` its background colour; point lights with shadows (POV-Ray's
 // default), no fading.
@@ -61,6 +61,8 @@
 // Numbers are written in shortest round-trip form (std::to_chars), so nothing is rounded.
 #include "core/image/PovExporter.h"
 
+#include "core/shading/Shading.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -74,8 +76,6 @@ namespace sightline {
 
 namespace {
 
-// raytrace/WhittedRenderer.h's kMinRayWeight: contributions below it are not traced.
-constexpr double kAdcBailout = 1.0 / 512.0;
 // Material.h's CheckerPattern::at looks this far behind the surface, in cells.
 constexpr double kCheckerStep = 1e-3;
 
@@ -265,7 +265,7 @@ std::string exportPov(const Scene& scene, int maxDepth) {
     put(out, "global_settings {\n");
     put(out, "    assumed_gamma 1.0\n");
     put(out, "    max_trace_level ", std::to_string(maxDepth + 1), "\n");
-    put(out, "    adc_bailout ", num(kAdcBailout), "\n");
+    put(out, "    adc_bailout ", num(double(kMinRayWeight)), "\n");
     put(out, "    ambient_light rgb ", vec(scene.ambient), "\n");
     put(out, "}\n\n");
     put(out, "background { color rgb ", vec(scene.background), " }\n\n");
