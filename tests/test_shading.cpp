@@ -78,6 +78,11 @@ TEST(ShadingLocal, SpecularPeakIsKsAndFallsOffAsCosinePower) {
     const auto away = localTerm(m, m.color, kUp, kUp, toLight, Vec3f(0.0f, -0.6f, 0.8f));
     ASSERT_TRUE(away.has_value());
     expectNear(*away, diffuse, 1e-6);
+    // The same with exponent 1, where a negative R·V would subtract.
+    const ShadingMaterial linear = plainMaterial(0.5f, 0.4f, 1.0f);
+    const auto away1 = localTerm(linear, m.color, kUp, kUp, toLight, Vec3f(0.0f, -0.6f, 0.8f));
+    ASSERT_TRUE(away1.has_value());
+    expectNear(*away1, diffuse, 1e-6);
 }
 
 // A light behind the surface by the shading normal, by the geometric normal only, or exactly
@@ -87,8 +92,9 @@ TEST(ShadingLocal, LightBehindByEitherNormalContributesNothing) {
     const Vec3f tilted = glm::normalize(Vec3f(1, 1, 0));
     // Behind both.
     EXPECT_FALSE(localTerm(m, m.color, kUp, kUp, Vec3f(0, -1, 0), kUp));
-    // Grazing: n·L = 0.
+    // Grazing: n·L = 0, by the shading normal only and by both.
     EXPECT_FALSE(localTerm(m, m.color, kUp, kUp, Vec3f(1, 0, 0), kUp));
+    EXPECT_FALSE(localTerm(m, m.color, kUp, tilted, Vec3f(1, 0, 0), kUp));
     // In front of the shading normal, behind the geometric one.
     const Vec3f low = glm::normalize(Vec3f(1, -0.2f, 0));
     ASSERT_GT(glm::dot(tilted, low), 0.0f);
