@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -158,13 +159,10 @@ TEST(ShadingScene, ConvertsMaterialsLightsAmbientAndBackground) {
     EXPECT_EQ(s.background(), Vec3f(0.1f, 0.2f, 0.3f));
     const ShadingMaterial& red = s.objectMaterial(1);
     EXPECT_EQ(red.color, Vec3f(1, 0, 0));
-    EXPECT_FLOAT_EQ(red.ka, 0.1f);
-    EXPECT_FLOAT_EQ(red.kd, 0.6f);
-    EXPECT_FLOAT_EQ(red.ks, 0.3f);
-    EXPECT_FLOAT_EQ(red.shininess, 7.0f);
-    EXPECT_FLOAT_EQ(red.reflect, 0.2f);
-    EXPECT_FLOAT_EQ(red.transmit, 0.4f);
-    EXPECT_FLOAT_EQ(red.ior, 1.3f);
+    // The file's decimals rounded once, to the nearest float.
+    const std::array constants{red.ka,      red.kd,       red.ks, red.shininess,
+                               red.reflect, red.transmit, red.ior};
+    EXPECT_EQ(constants, (std::array{0.1f, 0.6f, 0.3f, 7.0f, 0.2f, 0.4f, 1.3f}));
     EXPECT_FALSE(red.checker);
     const ShadingMaterial& check = s.objectMaterial(0);
     EXPECT_TRUE(check.checker);
