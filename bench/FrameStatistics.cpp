@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace sightline {
 
@@ -37,6 +38,54 @@ FrameSummary summarize(const std::vector<double>& frameMs) {
     s.overBudget25 = over(kBudget25HzMs);
     s.meets30 = s.medianMs <= kBudget30HzMs;
     s.meets25 = s.medianMs <= kBudget25HzMs;
+    return s;
+}
+
+namespace {
+
+// The median over `frames` of what `value(frame, name)` gives for each name `names(frame)`
+// lists, names in order of first appearance.
+template <typename Names, typename Value>
+std::vector<std::pair<std::string, double>> mediansByName(std::span<const FrameStats> frames,
+                                                          Names&& names, Value&& value) {
+    std::vector<std::pair<std::string, double>> out;
+    std::vector<double> perFrame(frames.size());
+    for (const FrameStats& f : frames) {
+        for (const auto& item : names(f)) {
+            const bool seen = std::any_of(out.begin(), out.end(),
+                                          [&](const auto& o) { return o.first == item.name; });
+            if (seen) {
+                continue;
+            }
+            for (std::size_t i = 0; i < frames.size(); ++i) {
+                perFrame[i] = value(frames[i], item.name);
+            }
+            out.emplace_back(item.name, percentile(perFrame, 50));
+        }
+    }
+    return out;
+}
+
+} // namespace
+
+MethodSummary summarizeMethod(std::span<const FrameStats> frames) {
+    MethodSummary s;
+    s.stageMs = mediansByName(
+        frames, [](const FrameStats& f) { return f.stages(); },
+        [](const FrameStats& f, const char* name) {
+            for (const FrameStats::Stage& st : f.stages()) {
+                if (std::strcmp(st.name, name) == 0) {
+                    return st.ms;
+                }
+            }
+            return 0.0;
+        });
+    s.counters = mediansByName(
+        frames, [](const FrameStats& f) { return f.counters(); },
+        [](const FrameStats& f, const char* name) { return double(f.count(name)); });
+    for (const FrameStats& f : frames) {
+        s.peakBytes = std::max(s.peakBytes, f.peakBytes);
+    }
     return s;
 }
 

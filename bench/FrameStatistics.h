@@ -1,6 +1,12 @@
 // Summary statistics of per-frame wall times against the 25–30 Hz budgets of #1.
 #pragma once
 
+#include "core/render/Renderer.h"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace sightline {
@@ -26,5 +32,15 @@ struct FrameSummary {
 double percentile(std::vector<double> values, double p);
 
 FrameSummary summarize(const std::vector<double>& frameMs);
+
+// What a method reported about its frames (FrameStats): per stage and per counter the median
+// over the frames (percentile 50 as above; a frame that did not report a name counts 0 for
+// it), in the order the names first appear, and the largest peak bytes of any frame.
+struct MethodSummary {
+    std::vector<std::pair<std::string, double>> stageMs;
+    std::vector<std::pair<std::string, double>> counters;
+    std::uint64_t peakBytes = 0;
+};
+MethodSummary summarizeMethod(std::span<const FrameStats> frames);
 
 } // namespace sightline

@@ -99,6 +99,25 @@ void checkWritable(const std::string& flag, const std::filesystem::path& path) {
     }
 }
 
+// `--stats`, the method's own record of the frame: its stages (#1's pipeline steps) with their
+// times, its counters and the bytes its buffers held, on one line.
+void printMethodStats(int frame, const FrameStats& stats) {
+    std::printf("frame %d: stages:", frame);
+    const char* sep = " ";
+    for (const FrameStats::Stage& s : stats.stages()) {
+        std::printf("%s%s %.3f ms", sep, s.name, s.ms);
+        sep = ", ";
+    }
+    std::printf("%s; counters:", stats.stages().empty() ? " none" : "");
+    sep = " ";
+    for (const FrameStats::Counter& c : stats.counters()) {
+        std::printf("%s%s %llu", sep, c.name, (unsigned long long)c.value);
+        sep = ", ";
+    }
+    std::printf("%s; peak_bytes %llu\n", stats.counters().empty() ? " none" : "",
+                (unsigned long long)stats.peakBytes);
+}
+
 int runRender(const RenderOptions& o) {
     const MethodInfo* method = findMethod(o.method);
     if (o.method == "list") {
@@ -207,6 +226,7 @@ int runRender(const RenderOptions& o) {
                         (unsigned long long)stats.reflectionRays,
                         (unsigned long long)stats.refractionRays,
                         seconds > 0 ? double(stats.totalRays()) / seconds * 1e-6 : 0.0);
+            printMethodStats(frame, stats);
         }
     }
     return 0;
@@ -243,7 +263,9 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--aov", o->aovs, "channels to write: rgba,rgb,z,n,id or all");
     cmd->add_flag("--float", o->floatColor, "write R, G, B, A as 32-bit float instead of half");
     cmd->add_option("--png", o->png, "also write an sRGB PNG preview");
-    cmd->add_flag("--stats", o->stats, "print frame time, rays by type and Mrays/s");
+    cmd->add_flag("--stats", o->stats,
+                  "print frame time, rays by type and Mrays/s, then the method's stages, "
+                  "counters and peak bytes");
     cmd->add_option("--frames", o->frames,
                     "render frames A-B of the animation (default orbit without one); -o and "
                     "--png then take a frame number (%04d, or out.exr -> out_0000.exr)");

@@ -322,17 +322,37 @@ void WhittedRenderer::renderTiles(const Path& path, const Camera& camera, Frameb
                                   FrameStats& stats) {
     // Every pixel is written, hit or miss: no clearing pass over the framebuffer.
     std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0};
-    m_tiles->run(camera.width(), camera.height(), [&](const Tile& tile) {
-        RayCounts counts;
-        renderTile(path, camera, tile, target, m_scratch->local(), counts);
-        shadow += counts.shadow;
-        reflection += counts.reflection;
-        refraction += counts.refraction;
-    });
+    {
+        // One timer around the whole tile loop: per-ray timing would cost more than the rays.
+        StageTimer trace(stats, "trace");
+        m_tiles->run(camera.width(), camera.height(), [&](const Tile& tile) {
+            RayCounts counts;
+            renderTile(path, camera, tile, target, m_scratch->local(), counts);
+            shadow += counts.shadow;
+            reflection += counts.reflection;
+            refraction += counts.refraction;
+        });
+    }
     stats.primaryRays = std::uint64_t(camera.width()) * std::uint64_t(camera.height());
     stats.shadowRays = shadow;
     stats.reflectionRays = reflection;
     stats.refractionRays = refraction;
+    stats.addCount("primary_rays", stats.primaryRays);
+    stats.addCount("shadow_rays", stats.shadowRays);
+    stats.addCount("reflection_rays", stats.reflectionRays);
+    stats.addCount("refraction_rays", stats.refractionRays);
+    // The frame's own buffers: every thread's scratch, as reserved (the vectors keep their
+    // capacity from tile to tile and frame to frame).
+    std::uint64_t bytes = 0;
+    for (const TileScratch& s : *m_scratch) {
+        bytes += s.rays.capacity() * sizeof(RayTask) + s.next.capacity() * sizeof(RayTask) +
+                 s.hits.capacity() * sizeof(NearestHit) +
+                 s.shadows.capacity() * sizeof(ShadowTask) + s.passed.capacity() * sizeof(float) +
+                 s.radiance.capacity() * sizeof(Vec3f) + s.depth.capacity() * sizeof(float) +
+                 s.normal.capacity() * sizeof(Vec3f) +
+                 s.objectId.capacity() * sizeof(std::uint32_t);
+    }
+    stats.peakBytes = std::max(stats.peakBytes, bytes);
 }
 
 } // namespace sightline

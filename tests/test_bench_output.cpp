@@ -1,9 +1,14 @@
 // `sightline bench` output through the real CLI: the JSON validated against
 // bench/results.schema.json (by the small JSON-Schema subset validator below: type, required,
-// properties, items, enum, minimum, maximum, pattern), the CSV against its documented header and
-// rows, the statistics recomputed from the raw frame times, the animation modes, the sweep and
-// (where povray is installed) --vs-povray. Tiny scenes and sizes: each run takes well under 1 s.
+// properties, additionalProperties, items, enum, minimum, maximum, pattern), the CSV against its
+// documented header and rows, the statistics recomputed from the raw frame times, the animation
+// modes, the sweep and (where povray is installed) --vs-povray; and the runner as a library with a
+// fake method whose per-frame stages, counters and peak bytes are known, so their medians and
+// maximum are too. Tiny scenes and sizes: each run takes well under 1 s.
+#include "bench/BenchRunner.h"
 #include "bench/PovRayPeer.h"
+#include "core/scene/SceneError.h"
+#include "core/scene/SceneLoader.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDirTest.h"
 
@@ -17,6 +22,7 @@
 #include <filesystem>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 #include <sys/wait.h>
 
@@ -72,6 +78,13 @@ void validate(const json& schema, const json& value, const std::string& where,
             for (const auto& [key, sub] : schema["properties"].items()) {
                 if (value.contains(key)) {
                     validate(sub, value[key], where + "/" + key, errors);
+                }
+            }
+        }
+        if (schema.contains("additionalProperties")) {
+            for (const auto& [key, sub] : value.items()) {
+                if (!schema.value("properties", json::object()).contains(key)) {
+                    validate(schema["additionalProperties"], sub, where + "/" + key, errors);
                 }
             }
         }
@@ -134,11 +147,15 @@ TEST(BenchSchemaValidator, RejectsBrokenDocuments) {
     // out-of-range values.
     const json broken = json::parse(R"({"machine": {"cpu": 3}, "results": [
         {"scene": "a", "method": "raytrace", "size": "640by480", "threads": 0,
-         "over_budget_30hz": 1.5, "meets_30hz": "yes", "animation": "spin"}]})");
+         "over_budget_30hz": 1.5, "meets_30hz": "yes", "animation": "spin",
+         "stages_ms": {"clip": "fast"}, "counters": {"spans": -1}, "peak_bytes": 1.5}]})");
     const std::string errors = schemaErrors(broken);
-    for (const char* part : {"/machine/cpu: expected string", "/results/0: missing frame_ms",
-                             "/results/0/size", "/results/0/threads", "/results/0/over_budget_30hz",
-                             "/results/0/meets_30hz: expected boolean", "/results/0/animation"}) {
+    for (const char* part :
+         {"/machine/cpu: expected string", "/results/0: missing frame_ms", "/results/0/size",
+          "/results/0/threads", "/results/0/over_budget_30hz",
+          "/results/0/meets_30hz: expected boolean", "/results/0/animation",
+          "/results/0/stages_ms/clip: expected number", "/results/0/counters/spans",
+          "/results/0/peak_bytes: expected integer"}) {
         EXPECT_NE(errors.find(part), std::string::npos) << part << "\n" << errors;
     }
 }
@@ -285,6 +302,259 @@ TEST_F(BenchOutput, PlotDrawsTheCharts) {
                             (dir() / "plots").string() + " > /dev/null 2>&1";
     const int status = std::system(bad.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << status;
+}
+
+// p95_ms, p99_ms, fps and the budget shares recomputed from the result's own frame_ms: the
+// percentile by linear interpolation between closest ranks (rank p/100·(n − 1), as
+// bench/FrameStatistics.h documents), the shares as counts of frames over 1000/30 and 40 ms.
+void expectStatisticsOfFrameTimes(const json& r) {
+    std::vector<double> t = r["frame_ms"].get<std::vector<double>>();
+    ASSERT_FALSE(t.empty());
+    std::sort(t.begin(), t.end());
+    const auto at = [&](double p) {
+        const double rank = p / 100 * double(t.size() - 1);
+        const std::size_t lo = std::size_t(rank);
+        const std::size_t hi = std::min(lo + 1, t.size() - 1);
+        return t[lo] + (rank - double(lo)) * (t[hi] - t[lo]);
+    };
+    const double median = at(50);
+    EXPECT_DOUBLE_EQ(r["median_ms"].get<double>(), median);
+    EXPECT_DOUBLE_EQ(r["p95_ms"].get<double>(), at(95));
+    EXPECT_DOUBLE_EQ(r["p99_ms"].get<double>(), at(99));
+    EXPECT_DOUBLE_EQ(r["max_ms"].get<double>(), t.back());
+    EXPECT_DOUBLE_EQ(r["fps"].get<double>(), 1000 / median);
+    int over30 = 0, over25 = 0;
+    for (double ms : t) {
+        over30 += ms > 1000.0 / 30 ? 1 : 0;
+        over25 += ms > 40.0 ? 1 : 0;
+    }
+    EXPECT_DOUBLE_EQ(r["over_budget_30hz"].get<double>(), double(over30) / double(t.size()));
+    EXPECT_DOUBLE_EQ(r["over_budget_25hz"].get<double>(), double(over25) / double(t.size()));
+    EXPECT_EQ(r["meets_30hz"].get<bool>(), median <= 1000.0 / 30);
+    EXPECT_EQ(r["meets_25hz"].get<bool>(), median <= 40.0);
+}
+
+TEST_F(BenchOutput, StatisticsAreThoseOfTheRawFrameTimes) {
+    test::writeText(dir() / "still.json", kStillScene);
+    const json doc = runBench({(dir() / "still.json").string(), "--sizes", "16x12,8x6", "--frames",
+                               "7", "--warmup", "0", "--static"});
+    ASSERT_EQ(doc["results"].size(), 2u);
+    for (const json& r : doc["results"]) {
+        ASSERT_EQ(r["frame_ms"].size(), 7u);
+        expectStatisticsOfFrameTimes(r);
+    }
+}
+
+// The Whitted tracer's own record: the "trace" stage, its rays by type (the primary rays are
+// exactly the pixels; with a still camera every frame casts the same rays, so the counters'
+// medians add up to rays_per_frame) and a non-zero peak of its buffers.
+TEST_F(BenchOutput, TracerStagesCountersAndPeakBytes) {
+    test::writeText(dir() / "still.json", kStillScene);
+    const json doc = runBench({(dir() / "still.json").string(), "--sizes", "16x12", "--frames", "3",
+                               "--warmup", "1", "--static"});
+    EXPECT_EQ(schemaErrors(doc), "");
+    ASSERT_EQ(doc["results"].size(), 1u);
+    const json& r = doc["results"][0];
+    ASSERT_TRUE(r["stages_ms"].contains("trace")) << r.dump();
+    EXPECT_GT(r["stages_ms"]["trace"].get<double>(), 0);
+    const json& c = r["counters"];
+    EXPECT_EQ(c["primary_rays"].get<double>(), 16 * 12);
+    EXPECT_GT(c["shadow_rays"].get<double>(), 0);
+    EXPECT_DOUBLE_EQ(c["primary_rays"].get<double>() + c["shadow_rays"].get<double>() +
+                         c["reflection_rays"].get<double>() + c["refraction_rays"].get<double>(),
+                     r["rays_per_frame"].get<double>());
+    EXPECT_GT(r["peak_bytes"].get<long long>(), 0);
+}
+
+// The ray tracer's rows are labelled by the renderer that ran: raytrace once per --rt-path,
+// raytrace-embree with the one path "embree", and raytrace on the Embree path is
+// raytrace-embree; `render` names the same.
+TEST_F(BenchOutput, RayTracerRowsCarryTheirPath) {
+    test::writeText(dir() / "still.json", kStillScene);
+    const json doc =
+        runBench({(dir() / "still.json").string(), "--sizes", "8x6", "--frames", "1", "--warmup",
+                  "0", "--methods", "raytrace,raytrace-embree", "--rt-path", "fast,seed"});
+    EXPECT_EQ(schemaErrors(doc), "");
+    ASSERT_EQ(doc["results"].size(), 3u);
+    const std::vector<std::pair<std::string, std::string>> expected{
+        {"raytrace", "fast"}, {"raytrace", "seed"}, {"raytrace-embree", "embree"}};
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+        EXPECT_EQ(doc["results"][i]["method"], expected[i].first) << i;
+        EXPECT_EQ(doc["results"][i]["rt_path"], expected[i].second) << i;
+    }
+    const json embree = runBench({(dir() / "still.json").string(), "--sizes", "8x6", "--frames",
+                                  "1", "--warmup", "0", "--rt-path", "embree"});
+    ASSERT_EQ(embree["results"].size(), 1u);
+    EXPECT_EQ(embree["results"][0]["method"], "raytrace-embree");
+    EXPECT_EQ(embree["results"][0]["rt_path"], "embree");
+
+    int renders = 0;
+    for (const auto& [path, method] : std::vector<std::pair<std::string, std::string>>{
+             {"fast", "raytrace"}, {"seed", "raytrace"}, {"embree", "raytrace-embree"}}) {
+        const test::CliResult r =
+            test::runCli({"render", (dir() / "still.json").string(), "-o",
+                          (dir() / "out.exr").string(), "--rt-path", path, "--threads", "1"},
+                         dir());
+        EXPECT_EQ(r.status, 0) << r.err;
+        EXPECT_NE(r.out.find(", method " + method + ", frame "), std::string::npos)
+            << path << ": " << r.out;
+        ++renders;
+    }
+    EXPECT_EQ(renders, 3);
+}
+
+// `render --stats`: after the rays line, one line of the method's stages, counters and peak
+// bytes; the counters agree with the rays line (the primary rays are the pixels).
+TEST_F(BenchOutput, RenderStatsPrintStagesCountersAndPeakBytes) {
+    test::writeText(dir() / "still.json", kStillScene);
+    const test::CliResult r =
+        test::runCli({"render", (dir() / "still.json").string(), "-o", (dir() / "out.exr").string(),
+                      "--stats", "--threads", "1"},
+                     dir());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::regex rays(R"(frame 0: [0-9.]+ ms; rays: primary ([0-9]+), shadow ([0-9]+), )"
+                          R"(reflection ([0-9]+), refraction ([0-9]+); [0-9.]+ Mrays/s\n)");
+    const std::regex method(R"(frame 0: stages: trace [0-9.]+ ms; counters: primary_rays )"
+                            R"(([0-9]+), shadow_rays ([0-9]+), reflection_rays ([0-9]+), )"
+                            R"(refraction_rays ([0-9]+); peak_bytes ([0-9]+)\n)");
+    std::smatch a, b;
+    ASSERT_TRUE(std::regex_search(r.out, a, rays)) << r.out;
+    ASSERT_TRUE(std::regex_search(r.out, b, method)) << r.out;
+    EXPECT_EQ(a[1], "192"); // 16 × 12 pixels
+    for (int i = 1; i <= 4; ++i) {
+        EXPECT_EQ(a[i], b[i]) << i;
+    }
+    EXPECT_GT(std::stoll(b[5]), 0);
+    EXPECT_LT(a.position(0), b.position(0)); // the method's line follows the rays line
+}
+
+// A method whose every frame reports known stages, counters and peak bytes, and logs them; on
+// a few frames it sleeps past the 40 ms budget, so the budget shares are not trivially zero.
+struct FakeLog {
+    std::vector<double> clipMs, shadeMs, polygons, spans, peakBytes;
+};
+
+class FakeMethod final : public Renderer {
+public:
+    FakeMethod(std::shared_ptr<FakeLog> log, int warmup)
+        : m_log(std::move(log)), m_warmup(warmup) {}
+    const char* name() const override { return "fake"; }
+    void setScene(const Scene&, const RenderSettings&) override {}
+    void renderFrame(const Camera&, Framebuffer&, FrameStats& stats) override {
+        const int k = m_calls++;
+        // Warm-up frames report more than any timed frame: counting them would show.
+        const double warm = k < m_warmup ? 1000 : 0;
+        const double clip = 0.25 * ((k * 5) % 7) + warm;
+        stats.addStageMs("clip", clip);
+        stats.addStageMs("clip", 0.5); // a stage reported twice in a frame adds up
+        const double shade = k % 2 == 1 ? 1.0 + k : 0.0; // odd frames only: 0 in the others
+        if (shade > 0) {
+            stats.addStageMs("shade", shade);
+        }
+        const std::uint64_t polygons = 100 + std::uint64_t((k * 3) % 7) + std::uint64_t(warm);
+        stats.addCount("polygons", polygons);
+        stats.addCount("spans", std::uint64_t(10 * k));
+        stats.peakBytes = 1000 + std::uint64_t((k * 37) % 11) * 100 + std::uint64_t(warm) * 1000;
+        m_log->clipMs.push_back(clip + 0.5);
+        m_log->shadeMs.push_back(shade);
+        m_log->polygons.push_back(double(polygons));
+        m_log->spans.push_back(double(10 * k));
+        m_log->peakBytes.push_back(double(stats.peakBytes));
+        if (k == m_warmup + 1 || k == m_warmup + 2) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(41));
+        }
+    }
+
+private:
+    std::shared_ptr<FakeLog> m_log;
+    int m_warmup;
+    int m_calls = 0;
+};
+
+// The middle value of the timed frames (the mean of the middle two for an even count).
+double medianOfTimed(const std::vector<double>& log, int warmup) {
+    std::vector<double> v(log.begin() + warmup, log.end());
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+TEST_F(BenchOutput, RunnerReportsTheMediansOfAFakeMethodsFrames) {
+    int checked = 0;
+    for (const int frames : {5, 4}) {
+        const int warmup = 2;
+        std::vector<std::shared_ptr<FakeLog>> logs;
+        BenchMethods methods;
+        methods.create = [&](const std::string& name, const BenchMethodOptions&) {
+            logs.push_back(std::make_shared<FakeLog>());
+            return name == "fake" ? std::make_unique<FakeMethod>(logs.back(), warmup) : nullptr;
+        };
+        methods.rtPaths = [](const std::string& name, const std::vector<std::string>&) {
+            return name == "fake" ? std::vector<std::string>{"-"} : std::vector<std::string>{};
+        };
+        const BenchScenes scenes{
+            [](const std::string& path) { return loadSceneFromText(kStillScene, path); }, "x"};
+        BenchConfig config;
+        config.scenes = {"still.json"};
+        config.methods = {"fake"};
+        config.sizes = {{8, 6}, {4, 3}};
+        config.frames = frames;
+        config.warmup = warmup;
+        config.threads = 1;
+        config.still = true;
+        config.jsonPath = (dir() / "fake.json").string();
+        ASSERT_EQ(sightline::runBench(config, methods, scenes), 0);
+        const json doc = json::parse(test::readText(dir() / "fake.json"));
+        EXPECT_EQ(schemaErrors(doc), "");
+        ASSERT_EQ(doc["results"].size(), 2u);
+        ASSERT_EQ(logs.size(), 2u);
+        for (std::size_t i = 0; i < 2; ++i) {
+            const json& r = doc["results"][i];
+            const FakeLog& log = *logs[i];
+            ASSERT_EQ(log.clipMs.size(), std::size_t(warmup + frames));
+            EXPECT_EQ(r["method"], "fake");
+            EXPECT_EQ(r["scene"], "still.json");
+            EXPECT_FALSE(r.contains("rt_path"));
+            EXPECT_FALSE(r.contains("rays_per_s"));
+            EXPECT_EQ(r["stages_ms"].size(), 2u);
+            EXPECT_DOUBLE_EQ(r["stages_ms"]["clip"].get<double>(),
+                             medianOfTimed(log.clipMs, warmup));
+            EXPECT_DOUBLE_EQ(r["stages_ms"]["shade"].get<double>(),
+                             medianOfTimed(log.shadeMs, warmup));
+            EXPECT_EQ(r["counters"].size(), 2u);
+            EXPECT_DOUBLE_EQ(r["counters"]["polygons"].get<double>(),
+                             medianOfTimed(log.polygons, warmup));
+            EXPECT_DOUBLE_EQ(r["counters"]["spans"].get<double>(),
+                             medianOfTimed(log.spans, warmup));
+            EXPECT_EQ(r["peak_bytes"].get<double>(),
+                      *std::max_element(log.peakBytes.begin() + warmup, log.peakBytes.end()));
+            // Two of the timed frames slept past 40 ms.
+            EXPECT_GE(r["over_budget_25hz"].get<double>(), 2.0 / frames);
+            expectStatisticsOfFrameTimes(r);
+            ++checked;
+        }
+    }
+    EXPECT_EQ(checked, 4);
+}
+
+TEST_F(BenchOutput, RunnerRejectsAnUnknownMethodBeforeAnyFrame) {
+    int created = 0;
+    BenchMethods methods;
+    methods.create = [&](const std::string&, const BenchMethodOptions&) {
+        ++created;
+        return std::unique_ptr<Renderer>();
+    };
+    methods.rtPaths = [](const std::string&, const std::vector<std::string>&) {
+        return std::vector<std::string>{};
+    };
+    BenchConfig config;
+    config.methods = {"nope"};
+    config.jsonPath = (dir() / "none.json").string();
+    const BenchScenes scenes{
+        [](const std::string& path) { return loadSceneFromText(kStillScene, path); }, "x"};
+    EXPECT_THROW(sightline::runBench(config, methods, scenes), InputError);
+    EXPECT_EQ(created, 0);
+    EXPECT_FALSE(std::filesystem::exists(dir() / "none.json"));
 }
 
 } // namespace

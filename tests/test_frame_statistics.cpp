@@ -1,4 +1,5 @@
-// Frame-time statistics against values computed by hand.
+// Frame-time statistics, and the summary of what a method reported per frame, against values
+// computed by hand.
 #include "bench/FrameStatistics.h"
 
 #include <gtest/gtest.h>
@@ -36,4 +37,44 @@ TEST(FrameStatistics, BudgetSharesAndVerdicts) {
     EXPECT_FALSE(t.meets30);
     EXPECT_TRUE(t.meets25);
     EXPECT_DOUBLE_EQ(t.overBudget25, 0.0);
+}
+
+TEST(FrameStatistics, MethodStagesAndCountersByMedianPeakByMaximum) {
+    // Three frames, by hand: stage "clip" 3, 1, 2 ms (the third reported as 1.5 + 0.5) and
+    // "shade" only in the second (4 ms: 0 elsewhere, median 0); counter "spans" 10, 30, 20,
+    // "splits" only in the first (7: median 0); peak bytes 5, 9, 2.
+    std::vector<FrameStats> frames(3);
+    frames[0].addStageMs("clip", 3);
+    frames[0].addCount("spans", 10);
+    frames[0].addCount("splits", 7);
+    frames[0].peakBytes = 5;
+    frames[1].addStageMs("shade", 4);
+    frames[1].addStageMs("clip", 1);
+    frames[1].addCount("spans", 30);
+    frames[1].peakBytes = 9;
+    frames[2].addStageMs("clip", 1.5);
+    frames[2].addStageMs("clip", 0.5);
+    frames[2].addCount("spans", 20);
+    frames[2].peakBytes = 2;
+    const MethodSummary s = summarizeMethod(frames);
+    ASSERT_EQ(s.stageMs.size(), 2u);
+    EXPECT_EQ(s.stageMs[0].first, "clip"); // in order of first appearance
+    EXPECT_DOUBLE_EQ(s.stageMs[0].second, 2);
+    EXPECT_EQ(s.stageMs[1].first, "shade");
+    EXPECT_DOUBLE_EQ(s.stageMs[1].second, 0);
+    ASSERT_EQ(s.counters.size(), 2u);
+    EXPECT_EQ(s.counters[0].first, "spans");
+    EXPECT_DOUBLE_EQ(s.counters[0].second, 20);
+    EXPECT_EQ(s.counters[1].first, "splits");
+    EXPECT_DOUBLE_EQ(s.counters[1].second, 0);
+    EXPECT_EQ(s.peakBytes, 9u);
+    // Two frames: the median is the mean of the two.
+    const MethodSummary two = summarizeMethod(std::span(frames).first(2));
+    EXPECT_DOUBLE_EQ(two.stageMs[0].second, 2);   // (3 + 1) / 2
+    EXPECT_DOUBLE_EQ(two.counters[0].second, 20); // (10 + 30) / 2
+    EXPECT_DOUBLE_EQ(two.stageMs[1].second, 2);   // (0 + 4) / 2
+    // No frames: nothing reported.
+    const MethodSummary none = summarizeMethod({});
+    EXPECT_TRUE(none.stageMs.empty());
+    EXPECT_EQ(none.peakBytes, 0u);
 }

@@ -1,5 +1,7 @@
 // `sightline validate` on every scene: 10^5 rays each through the native fast path and Embree,
-// exit status 0 and the JSON report's verdict.
+// exit status 0 and the JSON report's verdict; and the referee library behind it.
+#include "core/scene/SceneLoader.h"
+#include "raytrace/Referee.h"
 #include "tests/TempDirTest.h"
 
 #include <nlohmann/json.hpp>
@@ -43,4 +45,35 @@ TEST_F(ValidateTest, EveryScenePassesAgainstEmbree) {
         ++validated;
     }
     EXPECT_GE(validated, 4);
+}
+
+// The referee as a library (raytrace/Referee.h): every ray lands in exactly one count, the same
+// seed gives the same report, the pass verdict follows the two documented limits, and the
+// worst cases are disagreements, most severe first.
+TEST(Referee, ReportIsCompleteDeterministicAndRanked) {
+    using namespace sightline;
+    const Scene scene =
+        loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes" / "whitted.json");
+    const long long rays = 20000;
+    const RefereeReport a = refereeAgainstEmbree(scene, rays, 3, 4);
+    const RefereeReport b = refereeAgainstEmbree(scene, rays, 3, 4);
+    std::uint64_t counted = 0;
+    for (std::uint64_t c : a.counts) {
+        counted += c;
+    }
+    EXPECT_EQ(a.rays, rays);
+    EXPECT_EQ(counted + a.grazing + a.coincident, std::uint64_t(rays));
+    EXPECT_EQ(a.exactRays + a.tessellatedRays, counted);
+    EXPECT_GT(a.counts[std::size_t(RefereeVerdict::Agree)], std::uint64_t(rays) / 2);
+    EXPECT_EQ(a.counts, b.counts);
+    EXPECT_EQ(a.grazing, b.grazing);
+    EXPECT_EQ(a.worst.size(), b.worst.size());
+    EXPECT_EQ(a.pass, a.exactDisagreement <= 1e-4 && a.tessellatedDisagreement <= 1e-3);
+    EXPECT_LE(a.worst.size(), 4u);
+    for (std::size_t i = 0; i < a.worst.size(); ++i) {
+        EXPECT_NE(a.worst[i].verdict, RefereeVerdict::Agree);
+        if (i > 0) {
+            EXPECT_GE(a.worst[i - 1].severity, a.worst[i].severity);
+        }
+    }
 }

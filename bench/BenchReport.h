@@ -1,0 +1,49 @@
+// What the bench runner measured, one record per configuration, and how it is reported: the
+// table on stdout, the JSON results and the per-frame CSV (docs/bench-harness.md). Internal to
+// bench/: the runner fills the records, this side only reads them.
+#pragma once
+
+#include "bench/BenchRunner.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sightline {
+
+// One configuration (scene × method × rt path × size) after its timed frames.
+struct BenchRecord {
+    std::string scene;  // the scene's label (path, or "sweep:<generator>:<N>")
+    std::string method; // the renderer's name
+    std::string rtPath; // "fast", "seed", "embree"; "-" for a method without a ray tracer
+    int width = 0, height = 0;
+    int maxDepth = 0;           // the bounces the tracer was given (recorded with rt_path)
+    std::string generator;      // sweep only
+    long long objects = 0;      // sweep only
+    const char* animation = ""; // animationModeName
+    bool rebuildPerFrame = false;
+    std::vector<double> frameMs;        // wall time of each timed frame
+    std::vector<FrameStats> frameStats; // what the method reported for each timed frame
+    double povrayMs = -1;               // --vs-povray: POV-Ray's median trace time
+
+    std::string size() const { return std::to_string(width) + "x" + std::to_string(height); }
+};
+
+// The results table (and the POV-Ray table with --vs-povray) on stdout, the "results" array
+// of the JSON, in the order of `records`.
+nlohmann::json reportResults(const std::vector<BenchRecord>& records, int threads, bool povrayTable,
+                             const std::string& povrayVersion, int povrayRuns);
+
+// Per (generator, method, path, size) of a sweep: the fit of t ≈ c·N^k and the largest N within
+// the budgets, printed as a table and returned as the JSON's "sweeps".
+nlohmann::json reportSweeps(const std::vector<BenchRecord>& records);
+
+// One row per timed frame: scene,method,rt_path,size,threads,frame,ms (complete or absent).
+void writeFrameCsv(const std::string& path, const std::vector<BenchRecord>& records, int threads);
+
+// The `machine` record of the JSON.
+nlohmann::json machineInfo(const BenchConfig& config, int threads);
+
+} // namespace sightline

@@ -1,0 +1,239 @@
+// The bench runner: scenes and renderers built up front, then warm-up and timed frames
+// interleaved over every configuration frame by frame, so that a slow drift of the machine
+// (thermal, other load) spreads over all of them alike; then the peers, then the report.
+#include "bench/BenchRunner.h"
+
+#include "bench/BenchReport.h"
+#include "bench/PovRayPeer.h"
+#include "core/image/AtomicFile.h"
+#include "core/scene/AnimationPlayer.h"
+#include "core/scene/SceneError.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+namespace sightline {
+
+namespace {
+
+// One scene the bench runs: a file, or a generated scene of the sweep.
+struct SceneEntry {
+    std::string label;
+    std::shared_ptr<Scene> scene;
+    std::string generator; // sweep only
+    long long objects = 0; // sweep only
+};
+
+// One configuration while it runs; its measurements go to `record`.
+struct Config {
+    const SceneEntry* entry = nullptr;
+    std::unique_ptr<Renderer> renderer;
+    std::unique_ptr<AnimationPlayer> player;
+    RenderSettings settings;
+    std::unique_ptr<Framebuffer> image;
+    BenchRecord record;
+};
+
+std::vector<SceneEntry> buildScenes(const BenchConfig& o, const BenchScenes& scenes) {
+    std::vector<SceneEntry> entries;
+    if (o.sweep) {
+        if (!o.scenes.empty()) {
+            throw InputError("--sweep generates its scenes: give no scene files with it");
+        }
+        // Every generated scene is built before the first frame, framed for the first size.
+        for (SweepGenerator g : o.sweep->generators) {
+            for (long long n : sweepCounts(o.sweep->range, o.sweep->stepsPerDecade)) {
+                entries.push_back(
+                    {std::string("sweep:") + sweepGeneratorName(g) + ":" + std::to_string(n),
+                     std::make_shared<Scene>(
+                         generateSweepScene(g, n, o.sizes.front().first, o.sizes.front().second)),
+                     sweepGeneratorName(g), n});
+            }
+        }
+        return entries;
+    }
+    std::vector<std::string> paths = o.scenes;
+    if (paths.empty()) {
+        paths.push_back("");
+    }
+    for (const std::string& path : paths) {
+        entries.push_back({path.empty() ? scenes.defaultLabel : path,
+                           std::make_shared<Scene>(scenes.load(path)), "", 0});
+    }
+    return entries;
+}
+
+// Every renderer, built and given frame 0's scene before the first timed frame: the per-scene
+// set-up of a still scene, or of one where only the camera moves, is part of no frame.
+std::vector<Config> buildConfigs(const BenchConfig& o, const BenchMethods& methods,
+                                 const std::vector<SceneEntry>& entries, int threads, bool still) {
+    std::vector<Config> configs;
+    for (const SceneEntry& entry : entries) {
+        for (const std::string& name : o.methods) {
+            const std::vector<std::string> paths = methods.rtPaths(name, o.rtPaths);
+            if (paths.empty()) {
+                throw InputError("--methods: unknown method '" + name + "' (see --method list)");
+            }
+            for (const std::string& rtPath : paths) {
+                BenchMethodOptions options;
+                options.rtPath = rtPath == "-" ? "fast" : rtPath;
+                for (const auto& [w, h] : o.sizes) {
+                    Config c;
+                    c.entry = &entry;
+                    c.renderer = methods.create(name, options);
+                    if (!c.renderer) {
+                        throw InputError("--methods: unknown method '" + name +
+                                         "' (see --method list)");
+                    }
+                    c.player = std::make_unique<AnimationPlayer>(
+                        entry.scene, chooseAnimationMode(*entry.scene, still));
+                    c.image = std::make_unique<Framebuffer>(w, h);
+                    c.settings.threads = threads;
+                    c.settings.tileSize = o.tile;
+                    c.settings.maxDepth = o.maxDepth;
+                    c.player->prepare(0, *c.renderer, c.settings);
+
+                    BenchRecord& r = c.record;
+                    r.scene = entry.label;
+                    // The renderer that ran: raytrace on the embree path is raytrace-embree.
+                    r.method = c.renderer->name();
+                    r.rtPath = rtPath;
+                    r.width = w;
+                    r.height = h;
+                    r.maxDepth = o.maxDepth >= 0 ? o.maxDepth : entry.scene->maxDepth;
+                    r.generator = entry.generator;
+                    r.objects = entry.objects;
+                    r.animation = animationModeName(c.player->mode());
+                    r.rebuildPerFrame = c.player->rebuildsPerFrame();
+                    r.frameMs.reserve(std::size_t(o.frames));
+                    r.frameStats.reserve(std::size_t(o.frames));
+                    configs.push_back(std::move(c));
+                }
+            }
+        }
+    }
+    return configs;
+}
+
+void runFrames(const BenchConfig& o, std::vector<Config>& configs) {
+    const int total = o.warmup + o.frames;
+    for (int frame = 0; frame < total; ++frame) {
+        for (Config& c : configs) {
+            FrameStats stats;
+            // The frame's time includes everything that changes per frame: the scene update
+            // and, when objects move, the renderer's rebuild (BVH, tessellation).
+            const auto start = std::chrono::steady_clock::now();
+            const Camera camera(c.player->prepare(frame, *c.renderer, c.settings), c.record.width,
+                                c.record.height);
+            c.renderer->renderFrame(camera, *c.image, stats);
+            const double ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
+            if (frame >= o.warmup) {
+                c.record.frameMs.push_back(ms);
+                c.record.frameStats.push_back(stats);
+            }
+        }
+        std::fprintf(stderr, "\rbench: frame %d/%d (%s)   ", frame + 1, total,
+                     frame < o.warmup ? "warm-up" : "timed");
+    }
+    std::fprintf(stderr, "\n");
+}
+
+// POV-Ray after sightline's frames, once per scene and size (not interleaved: it is a separate
+// process with its own start-up, and only its trace time is taken). Returns the JSON's
+// "povray" record.
+nlohmann::json runPovRayPeer(const BenchConfig& o, const std::string& povray, int threads,
+                             std::vector<Config>& configs) {
+    std::map<std::pair<const SceneEntry*, std::string>, double> done;
+    std::string command;
+    for (Config& c : configs) {
+        BenchRecord& r = c.record;
+        const auto key = std::make_pair(c.entry, r.size());
+        if (!done.count(key)) {
+            std::fprintf(stderr, "bench: POV-Ray on %s at %s\n", r.scene.c_str(), r.size().c_str());
+            const int depth = o.maxDepth >= 0 ? o.maxDepth : c.entry->scene->maxDepth;
+            const PovRayRun run = runPovRay(povray, *c.entry->scene, r.width, r.height, depth,
+                                            threads, o.peers.povrayRuns);
+            done[key] = run.medianMs;
+            command = run.command;
+        }
+        r.povrayMs = done[key];
+    }
+    return {{"executable", povray},
+            {"version", povRayVersion(povray)},
+            {"runs", o.peers.povrayRuns},
+            {"command", command},
+            {"timing", "POV-Ray's Trace Time (median of runs)"}};
+}
+
+} // namespace
+
+int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScenes& scenes) {
+    const int threads = o.threads > 0 ? o.threads : int(std::thread::hardware_concurrency());
+    if (o.sizes.empty() || o.methods.empty() || o.rtPaths.empty()) {
+        throw InputError("--sizes, --methods and --rt-path need at least one entry each");
+    }
+    const std::vector<SceneEntry> entries = buildScenes(o, scenes);
+    // POV-Ray renders one still image: the comparison is with the scene's own camera.
+    const bool still = o.still || o.peers.povray;
+    std::string povray;
+    if (o.peers.povray) {
+        povray = findPovRay();
+        if (povray.empty()) {
+            throw std::runtime_error("--vs-povray: povray is not on PATH (apt install povray)");
+        }
+    }
+    std::vector<Config> configs = buildConfigs(o, methods, entries, threads, still);
+
+    // Once the input is known to be good (bad input gets its one line and nothing else).
+    if (o.buildType != "Release") {
+        std::fprintf(stderr,
+                     "WARNING: this is a %s build; its timings say nothing about "
+                     "Release performance\n",
+                     o.buildType.c_str());
+    }
+    runFrames(o, configs);
+
+    nlohmann::json povrayInfo;
+    if (o.peers.povray) {
+        povrayInfo = runPovRayPeer(o, povray, threads, configs);
+    }
+
+    std::vector<BenchRecord> records;
+    records.reserve(configs.size());
+    for (Config& c : configs) {
+        records.push_back(std::move(c.record));
+    }
+    if (!o.csvPath.empty()) {
+        writeFrameCsv(o.csvPath, records, threads);
+    }
+    const nlohmann::json results = reportResults(
+        records, threads, o.peers.povray,
+        povrayInfo.is_null() ? "" : povrayInfo["version"].get<std::string>(), o.peers.povrayRuns);
+    const nlohmann::json sweeps = o.sweep ? reportSweeps(records) : nlohmann::json();
+    if (!o.jsonPath.empty()) {
+        AtomicFile file(o.jsonPath);
+        {
+            std::ofstream out(file.tempPath());
+            nlohmann::json doc{{"machine", machineInfo(o, threads)}, {"results", results}};
+            if (!sweeps.is_null()) {
+                doc["sweeps"] = sweeps;
+            }
+            if (!povrayInfo.is_null()) {
+                doc["povray"] = povrayInfo;
+            }
+            out << doc.dump(2) << '\n';
+        }
+        file.commit();
+    }
+    return 0;
+}
+
+} // namespace sightline
