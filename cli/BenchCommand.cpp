@@ -159,7 +159,8 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
     CLI::App* cmd = app.add_subcommand("bench", "time frames of scenes x methods x sizes");
     cmd->add_option("scenes", o->scenes, "scene files (default: the built-in whitted scene)");
     cmd->add_option("--methods", o->methods, "comma-separated methods (default raytrace)");
-    cmd->add_option("--rt-path", o->rtPaths, "ray tracer paths to run: fast, seed or fast,seed");
+    cmd->add_option("--rt-path", o->rtPaths,
+                    "ray tracer paths to run, comma-separated: fast, seed, embree");
     cmd->add_option("--sizes", o->sizes, "comma-separated WxH (default 640x480)");
     cmd->add_option("--frames", o->frames, "timed frames per configuration")
         ->check(CLI::Range(1, 100000));
