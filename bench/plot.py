@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Charts of `sightline bench --json` results (INTERFACES.md, docs/bench-harness.md).
+"""Charts of `sightline bench --json` results (docs/cli.md, docs/bench-harness.md).
 
     /usr/bin/python3 bench/plot.py RESULTS.json [MORE.json ...] --out DIR
 

@@ -1,6 +1,6 @@
 // `sightline bench`: the flags, parsed into a BenchConfig for the bench runner
-// (bench/BenchRunner.h), which gets the methods of cli/Methods as its factory (INTERFACES.md
-// "Benchmark output").
+// (bench/BenchRunner.h), which gets the methods of cli/Methods as its factory (docs/cli.md,
+// `bench`).
 #include "bench/BenchRunner.h"
 #include "bench/Sweep.h"
 #include "cli/Commands.h"
