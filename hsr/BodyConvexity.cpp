@@ -99,9 +99,19 @@ std::vector<Vec3d> planarHull(const std::vector<Vec3d>& pts, const Vec3d& normal
     if (pts.size() < 3) {
         return {};
     }
+    // Each point once: the same crossing comes from both faces at an edge, rounded apart, and
+    // near-duplicates confuse the chain's turn tests.
     std::vector<P> q;
     for (std::size_t k = 0; k < pts.size(); ++k) {
-        q.push_back({glm::dot(pts[k], u), glm::dot(pts[k], v), k});
+        const bool seen = std::any_of(q.begin(), q.end(), [&](const P& o) {
+            return glm::length(pts[o.k] - pts[k]) <= tolerance;
+        });
+        if (!seen) {
+            q.push_back({glm::dot(pts[k], u), glm::dot(pts[k], v), k});
+        }
+    }
+    if (q.size() < 3) {
+        return {};
     }
     std::sort(q.begin(), q.end(),
               [](const P& a, const P& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
@@ -326,9 +336,23 @@ ConvexParts splitIntoConvexParts(const SurfaceModel& body, double epsilon) {
             r.error = "more than 1000 parts";
             return r;
         }
-        BodySplit s = splitBody(b, facePlane(b, std::size_t(c.face)), epsilon);
+        // The first face the body is not convex about whose plane gives sides that splitBody
+        // can close (a face plane whose section is several polygons is passed over).
+        const double tol = epsilon * bodySize(b.vertices);
+        BodySplit s;
+        for (std::size_t f = std::size_t(c.face); f < b.faces.size() && !s.ok; ++f) {
+            const Plane3d p = facePlane(b, f);
+            bool below = false, above = false;
+            for (const Vec3d& v : b.vertices) {
+                below = below || p.eval(v) < -tol;
+                above = above || p.eval(v) > tol;
+            }
+            if (below && above) {
+                s = splitBody(b, p, epsilon);
+            }
+        }
         if (!s.ok) {
-            r.error = s.error;
+            r.error = s.error.empty() ? "no face plane splits the body" : s.error;
             return r;
         }
         // Off-plane vertices on both sides: neither side is empty.

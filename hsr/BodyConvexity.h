@@ -58,7 +58,8 @@ struct BodySplit {
 BodySplit splitBody(const SurfaceModel& body, const Plane3d& plane, double epsilon = 1e-9);
 
 // #24: a non-convex body is split by the plane of a face it is not convex about, and the same is
-// applied to each part, until every part is convex.
+// applied to each part, until every part is convex. Of the faces the body is not convex about,
+// the first whose plane splitBody can close is used; ok is false when there is none.
 struct ConvexParts {
     bool ok = false;
     std::string error;
