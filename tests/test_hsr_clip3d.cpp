@@ -211,6 +211,10 @@ TEST(HsrClip3d, HandCases) {
         {{{0.2, 0.3, 0.4}, {0.2, 0.3, 0.4}}, true, {{0.2, 0.3, 0.4}, {0.2, 0.3, 0.4}}}, // a point
         {{{0.2, 3, 0.4}, {0.2, 3, 0.4}}, false, {}}, // a point outside
         {{{2, 1, 0}, {3, 1, 0}}, false, {}},         // in a face plane, outside
+        // Past the edge x = y = 1 by 1e-7 < epsilon (the line x + y = 2 + 1e-7, cut off centre):
+        // undecided pieces shrink below epsilon with both ends outside (one right, one top)
+        // before a midpoint falls into the thin right-and-top region; they must be dropped.
+        {{{2.3 + 5e-8, -0.3 + 5e-8, 0}, {0.3 + 5e-8, 1.7 + 5e-8, 0}}, false, {}},
     };
     int n = 0;
     const double eps = 1e-6;
@@ -228,7 +232,8 @@ TEST(HsrClip3d, HandCases) {
             EXPECT_LE(glm::length(cb.part.b - c.part.b), 1e-15) << "Cyrus-Beck " << n;
         }
         const Clip3dResult mp = clipMidpoint3d(cube, c.s, eps);
-        const bool pointLike = glm::length(c.part.b - c.part.a) < eps && c.s.a != c.s.b;
+        const bool pointLike =
+            c.visible && glm::length(c.part.b - c.part.a) < eps && c.s.a != c.s.b;
         if (!pointLike) { // a single touching point may be missed by the midpoint method
             ASSERT_EQ(mp.visible, c.visible) << "midpoint, case " << n;
         }
@@ -238,7 +243,7 @@ TEST(HsrClip3d, HandCases) {
         }
         ++n;
     }
-    EXPECT_EQ(n, 10);
+    EXPECT_EQ(n, 11);
     EXPECT_THROW(clipMidpoint3d(cube, {}, 0), std::invalid_argument);
     EXPECT_FALSE(clipMidpoint3d(cube, {{0, 0, 0}, {NAN, 0, 0}}, 1e-3).visible);
     EXPECT_FALSE(clipCyrusBeck3d(planes, {{0, 0, 0}, {0, INFINITY, 0}}).visible);
