@@ -13,3 +13,10 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(sightline-micro PRIVATE sightline::core sightline::bench sightline::raytrace sightline::raster
                       benchmark::benchmark PkgConfig::CAIRO sightline_warnings)
 target_compile_definitions(sightline-micro PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Mesa's llvmpipe through OSMesa: the rasteriser peer of the hidden-surface methods
+# (bench/LlvmpipePeer.h) and its stand-alone timing tool.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+target_link_libraries(sightline_bench PRIVATE PkgConfig::OSMESA)
+add_executable(sightline-llvmpipe ${CMAKE_CURRENT_SOURCE_DIR}/tools/LlvmpipeTool.cpp)
+target_link_libraries(sightline-llvmpipe PRIVATE sightline::core sightline::bench sightline_warnings)
