@@ -33,7 +33,7 @@ SceneObject boxObject(const Vec3d& lo, const Vec3d& hi, int material) {
     return o;
 }
 
-// Two boxes, a sphere partly in front of one, and a flat tetrahedron mesh in the upper right,
+// A sphere partly in front of one of two boxes, and a flat tetrahedron mesh in the upper right,
 // nothing symmetric about the image centre (a flipped or mirrored image cannot pass).
 Scene testScene(bool flatColours) {
     Scene s;
@@ -52,15 +52,17 @@ Scene testScene(bool flatColours) {
         m.color = c;
         s.materials.push_back(m);
     }
-    // Copies of named objects: moving a temporary SceneObject trips g++ 12's -Wrestrict.
-    const SceneObject left = boxObject({-1.6, -0.5, -0.5}, {-0.5, 0.6, 0.5}, 1);
-    const SceneObject back = boxObject({0.2, -1.0, 0.5}, {1.4, 0.2, 1.6}, 2);
-    s.objects.push_back(left);
-    s.objects.push_back(back);
+    // The sphere, nearest the eye, is drawn first: without a working depth test the box behind
+    // it would paint over it. (Copies of named objects: moving a temporary SceneObject trips
+    // g++ 12's -Wrestrict.)
     SceneObject sphere;
     sphere.shape = SphereShape{Vec3d(0.3, 0.1, -0.2), 0.6};
-    sphere.material = 3;
+    sphere.material = 1;
     s.objects.push_back(sphere);
+    const SceneObject left = boxObject({-1.6, -0.5, -0.5}, {-0.5, 0.6, 0.5}, 2);
+    const SceneObject back = boxObject({0.2, -1.0, 0.5}, {1.4, 0.2, 1.6}, 3);
+    s.objects.push_back(left);
+    s.objects.push_back(back);
     auto tetra = std::make_shared<TriangleMesh>();
     tetra->positions = {
         {0.9f, 0.9f, -0.3f}, {1.8f, 1.0f, 0.0f}, {1.2f, 1.9f, 0.1f}, {1.3f, 1.2f, -0.9f}};
@@ -185,14 +187,14 @@ TEST(LlvmpipePeer, LitImageCoversWhatTheRayCastSeesAndIsShaded) {
     const LlvmpipeResult r = runLlvmpipe(scene, kWidth, kHeight, kThreads, 2, options);
     ASSERT_EQ(r.rgba.size(), std::size_t(kWidth) * kHeight * 4);
     int sameCoverage = 0;
-    int darkest = 255, brightest = 0; // blue channel over the (blue) sphere's pixels
+    int darkest = 255, brightest = 0; // red channel over the (red) sphere's pixels
     int spherePixels = 0;
     for (std::size_t k = 0; k < reference.size(); ++k) {
         const std::uint8_t* p = r.rgba.data() + 4 * k;
         sameCoverage += (p[3] != 0) == (reference[k] != 0);
-        if (reference[k] == 3 && p[3] != 0) {
-            darkest = std::min(darkest, int(p[2]));
-            brightest = std::max(brightest, int(p[2]));
+        if (reference[k] == 1 && p[3] != 0) {
+            darkest = std::min(darkest, int(p[0]));
+            brightest = std::max(brightest, int(p[0]));
             ++spherePixels;
         }
     }
@@ -224,7 +226,7 @@ TEST(LlvmpipePeer, ReportsFramesRendererThreadsAndTriangles) {
         triangles += m.triangleCount();
     }
     EXPECT_EQ(r.triangles, triangles);
-    EXPECT_EQ(triangles, 12u + 12u + 4u + llvmpipeTriangles(scene)[2].triangleCount());
+    EXPECT_EQ(triangles, 12u + 12u + 4u + llvmpipeTriangles(scene)[0].triangleCount());
 }
 
 TEST(LlvmpipePeer, AnotherThreadCountInTheSameProcessThrows) {
