@@ -34,7 +34,7 @@ const char* llvmpipeUploadName(LlvmpipeUpload upload); // "arrays", "vbo", "list
 
 struct LlvmpipeOptions {
     int warmupFrames = 2; // untimed frames first (llvmpipe compiles its shaders on first use)
-    // Measured on the bunny (docs/bench-harness.md, "llvmpipe peer"): the fastest of the three.
+    // The three cost the same per frame on the bunny (docs/bench-harness.md, "llvmpipe peer").
     LlvmpipeUpload upload = LlvmpipeUpload::VertexBuffer;
     bool readBack = false; // fill LlvmpipeResult::rgba from the last frame (glReadPixels)
 };
