@@ -50,6 +50,8 @@ struct BenchOptions {
     int sweepSteps = 3; // counts per decade
     bool vsPovray = false;
     int povrayRuns = 3;
+    std::string section;    // polygon methods: "a,b,c,d"
+    std::string chordError; // polygon methods: absolute tessellation bound
 };
 
 // One scene the bench runs: a file, or a generated scene of the sweep.
@@ -191,6 +193,8 @@ int runBench(const BenchOptions& o) {
             throw InputError("--rt-path: unknown path '" + p + "' (expected fast, seed or embree)");
         }
     }
+    MethodOptions polygonOptions;
+    parsePolygonFlags(o.section, o.chordError, polygonOptions);
     if (sizes.empty() || methodNames.empty() || rtPaths.empty()) {
         throw InputError("--sizes, --methods and --rt-path need at least one entry each");
     }
@@ -263,7 +267,7 @@ int runBench(const BenchOptions& o) {
                     c.rtPath = rtPath;
                     c.width = w;
                     c.height = h;
-                    MethodOptions methodOptions;
+                    MethodOptions methodOptions = polygonOptions;
                     methodOptions.rtPath = tracer ? rtPath : "fast";
                     c.renderer = method->create(methodOptions);
                     c.player = std::make_unique<AnimationPlayer>(
@@ -472,6 +476,10 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
                   "implies --static");
     cmd->add_option("--povray-runs", o->povrayRuns, "POV-Ray renders per scene and size (median)")
         ->check(CLI::Range(1, 100));
+    cmd->add_option("--section", o->section,
+                    "zbuffer: keep only what lies on or behind the plane a*x+b*y+c*z+d = 0");
+    cmd->add_option("--chord-error", o->chordError,
+                    "polygon methods: absolute world-space tessellation error");
     cmd->add_option("--json", o->json, "write the results as JSON");
     cmd->add_option("--csv", o->csv, "write one row per frame as CSV");
     cmd->callback([o, &run] { run = [o] { return runBench(*o); }; });

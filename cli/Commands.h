@@ -13,6 +13,7 @@ void addInfoCommand(CLI::App& app, std::function<int()>& run);
 void addBenchCommand(CLI::App& app, std::function<int()>& run);
 void addValidateCommand(CLI::App& app, std::function<int()>& run);
 void addExportPovCommand(CLI::App& app, std::function<int()>& run);
+void addExportMeshCommand(CLI::App& app, std::function<int()>& run);
 void addRasterCommand(CLI::App& app, std::function<int()>& run);
 
 // Prints `--method list`.

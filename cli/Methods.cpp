@@ -1,6 +1,11 @@
 #include "cli/Methods.h"
 
+#include "core/scene/SceneError.h"
+#include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
+
+#include <cmath>
+#include <cstdlib>
 
 namespace sightline {
 
@@ -15,8 +20,54 @@ const std::vector<MethodInfo>& methods() {
         {"raytrace-embree",
          "the same Whitted renderer and shading, every ray answered by Intel Embree 3 (AVX2)",
          [](const MethodOptions&) { return std::make_unique<WhittedRenderer>(TracePath::Embree); }},
+        {"zbuffer",
+         "#32 Z-buffer over the tessellated polygons (--section \"a,b,c,d\": keep what lies on "
+         "or behind the plane)",
+         [](const MethodOptions& o) {
+             ZBufferOptions z;
+             z.tessellation.chordError = o.chordError;
+             z.section = o.section;
+             return std::make_unique<ZBufferRenderer>(z);
+         }},
     };
     return list;
+}
+
+std::array<double, 4> parseSection(const std::string& text) {
+    std::array<double, 4> v{};
+    const char* p = text.c_str();
+    for (int k = 0; k < 4; ++k) {
+        char* end = nullptr;
+        v[std::size_t(k)] = std::strtod(p, &end);
+        const char expected = k < 3 ? ',' : '\0';
+        if (end == p || *end != expected || !std::isfinite(v[std::size_t(k)])) {
+            throw InputError("--section: '" + text + "' is not four finite numbers a,b,c,d");
+        }
+        p = end + 1;
+    }
+    if (v[0] == 0 && v[1] == 0 && v[2] == 0) {
+        throw InputError("--section: '" + text + "' has a zero normal (a, b, c)");
+    }
+    return v;
+}
+
+double parseChordError(const std::string& text) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(value > 0) || !std::isfinite(value)) {
+        throw InputError("--chord-error: '" + text + "' is not a finite positive distance");
+    }
+    return value;
+}
+
+void parsePolygonFlags(const std::string& section, const std::string& chordError,
+                       MethodOptions& options) {
+    if (!section.empty()) {
+        options.section = parseSection(section);
+    }
+    if (!chordError.empty()) {
+        options.chordError = parseChordError(chordError);
+    }
 }
 
 const MethodInfo* findMethod(std::string_view name) {

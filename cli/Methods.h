@@ -4,8 +4,10 @@
 
 #include "core/render/Renderer.h"
 
+#include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,7 +18,20 @@ namespace sightline {
 // method's factory takes what concerns it and ignores the rest.
 struct MethodOptions {
     std::string rtPath = "fast"; // the ray tracer's intersection path: fast, seed or embree
+    // Polygon methods: `--section "a,b,c,d"` (zbuffer's section plane) and `--chord-error E`
+    // (absolute world-space tessellation bound; 0: the default of hsr/ScenePolygons.h).
+    std::optional<std::array<double, 4>> section;
+    double chordError = 0;
 };
+
+// `--section "a,b,c,d"`: four finite numbers with (a, b, c) not zero; throws InputError naming
+// the flag otherwise.
+std::array<double, 4> parseSection(const std::string& text);
+// `--chord-error E`: a finite number E > 0; throws InputError naming the flag otherwise.
+double parseChordError(const std::string& text);
+// Fills the two fields above from the flags' texts (empty: not given).
+void parsePolygonFlags(const std::string& section, const std::string& chordError,
+                       MethodOptions& options);
 
 struct MethodInfo {
     const char* name;

@@ -33,7 +33,9 @@ struct RenderOptions {
     bool floatColor = false;
     std::string png;
     bool stats = false;
-    std::string frames; // "A-B" or "A": render frames of the animation
+    std::string frames;     // "A-B" or "A": render frames of the animation
+    std::string section;    // polygon methods: "a,b,c,d"
+    std::string chordError; // polygon methods: absolute tessellation bound
 };
 
 // `--frames A-B` (or `A`): the inclusive frame range.
@@ -108,6 +110,9 @@ int runRender(const RenderOptions& o) {
     if (!method) {
         throw InputError("--method: unknown method '" + o.method + "' (see --method list)");
     }
+    MethodOptions methodOptions;
+    methodOptions.rtPath = o.rtPath;
+    parsePolygonFlags(o.section, o.chordError, methodOptions);
     const ExrOptions exrOptions{o.floatColor, [&] {
                                     try {
                                         return AovSelection::parse(o.aovs);
@@ -155,8 +160,6 @@ int runRender(const RenderOptions& o) {
     settings.threads = o.threads;
     settings.tileSize = o.tile;
     settings.maxDepth = scene.maxDepth;
-    MethodOptions methodOptions;
-    methodOptions.rtPath = o.rtPath;
     std::unique_ptr<Renderer> renderer = method->create(methodOptions);
     auto base = std::make_shared<const Scene>(std::move(scene));
     AnimationPlayer player(base,
@@ -247,6 +250,12 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--frames", o->frames,
                     "render frames A-B of the animation (default orbit without one); -o and "
                     "--png then take a frame number (%04d, or out.exr -> out_0000.exr)");
+    cmd->add_option("--section", o->section,
+                    "zbuffer: keep only what lies on or behind the plane a*x+b*y+c*z+d = 0, the "
+                    "side (a,b,c) does not point to (\"a,b,c,d\")");
+    cmd->add_option("--chord-error", o->chordError,
+                    "polygon methods: absolute world-space tessellation error (default 1e-3 x "
+                    "each object's bounds diagonal)");
     cmd->callback([o, &run] { run = [o] { return runRender(*o); }; });
 }
 

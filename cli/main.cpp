@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     sightline::addBenchCommand(app, run);
     sightline::addValidateCommand(app, run);
     sightline::addExportPovCommand(app, run);
+    sightline::addExportMeshCommand(app, run);
     sightline::addRasterCommand(app, run);
 
     try {

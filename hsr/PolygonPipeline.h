@@ -1,0 +1,113 @@
+// The #1 pipeline shared by every image-space hidden-surface method: the scene's polygons
+// (hsr/ScenePolygons.h) taken per frame from world space to the screen, so a method only
+// decides visibility (#29–#34) and then hands a VisibilityBuffer to the ShadingPass.
+//
+// Per scene (setScene): the polygons, flattened into SceneTriangles (world positions, vertex
+// normals, face normal, objectId, material).
+// Per frame (run), each stage timed into FrameStats:
+//  1. "transform": every world vertex to camera space (Camera::toCamera: x along r, y along u,
+//     z along f, the depth the Z channel stores), once per vertex, in double.
+//  2. "clip": each triangle against the view volume in camera space (Sutherland–Hodgman, #18,
+//     in 3D): the near plane z = near, and the four side planes widened by a one-pixel guard
+//     band (raster x in [−1, W+1], y in [−1, H+1]); no far plane (Z is +inf where nothing is
+//     hit). near = 1e-5 × the diagonal of the box around the bounded objects and the eye, so an
+//     infinite floor under and behind the eye is cut just in front of it; surfaces nearer than
+//     that to the eye are not drawn. A vertex made on an edge is computed from the edge's
+//     endpoints in a fixed order, so two triangles sharing the edge get the same vertex (no
+//     cracks). Triangles wholly inside are passed as they are, wholly outside one plane dropped.
+//  3. "project": perspective projection of the clipped polygon (Camera::cameraToRaster) to
+//     continuous raster coordinates (x right, y down, pixel (i, j) = [i, i+1) × [j, j+1)),
+//     fan-triangulated into ProjectedTriangles; each carries the plane of 1/z over the screen,
+//     1/z = a·x + b·y + c, exact for a planar polygon, so any method gets the exact depth at a
+//     pixel centre (x, y) = (i + 0.5, j + 0.5) as z = 1 / (a·x + b·y + c). Triangles whose
+//     plane passes through the eye (seen edge-on: no area on screen) are dropped.
+// The methods then cover pixels by the rule of hsr/Coverage.h (pixel centres, top-left rule).
+//
+// Counters: "polygons in" (scene triangles), "polygons after clip" (projected triangles).
+// All arrays are kept between frames: after the first frame, run() allocates only when a
+// frame needs more room than any before it.
+#pragma once
+
+#include "core/math/Camera.h"
+#include "core/render/Renderer.h"
+#include "hsr/ScenePolygons.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace sightline {
+
+// One triangle of the scene, world space: what shading needs.
+struct SceneTriangle {
+    Vec3f position[3];      // counter-clockwise seen from outside
+    Vec3f normal[3];        // unit shading normals (the face normal for flat faces)
+    Vec3f faceNormal;       // unit geometric normal, outward; zero for a degenerate triangle
+    std::uint32_t objectId; // 1-based
+    int material;           // index in Scene::materials
+};
+
+// 1/z over the screen: 1/z = a·x + b·y + c at raster position (x, y).
+struct InverseDepthPlane {
+    double a = 0, b = 0, c = 0;
+    double at(double x, double y) const { return a * x + b * y + c; }
+};
+
+// The film of a camera as a map from raster (x, y) to the camera-space direction with unit
+// forward component, (x', y', 1): x' = kx·x + ox, y' = ky·y + oy. A point at depth z seen
+// through (x, y) is z·(x', y', 1) in camera space, eye + z·direction(x, y) in world space.
+struct FilmMapping {
+    double kx = 1, ox = 0, ky = 1, oy = 0;
+    Vec3d eye{0}, forward{0, 0, 1}, right{1, 0, 0}, up{0, 1, 0};
+
+    explicit FilmMapping(const Camera& camera);
+    FilmMapping() = default;
+    Vec3d direction(double x, double y) const {
+        return forward + (kx * x + ox) * right + (ky * y + oy) * up;
+    }
+    Vec3d worldPoint(double x, double y, double z) const { return eye + z * direction(x, y); }
+};
+
+// One screen triangle (a piece of one SceneTriangle after clipping), either winding.
+struct ProjectedTriangle {
+    Vec3d raster[3];        // (x, y) continuous raster coordinates, z the camera depth
+    InverseDepthPlane invZ; // the plane of the whole source triangle
+    std::uint32_t source;   // index into PolygonPipeline::sceneTriangles()
+    std::uint32_t objectId; // = sceneTriangles()[source].objectId
+    int material;           // = sceneTriangles()[source].material
+};
+
+class PolygonPipeline {
+public:
+    // Tessellates the scene with `policy` (the same polygons export-mesh writes).
+    void setScene(const Scene& scene, const TessellationPolicy& policy);
+
+    // The three stages for one frame; the result stays valid until the next run/setScene.
+    void run(const Camera& camera, FrameStats& stats);
+
+    const std::vector<SceneTriangle>& sceneTriangles() const { return m_triangles; }
+    const FilmMapping& film() const { return m_film; }
+    const std::vector<ProjectedTriangle>& triangles() const { return m_projected; }
+    double nearDistance() const { return m_near; }
+    // The bytes the per-frame arrays hold (for FrameStats::peakBytes).
+    std::uint64_t frameBytes() const;
+
+private:
+    void clip(std::uint32_t t);
+
+    std::vector<Vec3f> m_worldPositions;        // all vertices of all objects
+    std::vector<std::uint32_t> m_triangleIndex; // 3 per triangle, into m_worldPositions
+    std::vector<SceneTriangle> m_triangles;
+    double m_near = 1e-5;
+
+    // Per frame, reused.
+    std::vector<Vec3d> m_cameraPositions;
+    std::vector<Vec3d> m_clipVertices;         // clipped polygons (camera space), concatenated
+    std::vector<std::uint32_t> m_clipPolygons; // per polygon: source triangle, first, count
+    std::vector<ProjectedTriangle> m_projected;
+    std::vector<Vec3d> m_scratchA, m_scratchB;
+    FilmMapping m_film;
+    int m_width = 1, m_height = 1;
+    double m_sideX = 1, m_sideY = 1; // guard-band planes |x| <= sideX·z, |y| <= sideY·z
+};
+
+} // namespace sightline
