@@ -44,6 +44,12 @@ void PolygonPipeline::setScene(const Scene& scene, const TessellationPolicy& pol
             m_triangles.push_back(s);
         }
     }
+    // Room for a frame where every triangle passes unclipped, so the first frame does not grow
+    // the arrays step by step (clipping can still need more: up to 8 vertices a triangle).
+    m_cameraPositions.reserve(m_worldPositions.size());
+    m_clipVertices.reserve(m_triangleIndex.size());
+    m_clipPolygons.reserve(m_triangleIndex.size());
+    m_projected.reserve(m_triangles.size());
     Box3d around = scene.boundedExtent();
     around.expand(scene.camera.eye);
     const double size = glm::length(around.extent());

@@ -23,6 +23,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace sightline::test {
@@ -178,6 +179,8 @@ inline void expectMatchesOracle(const OracleComparison& c, const char* what) {
     EXPECT_TRUE(c.finite) << what;
     EXPECT_GE(c.idAgreement(), 0.995) << what << ": " << c.equalIds << " of " << c.pixels;
     EXPECT_LE(c.maxRelativeZ, 1e-3) << what;
+    ::testing::Test::RecordProperty("id_agreement", std::to_string(c.idAgreement()));
+    ::testing::Test::RecordProperty("max_relative_z", std::to_string(c.maxRelativeZ));
 }
 
 } // namespace sightline::test
