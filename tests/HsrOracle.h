@@ -86,9 +86,11 @@ public:
     RayCastOracle& operator=(const RayCastOracle&) = delete;
 
     // With `section` (a, b, c, d): hits where a·x + b·y + c·z + d > 0 (in front of the plane)
-    // are passed through, the ray going on to the next surface.
+    // are passed through, the ray going on to the next surface. Hits nearer than `nearDepth`
+    // (Z, along the forward axis) are not seen: the near plane of the methods' clipping.
     OracleImage render(const Camera& camera,
-                       const std::optional<std::array<double, 4>>& section = {}) const {
+                       const std::optional<std::array<double, 4>>& section = {},
+                       double nearDepth = 0) const {
         OracleImage out;
         out.width = camera.width();
         out.height = camera.height();
@@ -100,7 +102,7 @@ public:
             for (int i = 0; i < out.width; ++i) {
                 const RayD r = camera.generateRayD(i + 0.5, j + 0.5);
                 const Vec3f o(r.origin), d(r.direction);
-                float tNear = 0;
+                float tNear = float(nearDepth / glm::dot(r.direction, camera.forward()));
                 for (int pass = 0; pass < 10000; ++pass) {
                     RTCRayHit rh{};
                     rh.ray.org_x = o.x;

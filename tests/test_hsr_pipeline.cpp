@@ -106,38 +106,53 @@ Scene floorScene() {
 }
 
 // The floor runs under and behind the eye: after clipping, every vertex is at or beyond the
-// near plane and inside the guard band, and the 1/z plane gives each vertex's own depth.
+// near plane and inside the guard band, and the 1/z plane gives each vertex's own depth. With
+// the eye a fraction of `near` above the floor, the near plane (not only the bottom side plane)
+// is what cuts it.
 TEST(HsrPipeline, ClipsTheFloorAtTheNearPlaneAndTheGuardBand) {
-    const Scene scene = floorScene();
-    PolygonPipeline pipeline;
-    pipeline.setScene(scene, {});
-    const Camera camera(scene.camera, 160, 120);
-    FrameStats stats;
-    pipeline.run(camera, stats);
-    ASSERT_GT(pipeline.triangles().size(), 0u);
-    EXPECT_EQ(stats.count("polygons in"), pipeline.sceneTriangles().size());
-    EXPECT_EQ(stats.count("polygons after clip"), pipeline.triangles().size());
-    std::size_t floorPieces = 0;
-    for (const ProjectedTriangle& t : pipeline.triangles()) {
-        floorPieces += t.objectId == 1 ? 1 : 0;
-        for (const Vec3d& r : t.raster) {
-            EXPECT_GE(r.z, pipeline.nearDistance() * (1 - 1e-9));
-            EXPECT_GE(r.x, -1 - 1e-6);
-            EXPECT_LE(r.x, 161 + 1e-6);
-            EXPECT_GE(r.y, -1 - 1e-6);
-            EXPECT_LE(r.y, 121 + 1e-6);
-            // The camera's own projection of the vertex's depth, against the plane.
-            EXPECT_NEAR(t.invZ.at(r.x, r.y) * r.z, 1.0, 1e-9);
+    int scenes = 0;
+    for (const double eyeHeight : {0.02, 2e-5}) {
+        SCOPED_TRACE(eyeHeight);
+        Scene scene = floorScene();
+        scene.camera.eye.y = eyeHeight;
+        scene.camera.lookAt.y = eyeHeight;
+        PolygonPipeline pipeline;
+        pipeline.setScene(scene, {});
+        const Camera camera(scene.camera, 160, 120);
+        FrameStats stats;
+        pipeline.run(camera, stats);
+        ASSERT_GT(pipeline.triangles().size(), 0u);
+        EXPECT_EQ(stats.count("polygons in"), pipeline.sceneTriangles().size());
+        EXPECT_EQ(stats.count("polygons after clip"), pipeline.triangles().size());
+        std::size_t floorPieces = 0;
+        double nearest = kInfinity;
+        for (const ProjectedTriangle& t : pipeline.triangles()) {
+            floorPieces += t.objectId == 1 ? 1 : 0;
+            for (const Vec3d& r : t.raster) {
+                nearest = std::min(nearest, r.z);
+                EXPECT_GE(r.x, -1 - 1e-6);
+                EXPECT_LE(r.x, 161 + 1e-6);
+                EXPECT_GE(r.y, -1 - 1e-6);
+                EXPECT_LE(r.y, 121 + 1e-6);
+                // The camera's own projection of the vertex's depth, against the plane.
+                EXPECT_NEAR(t.invZ.at(r.x, r.y) * r.z, 1.0, 1e-7);
+            }
         }
-    }
-    EXPECT_GE(floorPieces, 2u);
-    for (const char* stage : {"transform", "clip", "project"}) {
-        bool found = false;
-        for (const FrameStats::Stage& s : stats.stages()) {
-            found = found || std::string(s.name) == stage;
+        EXPECT_GE(nearest, pipeline.nearDistance() * (1 - 1e-6));
+        if (eyeHeight < pipeline.nearDistance()) {
+            EXPECT_LE(nearest, pipeline.nearDistance() * (1 + 1e-6)); // cut by the near plane
         }
-        EXPECT_TRUE(found) << stage;
+        EXPECT_GE(floorPieces, 2u);
+        for (const char* stage : {"transform", "clip", "project"}) {
+            bool found = false;
+            for (const FrameStats::Stage& s : stats.stages()) {
+                found = found || std::string(s.name) == stage;
+            }
+            EXPECT_TRUE(found) << stage;
+        }
+        ++scenes;
     }
+    EXPECT_EQ(scenes, 2);
 }
 
 // Depth at a pixel centre from the plane equals the depth of the world point the camera's

@@ -19,6 +19,7 @@ namespace {
 struct ZBufferRun {
     Framebuffer image;
     FrameStats stats;
+    double near = 0; // the pipeline's near distance
 };
 
 ZBufferRun renderZBuffer(const Scene& scene, const ZBufferOptions& options = {}, int threads = 1,
@@ -31,6 +32,7 @@ ZBufferRun renderZBuffer(const Scene& scene, const ZBufferOptions& options = {},
     const Camera camera(scene.camera, scene.width, scene.height);
     ZBufferRun run{Framebuffer(scene.width, scene.height), {}};
     renderer.renderFrame(camera, run.image, run.stats);
+    run.near = renderer.pipeline().nearDistance();
     return run;
 }
 
@@ -52,7 +54,7 @@ void expectZBufferMatchesOracle(const Scene& scene, std::size_t minIds, double m
     const ZBufferRun run = renderZBuffer(scene);
     const test::RayCastOracle oracle(scenePolygons(scene, {}));
     const Camera camera(scene.camera, scene.width, scene.height);
-    const test::OracleImage reference = oracle.render(camera);
+    const test::OracleImage reference = oracle.render(camera, {}, run.near);
     const test::OracleComparison c = test::compareWithOracle(reference, run.image);
     ASSERT_EQ(c.pixels, std::size_t(scene.width) * std::size_t(scene.height));
     test::expectMatchesOracle(c, scene.source.c_str());
@@ -75,7 +77,12 @@ TEST(HsrZBuffer, OpenCylinderSeenFromInside) {
 }
 
 TEST(HsrZBuffer, InfiniteFloorThroughTheNearPlane) {
-    expectZBufferMatchesOracle(loadSmall("tests/scenes/floor_near.json", 160, 120), 4, 0.4);
+    Scene scene = loadSmall("tests/scenes/floor_near.json", 160, 120);
+    expectZBufferMatchesOracle(scene, 4, 0.4);
+    // The eye closer to the floor than the near distance (1e-5 of the scene's size): the floor
+    // nearer than that (the bottom rows) is cut away, as the oracle's near limit does.
+    scene.camera.eye.y = scene.camera.lookAt.y = 2e-5;
+    expectZBufferMatchesOracle(scene, 4, 0.3);
 }
 
 TEST(HsrZBuffer, PolygonEdgeOnToTheEye) {
@@ -107,8 +114,8 @@ void expectSectionMatchesOracle(const Scene& scene, const std::array<double, 4>&
     const ZBufferRun run = renderZBuffer(scene, options);
     const test::RayCastOracle oracle(scenePolygons(scene, {}));
     const Camera camera(scene.camera, scene.width, scene.height);
-    const test::OracleImage cut = oracle.render(camera, plane);
-    const test::OracleImage whole = oracle.render(camera);
+    const test::OracleImage cut = oracle.render(camera, plane, run.near);
+    const test::OracleImage whole = oracle.render(camera, {}, run.near);
     test::expectMatchesOracle(test::compareWithOracle(cut, run.image), "section");
     // The cut must have removed something: pixels whose plain hit is in front of the plane.
     std::size_t changed = 0, shownBehind = 0;
