@@ -62,6 +62,15 @@ void expectZBufferMatchesOracle(const Scene& scene, std::size_t minIds, double m
     EXPECT_GE(double(reference.hits()), minHitFraction * double(c.pixels));
     EXPECT_GT(run.stats.count("pixels written"), 0u);
     EXPECT_GE(run.stats.count("pixels tested"), run.stats.count("pixels written"));
+    EXPECT_GT(run.stats.count("polygons drawn"), 0u);
+    EXPECT_LE(run.stats.count("polygons drawn"), run.stats.count("polygons after clip"));
+    EXPECT_GT(run.stats.peakBytes, 0u);
+    std::set<std::string> stages;
+    for (const FrameStats::Stage& s : run.stats.stages()) {
+        stages.insert(s.name);
+    }
+    EXPECT_EQ(stages,
+              (std::set<std::string>{"transform", "clip", "project", "visibility", "shading"}));
 }
 
 TEST(HsrZBuffer, InterpenetratingBoxesAndSphere) {
