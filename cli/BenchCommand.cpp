@@ -40,6 +40,8 @@ struct BenchOptions {
     int sweepSteps = 3; // counts per decade
     bool vsPovray = false;
     int povrayRuns = 3;
+    std::string section;    // polygon methods: "a,b,c,d"
+    std::string chordError; // polygon methods: absolute tessellation bound
 };
 
 std::vector<std::string> splitList(const std::string& text) {
@@ -121,16 +123,17 @@ BenchConfig benchConfig(const BenchOptions& o) {
     return c;
 }
 
-// cli/Methods as the runner's factory. The ray tracer runs once per --rt-path; its Embree
-// variant has the one path "embree"; every other method has none ("-").
-BenchMethods benchMethods() {
+// cli/Methods as the runner's factory, with the method flags of the command line (`base`);
+// the runner chooses only the ray tracer's path. The ray tracer runs once per --rt-path; its
+// Embree variant has the one path "embree"; every other method has none ("-").
+BenchMethods benchMethods(const MethodOptions& base) {
     BenchMethods m;
-    m.create = [](const std::string& name, const BenchMethodOptions& options) {
+    m.create = [base](const std::string& name, const BenchMethodOptions& options) {
         const MethodInfo* method = findMethod(name);
         if (!method) {
             return std::unique_ptr<Renderer>();
         }
-        MethodOptions methodOptions;
+        MethodOptions methodOptions = base;
         methodOptions.rtPath = options.rtPath;
         return method->create(methodOptions);
     };
@@ -147,7 +150,9 @@ BenchMethods benchMethods() {
 }
 
 int runBenchCommand(const BenchOptions& o) {
-    return runBench(benchConfig(o), benchMethods(),
+    MethodOptions methodOptions;
+    parsePolygonFlags(o.section, o.chordError, methodOptions);
+    return runBench(benchConfig(o), benchMethods(methodOptions),
                     BenchScenes{[](const std::string& path) { return loadSceneArgument(path); },
                                 "scenes/whitted.json"});
 }
@@ -186,6 +191,10 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
                   "implies --static");
     cmd->add_option("--povray-runs", o->povrayRuns, "POV-Ray renders per scene and size (median)")
         ->check(CLI::Range(1, 100));
+    cmd->add_option("--section", o->section,
+                    "zbuffer: keep only what lies on or behind the plane a*x+b*y+c*z+d = 0");
+    cmd->add_option("--chord-error", o->chordError,
+                    "polygon methods: absolute world-space tessellation error");
     cmd->add_option("--json", o->json, "write the results as JSON");
     cmd->add_option("--csv", o->csv, "write one row per frame as CSV");
     cmd->callback([o, &run] { run = [o] { return runBenchCommand(*o); }; });
