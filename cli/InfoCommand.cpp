@@ -3,6 +3,7 @@
 #include "cli/Commands.h"
 #include "cli/SceneInput.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -31,6 +32,21 @@ std::string shapeDetail(const SceneObject& o) {
     if (const auto* m = std::get_if<MeshShape>(&o.shape)) {
         return m->file.string() + ", " + std::to_string(m->mesh->triangleCount()) + " triangles, " +
                (m->smooth ? "smooth" : "flat");
+    }
+    if (const auto* shape = std::get_if<PolyhedronShape>(&o.shape)) {
+        const Polyhedron* p = shape->solid.get();
+        const auto faces = std::count_if(p->faces.begin(), p->faces.end(),
+                                         [](const auto& f) { return f.size() >= 3; });
+        return std::to_string(p->planes.size()) + " planes, " + std::to_string(faces) + " faces, " +
+               std::to_string(p->vertices.size()) + " vertices";
+    }
+    if (const auto* shape = std::get_if<HeightfieldShape>(&o.shape)) {
+        const Heightfield* h = shape->field.get();
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "x [%g, %g], z [%g, %g], %dx%d samples, %zu triangles",
+                      h->xRange[0], h->xRange[1], h->zRange[0], h->zRange[1], h->nx, h->nz,
+                      2 * std::size_t(h->nx - 1) * std::size_t(h->nz - 1));
+        return "y = " + h->function + ", " + buf;
     }
     return "";
 }

@@ -163,8 +163,10 @@ bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hi
     const std::size_t object = rh.hit.geomID;
     hit.t = rh.ray.tfar;
     hit.object = std::int32_t(object);
-    hit.triangle =
-        m_kinds[object] == ShapeKind::Mesh ? m_geometry->meshHitIndex(object, rh.hit.primID) : -1;
+    // A heightfield's tessellation keeps its grid order, so primID names its triangle too.
+    const bool triangles =
+        m_kinds[object] == ShapeKind::Mesh || m_kinds[object] == ShapeKind::Heightfield;
+    hit.triangle = triangles ? m_geometry->meshHitIndex(object, rh.hit.primID) : -1;
     return true;
 }
 

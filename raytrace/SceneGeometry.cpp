@@ -1,5 +1,6 @@
 #include "raytrace/SceneGeometry.h"
 
+#include "core/geometry/Tessellation.h"
 #include "raytrace/ShapeKernels.h"
 
 #include <algorithm>
@@ -47,6 +48,8 @@ void MeshAccel::build(const TriangleMesh& mesh) {
 void SceneGeometry::build(const Scene& scene) {
     m_objects.clear();
     m_meshAccels.clear();
+    m_ownedMeshes.clear();
+    m_planes.clear();
     m_objects.reserve(scene.objects.size());
     std::vector<std::pair<const TriangleMesh*, const MeshAccel*>> built;
     for (const SceneObject& so : scene.objects) {
@@ -82,6 +85,20 @@ void SceneGeometry::build(const Scene& scene) {
             for (int i = 0; i < 10; ++i) {
                 o.q[i] = float(q->coefficients[i]);
             }
+        } else if (const auto* poly = std::get_if<PolyhedronShape>(&so.shape)) {
+            o.planeFirst = std::uint32_t(m_planes.size());
+            o.planeCount = std::uint32_t(poly->solid->planes.size());
+            for (const Vec4d& plane : poly->solid->planes) {
+                m_planes.emplace_back(plane);
+            }
+        } else if (const auto* h = std::get_if<HeightfieldShape>(&so.shape)) {
+            // Traced as the triangle mesh of its grid (object space), through a mesh BVH; the
+            // same triangles, in the same order, as tessellate() gives Embree and the rasters.
+            m_ownedMeshes.push_back(std::make_unique<TriangleMesh>(tessellateHeightfield(*h)));
+            o.mesh = m_ownedMeshes.back().get();
+            m_meshAccels.push_back(std::make_unique<MeshAccel>());
+            m_meshAccels.back()->build(*o.mesh);
+            o.accel = m_meshAccels.back().get();
         } else if (const auto* m = std::get_if<MeshShape>(&so.shape)) {
             o.mesh = m->mesh.get();
             // Objects that share a mesh share its BVH.
@@ -124,6 +141,24 @@ bool SceneGeometry::intersectMesh(const Object& o, const Ray& r, Interval range,
     return found;
 }
 
+std::size_t SceneGeometry::polyhedronPlane(const Object& o, const Vec3f& p,
+                                           std::int32_t plane) const {
+    if (plane >= 0 && std::uint32_t(plane) < o.planeCount) {
+        return o.planeFirst + std::size_t(plane);
+    }
+    // An intersector that does not know the plane (Embree hits the tessellation): the plane p
+    // is on is the one with the largest value n·p + w (0 there, negative for the others).
+    std::size_t best = o.planeFirst;
+    for (std::size_t k = o.planeFirst; k < o.planeFirst + o.planeCount; ++k) {
+        const Vec4f& a = m_planes[k];
+        const Vec4f& b = m_planes[best];
+        if (glm::dot(Vec3f(a), p) + a.w > glm::dot(Vec3f(b), p) + b.w) {
+            best = k;
+        }
+    }
+    return best;
+}
+
 Vec3f SceneGeometry::refineOnSurface(const Object& o, Vec3f p, std::int32_t triangle) const {
     switch (o.kind) {
     case ShapeKind::Sphere: {
@@ -156,7 +191,13 @@ Vec3f SceneGeometry::refineOnSurface(const Object& o, Vec3f p, std::int32_t tria
         }
         return p;
     }
-    case ShapeKind::Mesh: {
+    case ShapeKind::Polyhedron: {
+        // Onto the plane that was hit: p − (n·p + w) n (unit n).
+        const Vec4f& plane = m_planes[polyhedronPlane(o, p, triangle)];
+        return p - (glm::dot(Vec3f(plane), p) + plane.w) * Vec3f(plane);
+    }
+    case ShapeKind::Mesh:
+    case ShapeKind::Heightfield: {
         // The barycentric point on the triangle's plane.
         const MeshAccel::Triangle& tri = o.accel->triangles[std::size_t(triangle)];
         const Vec3f n = glm::cross(tri.e1, tri.e2);
@@ -190,7 +231,11 @@ void SceneGeometry::objectNormals(const Object& o, const Vec3f& p, std::int32_t 
                                2 * q[2] * p.z + q[3] * p.y + q[4] * p.x + q[8]};
         return;
     }
-    case ShapeKind::Mesh: {
+    case ShapeKind::Polyhedron:
+        shading = geometric = Vec3f(m_planes[polyhedronPlane(o, p, triangle)]);
+        return;
+    case ShapeKind::Mesh:
+    case ShapeKind::Heightfield: {
         const MeshAccel::Triangle& tri = o.accel->triangles[std::size_t(triangle)];
         geometric = glm::cross(tri.e1, tri.e2);
         shading = geometric;
@@ -252,7 +297,8 @@ HitRecord SceneGeometry::hitRecord(const Ray& ray, const NearestHit& hit) const 
         geometric = -geometric;
     }
     rec.geometricNormal = geometric;
-    if (o.kind == ShapeKind::Mesh && !o.mesh->normals.empty()) {
+    if ((o.kind == ShapeKind::Mesh || o.kind == ShapeKind::Heightfield) &&
+        !o.mesh->normals.empty()) {
         // Interpolated normals can face away from the ray at silhouettes: keep them on the
         // geometric normal's side.
         shading = normalizedOr(shading, geometric);

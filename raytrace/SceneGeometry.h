@@ -34,7 +34,7 @@ struct HitRecord {
 struct NearestHit {
     float t = kInfinity;
     std::int32_t object = -1;
-    std::int32_t triangle = -1; // meshes only
+    std::int32_t triangle = -1; // meshes and heightfields; for polyhedra the plane, or -1
 };
 
 // A mesh's triangles in BVH leaf order, as (p0, e1 = p1 − p0, e2 = p2 − p0) for Möller–Trumbore.
@@ -64,8 +64,9 @@ public:
         return {m_objects[i].a, m_objects[i].scalar};
     }
 
-    // The nearest t of object i's surface inside the open interval `range`; for meshes also the
-    // triangle. This is the direct test in object space (world space for planes).
+    // The nearest t of object i's surface inside the open interval `range`; for meshes and
+    // heightfields also the triangle, for polyhedra the plane (entered or left) that was hit. This
+    // is the direct test in object space (world space for planes).
     bool intersectObject(std::size_t i, const Ray& ray, Interval range, float& t,
                          std::int32_t& triangle) const;
     // The packet form: of the lanes in `lanes`, those whose ray meets object i's surface inside
@@ -95,12 +96,13 @@ private:
         Affine renderFromObject;
         Mat3f normalToRender{1.0f}; // inverse transpose of renderFromObject's linear part
         // Shape constants in object space (world space for planes).
-        Vec3f a{0};       // sphere centre, box/quadric bounds min, plane normal
-        Vec3f b{0};       // box/quadric bounds max
-        float scalar = 0; // sphere radius², plane offset
-        float q[10] = {}; // quadric coefficients
-        const TriangleMesh* mesh = nullptr;
+        Vec3f a{0};                         // sphere centre, box/quadric bounds min, plane normal
+        Vec3f b{0};                         // box/quadric bounds max
+        float scalar = 0;                   // sphere radius², plane offset
+        float q[10] = {};                   // quadric coefficients
+        const TriangleMesh* mesh = nullptr; // meshes, and heightfields' grid triangles
         const MeshAccel* accel = nullptr;
+        std::uint32_t planeFirst = 0, planeCount = 0; // polyhedra: their range of m_planes
         float transmit = 0;
         BoxF worldBounds;
     };
@@ -115,6 +117,9 @@ private:
     // intersectPacket's scalar form: intersectObject for each lane in turn.
     unsigned intersectLaneByLane(std::size_t i, const RayPacket& packet, unsigned lanes,
                                  const float* tMax, float* tHit, std::int32_t* triangle) const;
+    // The index into m_planes of a polyhedron's plane that was hit: `plane` when the intersector
+    // recorded it (NearestHit::triangle), else the plane nearest p.
+    std::size_t polyhedronPlane(const Object& o, const Vec3f& p, std::int32_t plane) const;
     // The object-space point moved onto the analytic surface.
     Vec3f refineOnSurface(const Object& o, Vec3f p, std::int32_t triangle) const;
     // Unnormalised object-space normals at p: shading (smooth for meshes) and geometric.
@@ -123,6 +128,8 @@ private:
 
     std::vector<Object> m_objects;
     std::vector<std::unique_ptr<MeshAccel>> m_meshAccels;
+    std::vector<std::unique_ptr<TriangleMesh>> m_ownedMeshes; // heightfields' tessellations
+    std::vector<Vec4f> m_planes;                              // polyhedra, object space
 };
 
 // Inline: the traversal loops of both paths call it for every candidate.
@@ -200,7 +207,21 @@ inline bool SceneGeometry::intersectObject(std::size_t index, const Ray& worldRa
         }
         return false;
     }
+    case ShapeKind::Polyhedron: {
+        // #23 on the ray: entering from outside hits at tEnter, from inside at tExit.
+        float tEnter, tExit;
+        int enterPlane, exitPlane;
+        if (!clipConvex(ro, rd, m_planes.data() + o.planeFirst, o.planeCount, tEnter, enterPlane,
+                        tExit, exitPlane)) {
+            return false;
+        }
+        const bool front = range.surrounds(tEnter);
+        t = front ? tEnter : tExit;
+        triangle = front ? enterPlane : exitPlane;
+        return range.surrounds(t);
+    }
     case ShapeKind::Mesh:
+    case ShapeKind::Heightfield:
         return intersectMesh(o, r, range, t, triangle);
     case ShapeKind::Plane:
         break;

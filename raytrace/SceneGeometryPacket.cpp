@@ -164,8 +164,10 @@ unsigned SceneGeometry::intersectPacket(std::size_t index, const RayPacket& pack
                                         const float* tMax, float* tHit,
                                         std::int32_t* triangle) const {
     const Object& o = m_objects[index];
-    if (o.kind == ShapeKind::Mesh || o.kind == ShapeKind::Plane) {
-        // The mesh's own BVH is traversed ray by ray.
+    if (o.kind == ShapeKind::Mesh || o.kind == ShapeKind::Plane ||
+        o.kind == ShapeKind::Heightfield || o.kind == ShapeKind::Polyhedron) {
+        // The mesh's own BVH (a heightfield's too) is traversed ray by ray; polyhedra (#23's
+        // per-plane loop) and planes take the scalar test lane by lane as well.
         return intersectLaneByLane(index, packet, lanes, tMax, tHit, triangle);
     }
     const PacketRays world{load(packet.ox), load(packet.oy), load(packet.oz),

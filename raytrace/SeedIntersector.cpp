@@ -2,6 +2,8 @@
 
 #include "raytrace/Quadratic.h"
 
+#include <limits>
+
 namespace sightline {
 
 namespace {
@@ -58,6 +60,8 @@ void SeedIntersector::build(const Scene& scene, const SceneGeometry& geometry) {
             const Vec3d n = p->normal;
             o.quadric = true;
             o.coefficients = quadricMatrix({0, 0, 0, 0, 0, 0, n.x, n.y, n.z, -p->offset});
+        } else if (const auto* poly = std::get_if<PolyhedronShape>(&so.shape)) {
+            o.planes = poly->solid->planes;
         }
         m_objects.push_back(o);
     }
@@ -135,6 +139,53 @@ bool SeedIntersector::solveAligned(const Object& o, const AlignedFrame& frame,
     return false;
 }
 
+bool SeedIntersector::clipPolyhedron(const Object& o, const Ray& ray, Interval range, float& t,
+                                     std::int32_t& plane) const {
+    // In object space, in double: an affine map keeps the ray parameter.
+    const Vec3d origin(o.objectFromRender * Vec4d(Vec3d(ray.origin), 1.0));
+    const Vec3d direction(o.objectFromRender * Vec4d(Vec3d(ray.direction), 0.0));
+    // #23: with P(t) = origin + t·direction and a plane's value n·P + w, the plane is "entered"
+    // where the direction points against the outward normal (n·d < 0) and "left" where along
+    // it; the segment inside runs from the last entry to the first exit.
+    double tEnter = -std::numeric_limits<double>::infinity();
+    double tExit = std::numeric_limits<double>::infinity();
+    int enterPlane = -1, exitPlane = -1;
+    for (std::size_t k = 0; k < o.planes.size(); ++k) {
+        const Vec3d n(o.planes[k]);
+        const double value = glm::dot(n, origin) + o.planes[k].w;
+        const double slope = glm::dot(n, direction);
+        if (slope == 0) {
+            if (value > 0) {
+                return false; // parallel and outside
+            }
+            continue;
+        }
+        const double tk = -value / slope;
+        if (slope < 0 && tk > tEnter) {
+            tEnter = tk;
+            enterPlane = int(k);
+        } else if (slope > 0 && tk < tExit) {
+            tExit = tk;
+            exitPlane = int(k);
+        }
+        if (tEnter > tExit) {
+            return false;
+        }
+    }
+    const float tIn = float(tEnter), tOut = float(tExit);
+    if (range.surrounds(tIn)) {
+        t = tIn;
+        plane = enterPlane;
+        return true;
+    }
+    if (range.surrounds(tOut)) {
+        t = tOut;
+        plane = exitPlane;
+        return true;
+    }
+    return false;
+}
+
 bool SeedIntersector::testObject(std::size_t i, const Ray& ray, const RayD& rayD,
                                  double directionLength, const AlignedFrame& frame, Interval range,
                                  float& t, std::int32_t& triangle) const {
@@ -156,6 +207,9 @@ bool SeedIntersector::testObject(std::size_t i, const Ray& ray, const RayD& rayD
     }
     if (o.quadric) {
         return solveAligned(o, frame, directionLength, range, t);
+    }
+    if (!o.planes.empty()) {
+        return clipPolyhedron(o, ray, range, t, triangle);
     }
     return m_geometry->intersectObject(i, ray, range, t, triangle);
 }

@@ -6,8 +6,10 @@
 //      x' = 0 and y' = 0), then the quadric transformed into the aligned frame, where x' = y' = 0
 //      leaves a quadratic in z' → the hit list (SP);
 //   5. the nearest hit; SceneGeometry applies the inverse transform for the hit record.
-// Spheres and planes are quadrics here too. Boxes and meshes are not quadrics: after the same
-// bound tests they use the direct object-space test (the notes do not cover them).
+// Spheres and planes are quadrics here too. Polyhedra, after the same bound tests, are clipped by
+// #23's three-dimensional Cyrus–Beck in double precision (the ray's line against every plane).
+// Boxes, meshes and heightfields (a triangle mesh of their grid) are not quadrics: after the
+// same bound tests they use the direct object-space test (the notes do not cover them).
 #pragma once
 
 #include "raytrace/Intersector.h"
@@ -34,6 +36,7 @@ private:
         Mat4d objectFromRender{1.0};
         bool clipped = false; // quadrics: hits must lie inside the object-space bounds
         Box3d bounds;
+        std::vector<Vec4d> planes; // polyhedra: n·p + w ≤ 0, object space (empty otherwise)
     };
     // The rigid transform that maps the ray's origin to 0 and its direction to +z.
     struct AlignedFrame {
@@ -45,6 +48,9 @@ private:
     // The ray parameter of the quadric's nearest root in `range`, in the aligned frame.
     bool solveAligned(const Object& o, const AlignedFrame& frame, double directionLength,
                       Interval range, float& t) const;
+    // #23 for a polyhedron: the nearest of the ray's entry and exit t in `range`, and the plane.
+    bool clipPolyhedron(const Object& o, const Ray& ray, Interval range, float& t,
+                        std::int32_t& plane) const;
     // Steps 2–4 for one object: false when it is not hit inside `range`.
     bool testObject(std::size_t i, const Ray& ray, const RayD& rayD, double directionLength,
                     const AlignedFrame& frame, Interval range, float& t,

@@ -50,6 +50,40 @@ inline bool intersectSlabs(const Vec3f& o, const Vec3f& d, const Vec3f& lo, cons
     return tNear <= tFar;
 }
 
+// #23's Cyrus–Beck clip of the ray's line against a convex polyhedron given as planes
+// n·p + w ≤ 0 (outward n, planes[k] = (n, w)): a plane the ray runs into (n·d < 0) can only
+// raise the entry t, one it leaves through (n·d > 0) only lower the exit t; a parallel ray
+// outside a plane misses. The line's part inside is [tEnter, tExit] with the planes that set
+// them (−1 for ±infinity); false when that part is empty.
+inline bool clipConvex(const Vec3f& o, const Vec3f& d, const Vec4f* planes, unsigned count,
+                       float& tEnter, int& enterPlane, float& tExit, int& exitPlane) {
+    tEnter = -kInfinity;
+    tExit = kInfinity;
+    enterPlane = exitPlane = -1;
+    for (unsigned k = 0; k < count; ++k) {
+        const Vec3f n(planes[k]);
+        const float value = glm::dot(n, o) + planes[k].w; // > 0: o is outside this plane
+        const float slope = glm::dot(n, d);
+        if (slope == 0.0f) {
+            if (value > 0.0f) {
+                return false;
+            }
+            continue;
+        }
+        const float t = -value / slope;
+        if (slope < 0.0f) {
+            if (t > tEnter) {
+                tEnter = t;
+                enterPlane = int(k);
+            }
+        } else if (t < tExit) {
+            tExit = t;
+            exitPlane = int(k);
+        }
+    }
+    return tEnter <= tExit;
+}
+
 inline bool insideBox(const Vec3f& p, const Vec3f& lo, const Vec3f& hi, float slack) {
     for (int a = 0; a < 3; ++a) {
         const float s = slack * std::max(1.0f, std::max(std::abs(lo[a]), std::abs(hi[a])));

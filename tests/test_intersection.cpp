@@ -205,8 +205,8 @@ TEST(Intersection, ClippedQuadricShowsItsInside) {
 }
 
 TEST(Intersection, SeedAndFastPathsAgreeOnRandomRays) {
-    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json"}) {
-        // Both scenes ship with the repository: a missing one fails in loadScene.
+    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json", "scenes/bodies.json"}) {
+        // The scenes ship with the repository: a missing one fails in loadScene.
         const Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / file);
         const Prepared p(scene);
         const Box3d extent = scene.boundedExtent();
@@ -286,4 +286,60 @@ TEST(Intersection, MeshBvhAgreesWithBruteForceOverAllTriangles) {
     }
     EXPECT_GT(hits, 1000);
     EXPECT_LE(disagreements, 3) << "of 3000 rays";
+}
+
+namespace {
+
+// Rays from above at a point over the heightfield's rectangle: the hit, moved into object
+// space, must lie on y = f(x, z) within `tolerance`, on both paths.
+template <typename F>
+void expectHitsOnFunction(const char* function, F f, int samples, double tolerance) {
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> u(0, 1);
+    const Transform transform = Transform::scale({1.5, 0.8, 1.2})
+                                    .then(Transform::rotate({1, 2, 3}, 20))
+                                    .then(Transform::translate({1, -2, 0.5}));
+    const Scene scene =
+        singleObjectScene(makeHeightfield(function, {-3, 3}, {-2, 2}, samples, samples), transform);
+    const Prepared p(scene);
+    const Transform inv = transform.inverse();
+    int hits = 0;
+    for (int i = 0; i < 2000; ++i) {
+        // Inside the rectangle by a margin, from a point above it.
+        const double x = -2.9 + 5.8 * u(rng), z = -1.9 + 3.8 * u(rng);
+        const Vec3d target(x, f(x, z), z);
+        Vec3d up = Vec3d(randomUnitVector(rng));
+        up.y = std::abs(up.y) + 0.5;
+        const Vec3d origin = target + 6.0 * glm::normalize(up);
+        const Ray ray{Vec3f(transform.point(origin)),
+                      Vec3f(transform.vector(glm::normalize(target - origin)))};
+        for (const Intersector* path :
+             {static_cast<const Intersector*>(&p.fast), static_cast<const Intersector*>(&p.seed)}) {
+            NearestHit hit;
+            if (!path->intersect(ray, Interval::positive(), hit)) {
+                ADD_FAILURE() << path->name() << " missed at x " << x << " z " << z;
+                continue;
+            }
+            ++hits;
+            const HitRecord rec = p.geometry.hitRecord(ray, hit);
+            const Vec3d q = inv.point(Vec3d(rec.position));
+            EXPECT_NEAR(q.y, f(q.x, q.z), tolerance)
+                << path->name() << " x " << q.x << " z " << q.z;
+            EXPECT_TRUE(rec.entering) << "from above is from outside (+y)";
+        }
+    }
+    EXPECT_EQ(hits, 2 * 2000);
+}
+
+} // namespace
+
+TEST(Intersection, HeightfieldHitLiesOnTheFunction) {
+    // A plane is its own triangulation: exact to float rounding.
+    expectHitsOnFunction(
+        "0.3*x - 0.2*z + 1", [](double x, double z) { return 0.3 * x - 0.2 * z + 1; }, 7, 2e-5);
+    // A curved surface: within the linear interpolation error of a 241² grid (spacing 0.025;
+    // |f''| ≤ 0.5 gives about 0.5·0.5·(2·0.025)² ≈ 6e-4).
+    expectHitsOnFunction(
+        "0.5*sin(x)*cos(z)", [](double x, double z) { return 0.5 * std::sin(x) * std::cos(z); },
+        241, 1e-3);
 }

@@ -2,6 +2,7 @@
 // oracle that renders one scene with sightline and with POV-Ray and compares the images, which
 // proves the z mirror, the camera and the object matrices together.
 #include "core/image/PovExporter.h"
+#include "core/scene/Scene.h"
 
 #include <gtest/gtest.h>
 
@@ -223,6 +224,8 @@ protected:
         return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     }
 
+    void expectSameImages();
+
     fs::path m_dir;
 };
 
@@ -317,9 +320,9 @@ constexpr const char* kOracleScene = R"({
 constexpr const char* kTetrahedron = "v 0 0 0\nv 1.4 0 0\nv 0 0 1.2\nv 0.2 1.8 0.3\n"
                                      "f 1 2 3\nf 1 4 2\nf 2 4 3\nf 3 4 1\n";
 
-TEST_F(PovOracle, SameImageAsSightline) {
-    write("oracle.json", kOracleScene);
-    write("tetra.obj", kTetrahedron);
+// Renders oracle.json (written by the caller) with sightline and, exported, with POV-Ray, and
+// compares the two 64×48 images pixel by pixel.
+void PovOracle::expectSameImages() {
     const std::string exe = quoted(SIGHTLINE_EXE);
     ASSERT_EQ(shell(exe + " render oracle.json --width 64 --height 48 --png ours.png > render.log" +
                     " 2>&1"),
@@ -370,6 +373,98 @@ TEST_F(PovOracle, SameImageAsSightline) {
             << either[i] << " pixels\n"
             << maps;
     }
+}
+
+TEST_F(PovOracle, SameImageAsSightline) {
+    write("oracle.json", kOracleScene);
+    write("tetra.obj", kTetrahedron);
+    expectSameImages();
+}
+
+// The #20 bodies: polyhedra as POV-Ray intersections of planes (its own CSG, not our faces),
+// a heightfield as the mesh2 of its grid; one colour each, so each must cover the same pixels.
+constexpr const char* kBodiesScene = R"({
+  "format": "sightline-scene/1",
+  "image": { "width": 64, "height": 48 },
+  "camera": { "eye": [3, 5, -9], "look_at": [0, 1, 0], "up": [0, 1, 0], "fov_y": 45 },
+  "background": [0, 0, 0],
+  "ambient": [1, 1, 1],
+  "max_depth": 0,
+  "materials": {
+    "floor":   { "pattern": { "type": "checker", "colors": [[1, 1, 1], [1, 1, 0]], "size": 2 },
+                 "ka": 1, "kd": 0 },
+    "red":     { "color": [1, 0, 0], "ka": 1, "kd": 0 },
+    "green":   { "color": [0, 1, 0], "ka": 1, "kd": 0 },
+    "blue":    { "color": [0, 0, 1], "ka": 1, "kd": 0 },
+    "cyan":    { "color": [0, 1, 1], "ka": 1, "kd": 0 },
+    "magenta": { "color": [1, 0, 1], "ka": 1, "kd": 0 }
+  },
+  "objects": [
+    { "type": "plane", "normal": [0, 1, 0], "offset": 0, "material": "floor" },
+    { "type": "polyhedron", "material": "red",
+      "planes": [[1, 0, 0, -0.8], [-1, 0, 0, -0.8], [0, 1, 0, -0.8], [0, -1, 0, -0.8],
+                 [0, 0, 1, -0.8], [0, 0, -1, -0.8]],
+      "transform": [ { "rotate": { "axis": [1, 1, 0], "deg": 25 } },
+                     { "translate": [-2.6, 1, -1.5] } ] },
+    { "type": "polyhedron", "material": "green",
+      "planes": [[1, 1, 1, -1], [1, -1, -1, -1], [-1, 1, -1, -1], [-1, -1, 1, -1]],
+      "transform": [ { "scale": [1.2, 0.8, 1] }, { "translate": [0.2, 1, -3] } ] },
+    { "type": "polyhedron", "material": "blue",
+      "planes": [[0, 0, 2, -1], [-1.732, 0, -1, -1], [1.732, 0, -1, -1], [0, 1, 0, -1.5],
+                 [0, -1, 0, 0]],
+      "transform": [ { "rotate": { "axis": [0, 1, 0], "deg": 20 } },
+                     { "translate": [2.4, 0, -1] } ] },
+    { "type": "polyhedron", "material": "magenta",
+      "planes": [[1, 1, 1, -1], [1, 1, -1, -1], [1, -1, 1, -1], [1, -1, -1, -1],
+                 [-1, 1, 1, -1], [-1, 1, -1, -1], [-1, -1, 1, -1], [-1, -1, -1, -1]],
+      "transform": [ { "translate": [-0.5, 1.2, 2.5] } ] },
+    { "type": "heightfield", "function": "0.4*sin(1.5*x)*cos(z) + 0.6", "material": "cyan",
+      "x": [-5, 5], "z": [4, 7], "samples": [41, 13] }
+  ]
+})";
+
+TEST_F(PovOracle, BodiesSameImageAsSightline) {
+    write("oracle.json", kBodiesScene);
+    expectSameImages();
+}
+
+TEST(PovExportText, PolyhedronIsAnIntersectionOfPlanes) {
+    Scene s = baseScene();
+    SceneObject cube;
+    // Normalised on export: POV-Ray's plane { n, d } keeps n·p ≤ d, ours n·p + w ≤ 0.
+    cube.shape = makePolyhedron({{2, 0, 0, -2},
+                                 {-1, 0, 0, -3},
+                                 {0, 1, 0, -1},
+                                 {0, -1, 0, -1},
+                                 {0, 0, 1, -1},
+                                 {0, 0, -1, -1}});
+    s.objects.push_back(cube);
+    const std::string pov = exportPov(s, 5);
+    const std::string body = pov.substr(pov.find("intersection {"));
+    expectNumbers(numbersAfter(body, "plane {", 4), {1, 0, 0, 1});
+    const std::string second = body.substr(body.find("plane {") + 1);
+    expectNumbers(numbersAfter(second, "plane {", 4), {-1, 0, 0, 3});
+    std::size_t planes = 0;
+    for (std::size_t at = body.find("plane {"); at != std::string::npos;
+         at = body.find("plane {", at + 1)) {
+        ++planes;
+    }
+    EXPECT_EQ(planes, 6u);
+    EXPECT_NE(pov.find("// object 1: polyhedron"), std::string::npos);
+}
+
+TEST(PovExportText, HeightfieldIsTheMesh2OfItsGrid) {
+    Scene s = baseScene();
+    SceneObject field;
+    field.shape = makeHeightfield("x*z", {0, 2}, {0, 1}, 3, 2);
+    s.objects.push_back(field);
+    const std::string pov = exportPov(s, 5);
+    // 6 vertices (x(i), x·z, z(j)) row by row, their normals, 4 triangles.
+    expectNumbers(numbersAfter(pov, "vertex_vectors {", 1 + 6 * 3),
+                  {6, 0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 1});
+    EXPECT_EQ(numbersAfter(pov, "normal_vectors {", 1).at(0), 6);
+    expectNumbers(numbersAfter(pov, "face_indices {", 1 + 4 * 3),
+                  {4, 0, 3, 4, 0, 4, 1, 1, 4, 5, 1, 5, 2});
 }
 
 } // namespace

@@ -6,11 +6,14 @@
 #include "core/scene/SceneLoader.h"
 #include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
+#include "raytrace/SeedIntersector.h"
+#include "tests/BodyReference.h"
 #include "tests/MeshReference.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <map>
 #include <random>
 
 using namespace sightline;
@@ -96,6 +99,16 @@ RefereeHit referee(const Scene& scene, const RayD& world) {
                         [&](double tt) { return q->bounds.contains(o + tt * d); });
         } else if (const auto* m = std::get_if<MeshShape>(&obj.shape)) {
             t = test::nearestTriangleHit(*m->mesh, o, d, t);
+        } else if (const auto* poly = std::get_if<PolyhedronShape>(&obj.shape)) {
+            t = test::nearestPolyhedronHit(poly->solid->planes, o, d, t).t;
+        } else if (const auto* h = std::get_if<HeightfieldShape>(&obj.shape)) {
+            // The grid from the samples, built once per heightfield.
+            static std::map<const void*, TriangleMesh> grids;
+            auto [it, added] = grids.try_emplace(h->field.get());
+            if (added) {
+                it->second = test::heightfieldGrid(*h->field);
+            }
+            t = test::nearestTriangleHit(it->second, o, d, t);
         }
         if (t < best.t) {
             best = {t, int(i)};
@@ -107,7 +120,8 @@ RefereeHit referee(const Scene& scene, const RayD& world) {
 } // namespace
 
 TEST(Referee, WhereNativeAndEmbreeDisagreeNativeMatchesDoublePrecision) {
-    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json", "scenes/bunny.json"}) {
+    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json", "scenes/bunny.json",
+                             "scenes/bodies.json"}) {
         const Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / file);
         SceneGeometry geometry;
         geometry.build(scene);
@@ -158,7 +172,8 @@ TEST(Referee, WhereNativeAndEmbreeDisagreeNativeMatchesDoublePrecision) {
 // must find the referee's object at its t, and a shadow ray must be blocked exactly when the
 // referee finds an opaque object before its end.
 TEST(Referee, PacketQueriesMatchDoublePrecision) {
-    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json", "scenes/bunny.json"}) {
+    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json", "scenes/bunny.json",
+                             "scenes/bodies.json"}) {
         const Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / file);
         SceneGeometry geometry;
         geometry.build(scene);
@@ -170,7 +185,9 @@ TEST(Referee, PacketQueriesMatchDoublePrecision) {
         std::uniform_real_distribution<float> unit(0.0f, 1.0f);
         int checked = 0, wrong = 0, shadowChecked = 0, shadowWrong = 0;
         // The brute-force referee is slow on the bunny's 69,666 triangles: fewer packets there.
-        const int packets = std::string(file).find("bunny") != std::string::npos ? 100 : 1500;
+        const int packets = std::string(file).find("bunny") != std::string::npos    ? 100
+                            : std::string(file).find("bodies") != std::string::npos ? 400
+                                                                                    : 1500;
         for (int packetIndex = 0; packetIndex < packets; ++packetIndex) {
             RayPacket packet;
             const bool coherent = packetIndex % 2 == 0;
@@ -240,4 +257,85 @@ TEST(Referee, PacketQueriesMatchDoublePrecision) {
         EXPECT_EQ(shadowWrong, 0) << file << " of " << shadowChecked;
         EXPECT_GT(checked, packets * RayPacket::kWidth * 3 / 4) << file;
     }
+}
+
+// Random convex polyhedra under random affine transforms: the fast path's and the seed path's
+// #23 clips against the referee's plane-by-plane search (BodyReference.h), in t, in hit or
+// miss, and in the normal, which must be the hit plane's.
+TEST(Referee, PolyhedraOnFastAndSeedPathsMatchDoublePrecision) {
+    std::mt19937 rng(77);
+    std::uniform_int_distribution<int> count(4, 16);
+    std::uniform_real_distribution<double> unit(0, 1);
+    int scenes = 0, rays = 0, hits = 0, wrongT = 0, wrongHit = 0, wrongNormal = 0;
+    while (scenes < 40) {
+        std::vector<Vec4d> planes;
+        for (int k = 0, n = count(rng); k < n; ++k) {
+            // Unnormalised on purpose: the loader's normalisation is part of what is tested.
+            planes.emplace_back(randomUnitVector(rng) * (0.5 + unit(rng)), -(0.5 + unit(rng)));
+        }
+        PolyhedronShape shape;
+        try {
+            shape = makePolyhedron(planes);
+        } catch (const std::invalid_argument&) {
+            continue; // unbounded: draw again
+        }
+        ++scenes;
+        Scene scene;
+        scene.materials = {Material{}};
+        SceneObject object;
+        object.shape = shape;
+        object.renderFromObject =
+            Transform::scale(Vec3d(0.5 + unit(rng), 0.5 + unit(rng), 0.5 + unit(rng)))
+                .then(Transform::rotate(randomUnitVector(rng), 360 * unit(rng)))
+                .then(Transform::translate(Vec3d(unit(rng), unit(rng), unit(rng)) * 4.0 - 2.0));
+        scene.objects.push_back(object);
+        SceneGeometry geometry;
+        geometry.build(scene);
+        FastIntersector fast;
+        fast.build(scene, geometry);
+        SeedIntersector seed;
+        seed.build(scene, geometry);
+        const Transform inv = object.renderFromObject.inverse();
+        for (int i = 0; i < 500; ++i) {
+            const RayD r = randomRayThrough(object.worldBounds(), rng);
+            const Ray ray{Vec3f(r.origin), Vec3f(r.direction)};
+            // The referee sees the float ray, in object space, with the input planes.
+            const Vec3d o = inv.point(Vec3d(ray.origin)), d = inv.vector(Vec3d(ray.direction));
+            const test::PlaneHit ref =
+                test::nearestPolyhedronHit(planes, o, d, std::numeric_limits<double>::infinity());
+            ++rays;
+            hits += ref.plane >= 0;
+            Vec3d refNormal(0.0);
+            if (ref.plane >= 0) {
+                refNormal = glm::normalize(
+                    object.renderFromObject.normal(Vec3d(planes[std::size_t(ref.plane)])));
+            }
+            for (const Intersector* path :
+                 {static_cast<const Intersector*>(&fast), static_cast<const Intersector*>(&seed)}) {
+                NearestHit hit;
+                const bool found = path->intersect(ray, Interval::positive(), hit);
+                if (found != (ref.plane >= 0)) {
+                    ++wrongHit; // only rays through an edge or a vertex may do this
+                    continue;
+                }
+                if (!found) {
+                    continue;
+                }
+                if (std::abs(hit.t - ref.t) > 1e-4 * ref.t) {
+                    ++wrongT;
+                    ADD_FAILURE() << path->name() << " t " << hit.t << " referee " << ref.t;
+                }
+                const HitRecord rec = geometry.hitRecord(ray, hit);
+                if (std::abs(glm::dot(Vec3d(rec.geometricNormal), refNormal)) < 0.9999) {
+                    ++wrongNormal; // an edge hit may pick the neighbouring plane
+                }
+                EXPECT_LT(glm::dot(rec.geometricNormal, ray.direction), 0.0f) << "faces the ray";
+            }
+        }
+    }
+    EXPECT_EQ(rays, 40 * 500);
+    EXPECT_GT(hits, rays / 4);
+    EXPECT_EQ(wrongT, 0);
+    EXPECT_LE(wrongHit, rays / 500) << "of " << 2 * rays;
+    EXPECT_LE(wrongNormal, rays / 500) << "of " << 2 * hits;
 }

@@ -322,6 +322,76 @@ TEST_F(SceneLoaderTest, PlaneNormalIsNormalisedAndOffsetScaled) {
     EXPECT_DOUBLE_EQ(b.offset, 0); // offset defaults to 0
 }
 
+TEST_F(SceneLoaderTest, PolyhedronPlanesAreNormalisedWithFacesAndBounds) {
+    // A unit cube given with planes of assorted lengths, and a tetrahedron.
+    const Scene scene =
+        loadSceneFromText(minimal(R"([{"type": "polyhedron", "name": "cube", "material": "m",
+                     "planes": [[2, 0, 0, -2], [-1, 0, 0, -1], [0, 3, 0, -3], [0, -1, 0, -1],
+                                [0, 0, 0.5, -0.5], [0, 0, -1, -1]],
+                     "transform": [{"translate": [1, 2, 3]}]},
+                    {"type": "polyhedron",
+                     "planes": [[1, 1, 1, -1], [1, -1, -1, -1], [-1, 1, -1, -1], [-1, -1, 1, -1]]}])",
+                                  R"("materials": {"m": {}},)"),
+                          dir() / "s.json");
+    ASSERT_EQ(scene.objects.size(), 2u);
+    const SceneObject& cube = scene.objects[0];
+    ASSERT_EQ(cube.kind(), ShapeKind::Polyhedron);
+    EXPECT_EQ(cube.name, "cube");
+    EXPECT_EQ(cube.material, 1);
+    const Polyhedron& p = *std::get<PolyhedronShape>(cube.shape).solid;
+    ASSERT_EQ(p.planes.size(), 6u);
+    for (const Vec4d& plane : p.planes) {
+        EXPECT_NEAR(glm::length(Vec3d(plane)), 1, kEps);
+        EXPECT_NEAR(plane.w, -1, kEps);
+    }
+    EXPECT_EQ(p.vertices.size(), 8u);
+    for (const auto& face : p.faces) {
+        EXPECT_EQ(face.size(), 4u);
+    }
+    expectVec(cube.objectBounds().min, Vec3d(-1));
+    expectVec(cube.objectBounds().max, Vec3d(1));
+    expectVec(cube.worldBounds().min, Vec3d(0, 1, 2));
+    EXPECT_TRUE(cube.bounded());
+    const Polyhedron& tetra = *std::get<PolyhedronShape>(scene.objects[1].shape).solid;
+    EXPECT_EQ(tetra.vertices.size(), 4u);
+    expectVec(scene.objects[1].objectBounds().min, Vec3d(-1));
+    expectVec(scene.objects[1].objectBounds().max, Vec3d(1));
+    EXPECT_STREQ(shapeKindName(ShapeKind::Polyhedron), "polyhedron");
+}
+
+TEST_F(SceneLoaderTest, HeightfieldIsSampledAtLoad) {
+    const Scene scene =
+        loadSceneFromText(minimal(R"([{"type": "heightfield", "function": "0.5*sin(x)*cos(z) + pi",
+                     "x": [-3, 3], "z": [-1, 2], "samples": [61, 41]}])"),
+                          dir() / "s.json");
+    ASSERT_EQ(scene.objects.size(), 1u);
+    const SceneObject& o = scene.objects[0];
+    ASSERT_EQ(o.kind(), ShapeKind::Heightfield);
+    const Heightfield& h = *std::get<HeightfieldShape>(o.shape).field;
+    EXPECT_EQ(h.function, "0.5*sin(x)*cos(z) + pi");
+    EXPECT_EQ(h.nx, 61);
+    EXPECT_EQ(h.nz, 41);
+    ASSERT_EQ(h.heights.size(), 61u * 41u);
+    int checked = 0;
+    for (int j = 0; j < 41; ++j) {
+        for (int i = 0; i < 61; ++i) {
+            const double x = -3 + 6.0 * i / 60, z = -1 + 3.0 * j / 40;
+            EXPECT_NEAR(h.height(i, j), 0.5 * std::sin(x) * std::cos(z) + kPi, 1e-12);
+            ++checked;
+        }
+    }
+    EXPECT_EQ(checked, 61 * 41);
+    EXPECT_EQ(h.x(0), -3);
+    EXPECT_EQ(h.x(60), 3);
+    EXPECT_EQ(h.z(40), 2);
+    // Bounds: the rectangle, and the heights' range (within float rounding).
+    EXPECT_EQ(o.objectBounds().min.x, -3);
+    EXPECT_EQ(o.objectBounds().max.z, 2);
+    EXPECT_NEAR(o.objectBounds().min.y, kPi - 0.5, 2e-3); // f = −0.5 at x = −π/2, z = 0
+    EXPECT_LE(o.objectBounds().max.y, kPi + 0.5 + 1e-6);
+    EXPECT_STREQ(shapeKindName(ShapeKind::Heightfield), "heightfield");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Transforms: first to last
 

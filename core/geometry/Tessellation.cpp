@@ -335,6 +335,71 @@ MeshD planeMesh(const Vec3d& normal, double offset, const Box3d& extent) {
     return mesh;
 }
 
+// ---- Polyhedron ----
+
+// Each face polygon fanned from its first vertex, with its own copies of the vertices and the
+// plane's normal (flat, like the box). The faces are already counter-clockwise from outside.
+MeshD polyhedronMesh(const PolyhedronShape& polyhedron) {
+    if (!polyhedron.solid) {
+        throw std::invalid_argument("tessellate: the polyhedron has no solid");
+    }
+    const Polyhedron& shape = *polyhedron.solid;
+    MeshD mesh;
+    for (std::size_t k = 0; k < shape.faces.size() && k < shape.planes.size(); ++k) {
+        const auto& face = shape.faces[k];
+        if (face.size() < 3) {
+            continue;
+        }
+        const Vec3d n(shape.planes[k]);
+        const auto first = std::uint32_t(mesh.positions.size());
+        for (std::uint32_t v : face) {
+            if (v >= shape.vertices.size()) {
+                throw std::invalid_argument("tessellate: a polyhedron face indexes past its "
+                                            "vertices");
+            }
+            mesh.positions.push_back(shape.vertices[v]);
+            mesh.normals.push_back(n);
+        }
+        for (std::uint32_t i = 1; i + 1 < face.size(); ++i) {
+            mesh.triangles.push_back({first, first + i, first + i + 1});
+        }
+    }
+    return mesh;
+}
+
+// ---- Heightfield ----
+
+// The grid points (x(i), f, z(j)), row by row, with the finite-difference normals; per cell
+// (i, j) the diagonal from (i, j) to (i + 1, j + 1) and the triangles (00, 01, 11), (00, 11, 10),
+// which run counter-clockwise seen from +y.
+MeshD heightfieldMesh(const HeightfieldShape& shape) {
+    if (!shape.field || shape.field->nx < 2 || shape.field->nz < 2 ||
+        shape.field->heights.size() !=
+            std::size_t(shape.field->nx) * std::size_t(shape.field->nz)) {
+        throw std::invalid_argument("tessellate: the heightfield has no samples");
+    }
+    const Heightfield& h = *shape.field;
+    MeshD mesh;
+    mesh.positions.reserve(h.heights.size());
+    mesh.normals.reserve(h.heights.size());
+    for (int j = 0; j < h.nz; ++j) {
+        for (int i = 0; i < h.nx; ++i) {
+            mesh.positions.emplace_back(h.x(i), h.height(i, j), h.z(j));
+            mesh.normals.push_back(h.normal(i, j));
+        }
+    }
+    const auto nx = std::uint32_t(h.nx);
+    mesh.triangles.reserve(2 * std::size_t(h.nx - 1) * std::size_t(h.nz - 1));
+    for (std::uint32_t j = 0; j + 1 < std::uint32_t(h.nz); ++j) {
+        for (std::uint32_t i = 0; i + 1 < nx; ++i) {
+            const std::uint32_t v00 = j * nx + i, v10 = v00 + 1, v01 = v00 + nx, v11 = v01 + 1;
+            mesh.triangles.push_back({v00, v01, v11});
+            mesh.triangles.push_back({v00, v11, v10});
+        }
+    }
+    return mesh;
+}
+
 // ---- Meshes ----
 
 TriangleMesh transformedMesh(const MeshShape& shape, const Transform& t) {
@@ -416,6 +481,14 @@ TriangleMesh tessellateQuadric(const QuadricShape& quadric, double maxChordError
     return toFloat(detail::polygonizeQuadric(quadric, budget));
 }
 
+TriangleMesh tessellatePolyhedron(const PolyhedronShape& polyhedron) {
+    return toFloat(polyhedronMesh(polyhedron));
+}
+
+TriangleMesh tessellateHeightfield(const HeightfieldShape& heightfield) {
+    return toFloat(heightfieldMesh(heightfield));
+}
+
 TriangleMesh tessellate(const SceneObject& object, double maxChordError, const Box3d& planeExtent) {
     const Transform& t = object.renderFromObject;
     for (int c = 0; c < 4; ++c) {
@@ -435,6 +508,16 @@ TriangleMesh tessellate(const SceneObject& object, double maxChordError, const B
     }
     if (const auto* box = std::get_if<BoxShape>(&object.shape)) {
         MeshD m = boxMesh(*box);
+        transformMesh(m, t);
+        return toFloat(m);
+    }
+    if (const auto* polyhedron = std::get_if<PolyhedronShape>(&object.shape)) {
+        MeshD m = polyhedronMesh(*polyhedron);
+        transformMesh(m, t);
+        return toFloat(m);
+    }
+    if (const auto* heightfield = std::get_if<HeightfieldShape>(&object.shape)) {
+        MeshD m = heightfieldMesh(*heightfield);
         transformMesh(m, t);
         return toFloat(m);
     }

@@ -33,11 +33,23 @@ TriangleMesh tessellateBox(const BoxShape& box);
 // a polygon of positive area. `extent` must be finite.
 TriangleMesh tessellatePlane(const PlaneShape& plane, const Box3d& extent);
 
+// The faces of the convex polyhedron (#20): each face polygon (exact, from the plane triples of
+// makePolyhedron) fanned from its first vertex, counter-clockwise from outside, flat: every face
+// has its own vertices with the plane's normal.
+TriangleMesh tessellatePolyhedron(const PolyhedronShape& polyhedron);
+
+// The heightfield's grid: nx·nz vertices (x(i), f(x(i), z(j)), z(j)), row by row (vertex
+// j·nx + i), and 2(nx − 1)(nz − 1) triangles, cell by cell in the same order, each cell split
+// along its diagonal from (i, j) to (i + 1, j + 1) into (i,j)(i,j+1)(i+1,j+1) and
+// (i,j)(i+1,j+1)(i+1,j), counter-clockwise seen from +y (the outward side). Vertex normals are
+// HeightfieldShape::normal: the samples' finite differences, not averaged faces.
+TriangleMesh tessellateHeightfield(const HeightfieldShape& heightfield);
+
 // The surface Q = 0 clipped to quadric.bounds: marching tetrahedra on a rectilinear grid that
 // covers the bounds exactly, vertices exactly on the surface, refined until the measured chord
-// error is within maxChordError (see core/geometry/QuadricPolygonizer.h for the method, its caps and its
-// limits). Outward is along ∇Q. An ellipsoid inside its bounds gives a closed mesh.
-// A unit-sized quadric with maxChordError = 1e-3 takes about 0.03–0.3 s (Release).
+// error is within maxChordError (see core/geometry/QuadricPolygonizer.h for the method, its caps
+// and its limits). Outward is along ∇Q. An ellipsoid inside its bounds gives a closed mesh. A
+// unit-sized quadric with maxChordError = 1e-3 takes about 0.03–0.3 s (Release).
 TriangleMesh tessellateQuadric(const QuadricShape& quadric, double maxChordError);
 
 // The object in world (render) space. Curved shapes are tessellated in object space with the
@@ -47,6 +59,7 @@ TriangleMesh tessellateQuadric(const QuadricShape& quadric, double maxChordError
 // stays outward. A plane is moved into world space and clipped to `planeExtent` (world space;
 // only used for planes). Meshes are copied and transformed: smooth ones keep (transformed)
 // normals, or get computeSmoothNormals() when they have none; flat ones lose their normals.
+// Polyhedra and heightfields are exact (their own triangles) and transformed like a box.
 // maxChordError is only checked for spheres and quadrics.
 TriangleMesh tessellate(const SceneObject& object, double maxChordError, const Box3d& planeExtent);
 

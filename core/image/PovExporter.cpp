@@ -56,10 +56,16 @@
 //   [a1, a2, a3, b1 (yz), b2 (xz), b3 (xy), c1, c2, c3, d]: <a1, a2, a3>, <b3, b2, b1>,
 //   <c1, c2, c3>, d; `clipped_by { box { bounds } }` in object space (before the matrix), which
 //   POV-Ray also uses as the bounding box;
-// - mesh → `mesh2 { vertex_vectors, normal_vectors (smooth meshes), face_indices }`.
+// - mesh → `mesh2 { vertex_vectors, normal_vectors (smooth meshes), face_indices }`;
+// - polyhedron → `intersection { plane { n, −w } ... }`, one plane per [n, w] (POV-Ray's
+//   `plane { n, d }` keeps n·p ≤ d, ours n·p + w ≤ 0);
+// - heightfield → the `mesh2` of its grid triangles with their normals (tessellateHeightfield:
+//   the same triangles every other method draws, not POV-Ray's own height_field).
 //
 // Numbers are written in shortest round-trip form (std::to_chars), so nothing is rounded.
 #include "core/image/PovExporter.h"
+
+#include "core/geometry/Tessellation.h"
 
 #include <algorithm>
 #include <charconv>
@@ -169,8 +175,7 @@ void writeMaterial(std::string& out, std::size_t index, const Material& m) {
     put(out, "}\n");
 }
 
-void writeMesh(std::string& out, const MeshShape& shape) {
-    const TriangleMesh& mesh = *shape.mesh;
+void writeMesh(std::string& out, const TriangleMesh& mesh, bool smooth) {
     const auto list = [&out](const char* name, std::size_t count, auto&& item) {
         put(out, "    ", name, " {\n        ", std::to_string(count));
         for (std::size_t i = 0; i < count; ++i) {
@@ -181,7 +186,7 @@ void writeMesh(std::string& out, const MeshShape& shape) {
     put(out, "mesh2 {\n");
     list("vertex_vectors", mesh.positions.size(),
          [&](std::size_t i) { return vec(mesh.positions[i]); });
-    if (shape.smooth && mesh.normals.size() == mesh.positions.size()) {
+    if (smooth && mesh.normals.size() == mesh.positions.size()) {
         list("normal_vectors", mesh.normals.size(),
              [&](std::size_t i) { return vec(mesh.normals[i]); });
     }
@@ -211,8 +216,15 @@ void writeShape(std::string& out, const SceneObject& object) {
                     ", ", num(q[8]), ">, ", num(q[9]), "\n");
                 put(out, "    clipped_by { box { ", vec(shape.bounds.min), ", ",
                     vec(shape.bounds.max), " } }\n");
+            } else if constexpr (std::is_same_v<T, PolyhedronShape>) {
+                put(out, "intersection {\n");
+                for (const Vec4d& p : shape.solid->planes) {
+                    put(out, "    plane { ", vec(Vec3d(p)), ", ", num(-p.w), " }\n");
+                }
+            } else if constexpr (std::is_same_v<T, HeightfieldShape>) {
+                writeMesh(out, tessellateHeightfield(shape), true);
             } else {
-                writeMesh(out, shape);
+                writeMesh(out, *shape.mesh, shape.smooth);
             }
         },
         object.shape);

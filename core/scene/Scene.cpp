@@ -14,6 +14,10 @@ const char* shapeKindName(ShapeKind kind) {
         return "quadric";
     case ShapeKind::Mesh:
         return "mesh";
+    case ShapeKind::Polyhedron:
+        return "polyhedron";
+    case ShapeKind::Heightfield:
+        return "heightfield";
     }
     return "?";
 }
@@ -43,6 +47,12 @@ Box3d SceneObject::objectBounds() const {
         Box3d operator()(const BoxShape& b) const { return b.box; }
         Box3d operator()(const QuadricShape& q) const { return q.bounds; }
         Box3d operator()(const MeshShape& m) const { return m.mesh ? m.mesh->bounds() : Box3d{}; }
+        Box3d operator()(const PolyhedronShape& p) const {
+            return p.solid ? p.solid->bounds : Box3d{};
+        }
+        Box3d operator()(const HeightfieldShape& h) const {
+            return h.field ? h.field->bounds : Box3d{};
+        }
     };
     return std::visit(Visitor{}, shape);
 }

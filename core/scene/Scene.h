@@ -2,6 +2,8 @@
 // tracer from the analytic shapes, the hidden-surface methods from their tessellation.
 #pragma once
 
+#include "core/geometry/Heightfield.h"
+#include "core/geometry/Polyhedron.h"
 #include "core/geometry/TriangleMesh.h"
 #include "core/math/Bounds.h"
 #include "core/math/Camera.h"
@@ -49,9 +51,13 @@ struct MeshShape {
     bool smooth = true;
 };
 
-using Shape = std::variant<PlaneShape, SphereShape, BoxShape, QuadricShape, MeshShape>;
+// PolyhedronShape (core/geometry/Polyhedron.h) and HeightfieldShape (core/geometry/Heightfield.h)
+// are built by their own functions, which check them.
+// New alternatives go at the end: ShapeKind is the variant's index.
+using Shape = std::variant<PlaneShape, SphereShape, BoxShape, QuadricShape, MeshShape,
+                           PolyhedronShape, HeightfieldShape>;
 
-enum class ShapeKind { Plane, Sphere, Box, Quadric, Mesh };
+enum class ShapeKind { Plane, Sphere, Box, Quadric, Mesh, Polyhedron, Heightfield };
 const char* shapeKindName(ShapeKind kind);
 
 struct SceneObject {

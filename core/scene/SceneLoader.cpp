@@ -34,6 +34,9 @@ private:
     Transform readTransform(const JsonNode& node);
     Box3d readBox(const JsonNode& node, const JsonNode& minNode, const JsonNode& maxNode);
     MeshShape readMesh(const JsonNode& node);
+    PolyhedronShape readPolyhedron(const JsonNode& node);
+    HeightfieldShape readHeightfield(const JsonNode& node);
+    Vec2d readRange(const JsonNode& node);
     void readAnimation(const JsonNode& node, Scene& scene);
     CameraPath readCameraPath(const JsonNode& node, const CameraDesc& base);
     std::vector<MotionOp> readMotion(const JsonNode& node);
@@ -238,6 +241,65 @@ MeshShape SceneReader::readMesh(const JsonNode& node) {
     return m;
 }
 
+PolyhedronShape SceneReader::readPolyhedron(const JsonNode& node) {
+    const JsonNode planesNode = node.at("planes");
+    const std::size_t count = planesNode.arraySize();
+    std::vector<Vec4d> planes;
+    for (std::size_t k = 0; k < count; ++k) {
+        const JsonNode plane = planesNode.element(k);
+        if (plane.arraySize() != 4) {
+            plane.fail("expected a plane [a, b, c, d] (4 numbers), got " +
+                       std::to_string(plane.arraySize()) + " numbers");
+        }
+        Vec4d p;
+        for (int c = 0; c < 4; ++c) {
+            p[c] = plane.element(std::size_t(c)).number();
+        }
+        if (p.x == 0 && p.y == 0 && p.z == 0) {
+            plane.fail("the plane normal (a, b, c) must not be zero");
+        }
+        planes.push_back(p);
+    }
+    try {
+        return makePolyhedron(planes);
+    } catch (const std::invalid_argument& e) {
+        planesNode.fail(e.what());
+    }
+}
+
+Vec2d SceneReader::readRange(const JsonNode& node) {
+    if (node.arraySize() != 2) {
+        node.fail("expected a range [min, max] (2 numbers), got " +
+                  std::to_string(node.arraySize()) + " numbers");
+    }
+    const Vec2d range(node.element(0).number(), node.element(1).number());
+    if (!(range[0] < range[1])) {
+        node.fail("the range's min must be less than its max (min " +
+                  nlohmann::json(range[0]).dump() + ", max " + nlohmann::json(range[1]).dump() +
+                  ")");
+    }
+    return range;
+}
+
+HeightfieldShape SceneReader::readHeightfield(const JsonNode& node) {
+    const JsonNode function = node.at("function");
+    const std::string text = function.string();
+    const Vec2d x = readRange(node.at("x"));
+    const Vec2d z = readRange(node.at("z"));
+    const JsonNode samples = node.at("samples");
+    if (samples.arraySize() != 2) {
+        samples.fail("expected [nx, nz] (2 integers), got " + std::to_string(samples.arraySize()) +
+                     " numbers");
+    }
+    const int nx = int(samples.element(0).integerIn(2, kMaxHeightfieldSide));
+    const int nz = int(samples.element(1).integerIn(2, kMaxHeightfieldSide));
+    try {
+        return makeHeightfield(text, x, z, nx, nz);
+    } catch (const HeightfieldError& e) {
+        (e.place == HeightfieldError::Place::Samples ? samples : function).fail(e.what());
+    }
+}
+
 SceneObject SceneReader::readObject(const JsonNode& node) {
     if (!node.isObject()) {
         node.fail("expected an object, got " +
@@ -300,9 +362,16 @@ SceneObject SceneReader::readObject(const JsonNode& node) {
     } else if (type == "mesh") {
         node.expectObject({"type", "name", "material", "transform", "file", "smooth", "motion"});
         object.shape = readMesh(node);
+    } else if (type == "polyhedron") {
+        node.expectObject({"type", "name", "material", "transform", "planes", "motion"});
+        object.shape = readPolyhedron(node);
+    } else if (type == "heightfield") {
+        node.expectObject(
+            {"type", "name", "material", "transform", "function", "x", "z", "samples", "motion"});
+        object.shape = readHeightfield(node);
     } else {
         typeNode.fail("unknown object type '" + type +
-                      "' (expected plane, sphere, box, quadric or mesh)");
+                      "' (expected plane, sphere, box, quadric, mesh, polyhedron or heightfield)");
     }
 
     if (node.has("name")) {
