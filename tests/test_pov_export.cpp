@@ -386,7 +386,7 @@ TEST_F(PovOracle, SameImageAsSightline) {
 constexpr const char* kBodiesScene = R"({
   "format": "sightline-scene/1",
   "image": { "width": 64, "height": 48 },
-  "camera": { "eye": [3, 5, -9], "look_at": [0, 1, 0], "up": [0, 1, 0], "fov_y": 45 },
+  "camera": { "eye": [3, 3.5, -9], "look_at": [0, 1, 0], "up": [0, 1, 0], "fov_y": 45 },
   "background": [0, 0, 0],
   "ambient": [1, 1, 1],
   "max_depth": 0,

@@ -399,136 +399,135 @@ std::vector<ErrorCase> errorCases() {
                           "samples": [4, 4]}])"),
          "/objects/0/function", "unknown name 'y'"});
     add({"HeightfieldNotFiniteAtASample",
-         withObjects(R"([{"type": "heightfield", "function": "1/(x - 0.5)", "x": [0, 1],
-                          "z": [0, 1], "samples": [3, 2]}])"),
-         "/objects/0/function", "not finite (inf) at sample [1, 0] (x = 0.5, z = 0)"
-});
-add({"HeightfieldOneByOneGrid",
-     withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
+         withObjects(R"j([{"type": "heightfield", "function": "1/(x - 0.5)", "x": [0, 1],
+                            "z": [0, 1], "samples": [3, 2]}])j"),
+         "/objects/0/function", "not finite (inf) at sample [1, 0] (x = 0.5, z = 0)"});
+    add({"HeightfieldOneByOneGrid",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
                           "samples": [1, 1]}])"),
-     "/objects/0/samples/0", "expected an integer in [2, 4096]"});
-add({"HeightfieldTooManySamples",
-     withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
+         "/objects/0/samples/0", "expected an integer in [2, 4096]"});
+    add({"HeightfieldTooManySamples",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
                           "samples": [2000, 1000]}])"),
-     "/objects/0/samples", "more than the 1000000 allowed"});
-add({"HeightfieldSamplesNotAPair",
-     withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
+         "/objects/0/samples", "more than the 1000000 allowed"});
+    add({"HeightfieldSamplesNotAPair",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
                           "samples": [4]}])"),
-     "/objects/0/samples", "expected [nx, nz]"});
-add({"HeightfieldEmptyRange",
-     withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [2, 2],
+         "/objects/0/samples", "expected [nx, nz]"});
+    add({"HeightfieldEmptyRange",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [2, 2],
                           "samples": [4, 4]}])"),
-     "/objects/0/z", "min must be less than its max"});
-add({"HeightfieldUnknownKey",
-     withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
+         "/objects/0/z", "min must be less than its max"});
+    add({"HeightfieldUnknownKey",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
                           "samples": [4, 4], "y": [0, 1]}])"),
-     "/objects/0/y", "unknown key 'y'"});
+         "/objects/0/y", "unknown key 'y'"});
 
-// --- Animation (docs/scene-format.md, "Animation")
-add({"AnimationUnknownKey", patched(R"({"animation": {"frames": 10, "speed": 2}})"),
-     "/animation/speed", "unknown key 'speed'"});
-add({"AnimationWithoutFrames", patched(R"({"animation": {"fps": 30}})"), "/animation",
-     "missing required field 'frames'"});
-add({"AnimationTooManyFrames", patched(R"({"animation": {"frames": 1000000000}})"),
-     "/animation/frames", "expected an integer in [1, 100000]"});
-add({"AnimationZeroFps", patched(R"({"animation": {"frames": 10, "fps": 0}})"), "/animation/fps",
-     "is outside [1"});
-add({"AnimationFramesAsString", patched(R"({"animation": {"frames": "10"}})"), "/animation/frames",
-     "expected an integer"});
-add({"CameraPathBothOrbitAndKeys",
-     patched(R"({"animation": {"frames": 2, "camera": {"orbit": {"deg_per_s": 1},
+    // --- Animation (docs/scene-format.md, "Animation")
+    add({"AnimationUnknownKey", patched(R"({"animation": {"frames": 10, "speed": 2}})"),
+         "/animation/speed", "unknown key 'speed'"});
+    add({"AnimationWithoutFrames", patched(R"({"animation": {"fps": 30}})"), "/animation",
+         "missing required field 'frames'"});
+    add({"AnimationTooManyFrames", patched(R"({"animation": {"frames": 1000000000}})"),
+         "/animation/frames", "expected an integer in [1, 100000]"});
+    add({"AnimationZeroFps", patched(R"({"animation": {"frames": 10, "fps": 0}})"),
+         "/animation/fps", "is outside [1"});
+    add({"AnimationFramesAsString", patched(R"({"animation": {"frames": "10"}})"),
+         "/animation/frames", "expected an integer"});
+    add({"CameraPathBothOrbitAndKeys",
+         patched(R"({"animation": {"frames": 2, "camera": {"orbit": {"deg_per_s": 1},
                      "keys": [{"time": 0, "eye": [0, 1, -5], "look_at": [0, 0, 0]}]}}})"),
-     "/animation/camera", "exactly one of orbit, keys"});
-add({"CameraPathOrbitWithoutSpeed",
-     patched(R"({"animation": {"frames": 2, "camera": {"orbit": {"axis": [0, 1, 0]}}}})"),
-     "/animation/camera/orbit", "missing required field 'deg_per_s'"});
-add({"CameraKeysNotIncreasing", patched(R"({"animation": {"frames": 2, "camera": {"keys": [
+         "/animation/camera", "exactly one of orbit, keys"});
+    add({"CameraPathOrbitWithoutSpeed",
+         patched(R"({"animation": {"frames": 2, "camera": {"orbit": {"axis": [0, 1, 0]}}}})"),
+         "/animation/camera/orbit", "missing required field 'deg_per_s'"});
+    add({"CameraKeysNotIncreasing", patched(R"({"animation": {"frames": 2, "camera": {"keys": [
                      {"time": 1, "eye": [0, 1, -5], "look_at": [0, 0, 0]},
                      {"time": 1, "eye": [0, 2, -5], "look_at": [0, 0, 0]}]}}})"),
-     "/animation/camera/keys/1/time", "key times must increase strictly"});
-add({"CameraKeyEyeOnLookAt", patched(R"({"animation": {"frames": 2, "camera": {"keys": [
+         "/animation/camera/keys/1/time", "key times must increase strictly"});
+    add({"CameraKeyEyeOnLookAt", patched(R"({"animation": {"frames": 2, "camera": {"keys": [
                      {"time": 0, "eye": [0, 0, 0], "look_at": [0, 0, 0]}]}}})"),
-     "/animation/camera/keys/0", "eye and look_at coincide"});
-// Each key is fine, but half-way the eye passes through look_at.
-add({"CameraKeysDegenerateBetweenKeys",
-     patched(R"({"animation": {"frames": 30, "fps": 10, "camera": {"keys": [
+         "/animation/camera/keys/0", "eye and look_at coincide"});
+    // Each key is fine, but half-way the eye passes through look_at.
+    add({"CameraKeysDegenerateBetweenKeys",
+         patched(R"({"animation": {"frames": 30, "fps": 10, "camera": {"keys": [
                      {"time": 0, "eye": [0, 0, -5], "look_at": [0, 0, 0]},
                      {"time": 2, "eye": [0, 0, 5], "look_at": [0, 0, 0]}]}}})"),
-     "/animation/camera", "undefined at frame 10"});
-add({"CameraKeysUnknownInterpolation",
-     patched(R"({"animation": {"frames": 2, "camera": {"interpolation": "cubic", "keys": [
+         "/animation/camera", "undefined at frame 10"});
+    add({"CameraKeysUnknownInterpolation",
+         patched(R"({"animation": {"frames": 2, "camera": {"interpolation": "cubic", "keys": [
                      {"time": 0, "eye": [0, 1, -5], "look_at": [0, 0, 0]}]}}})"),
-     "/animation/camera/interpolation", "unknown interpolation 'cubic'"});
-add({"MotionWithoutAnimation", withObjects(R"([{"type": "sphere", "radius": 1,
+         "/animation/camera/interpolation", "unknown interpolation 'cubic'"});
+    add({"MotionWithoutAnimation", withObjects(R"([{"type": "sphere", "radius": 1,
                           "motion": [{"translate": {"velocity": [1, 0, 0]}}]}])"),
-     "/objects/0/motion", "motion needs a top-level"});
-add({"MotionUnknownStep",
-     patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+         "/objects/0/motion", "motion needs a top-level"});
+    add({"MotionUnknownStep",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
                      "motion": [{"wobble": {}}]}]})"),
-     "/objects/0/motion/0/wobble", "unknown key 'wobble'"});
-add({"MotionStepWithTwoKeys",
-     patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+         "/objects/0/motion/0/wobble", "unknown key 'wobble'"});
+    add({"MotionStepWithTwoKeys",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
                      "motion": [{"translate": {"velocity": [1, 0, 0]},
                                  "orbit": {"center": [0, 0, 0], "deg_per_s": 1}}]}]})"),
-     "/objects/0/motion/0", "exactly one of rotate, translate, orbit"});
-add({"MotionZeroRotationAxis",
-     patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+         "/objects/0/motion/0", "exactly one of rotate, translate, orbit"});
+    add({"MotionZeroRotationAxis",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
                      "motion": [{"rotate": {"axis": [0, 0, 0], "deg_per_s": 10}}]}]})"),
-     "/objects/0/motion/0/rotate/axis", "rotation axis must not be zero"});
-add({"MotionSpeedTooLarge",
-     patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+         "/objects/0/motion/0/rotate/axis", "rotation axis must not be zero"});
+    add({"MotionSpeedTooLarge",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
                      "motion": [{"orbit": {"center": [0, 0, 0], "deg_per_s": 1e20}}]}]})"),
-     "/objects/0/motion/0/orbit/deg_per_s", "is outside [-1"});
-add({"MotionVelocityTooLarge",
-     patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
+         "/objects/0/motion/0/orbit/deg_per_s", "is outside [-1"});
+    add({"MotionVelocityTooLarge",
+         patched(R"({"animation": {"frames": 2}, "objects": [{"type": "sphere", "radius": 1,
                      "motion": [{"translate": {"velocity": [0, 1e9, 0]}}]}]})"),
-     "/objects/0/motion/0/translate/velocity", "velocity components must be at most"});
+         "/objects/0/motion/0/translate/velocity", "velocity components must be at most"});
 
-// --- OBJ files: the pointer is the mesh's "file" member, and the OBJ's path follows.
-add({"ObjMissing", withObjects(R"([{"type": "mesh", "file": "models/missing.obj"}])"),
-     "/objects/0/file", "missing.obj: cannot open OBJ file"});
-add({"ObjFaceIndexOutOfRange",
-     withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
-     "/objects/0/file",
-     "vertex index 9 is out of range (the file has 3 vertices)",
-     {{"tri.obj", kTriangleVertices + "f 1 2 9\n"}}});
-add({"ObjFaceIndexZero",
-     withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
-     "/objects/0/file",
-     "zero value for face index",
-     {{"tri.obj", kTriangleVertices + "f 0 1 2\n"}}});
-add({"ObjNormalIndexOutOfRange",
-     withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
-     "/objects/0/file",
-     "normal index 4 is out of range",
-     {{"tri.obj", kTriangleVertices + "vn 0 0 1\nf 1//1 2//1 3//4\n"}}});
-add({"ObjWithoutFaces",
-     withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
-     "/objects/0/file",
-     "has no faces",
-     {{"tri.obj", kTriangleVertices}}});
-add({"ObjIsADirectory",
-     withObjects(R"([{"type": "mesh", "file": "models"}])"),
-     "/objects/0/file",
-     "is a directory",
-     {{"models/readme.txt", "not a mesh\n"}}});
+    // --- OBJ files: the pointer is the mesh's "file" member, and the OBJ's path follows.
+    add({"ObjMissing", withObjects(R"([{"type": "mesh", "file": "models/missing.obj"}])"),
+         "/objects/0/file", "missing.obj: cannot open OBJ file"});
+    add({"ObjFaceIndexOutOfRange",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "vertex index 9 is out of range (the file has 3 vertices)",
+         {{"tri.obj", kTriangleVertices + "f 1 2 9\n"}}});
+    add({"ObjFaceIndexZero",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "zero value for face index",
+         {{"tri.obj", kTriangleVertices + "f 0 1 2\n"}}});
+    add({"ObjNormalIndexOutOfRange",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "normal index 4 is out of range",
+         {{"tri.obj", kTriangleVertices + "vn 0 0 1\nf 1//1 2//1 3//4\n"}}});
+    add({"ObjWithoutFaces",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "has no faces",
+         {{"tri.obj", kTriangleVertices}}});
+    add({"ObjIsADirectory",
+         withObjects(R"([{"type": "mesh", "file": "models"}])"),
+         "/objects/0/file",
+         "is a directory",
+         {{"models/readme.txt", "not a mesh\n"}}});
 
-// --- Robustness: the message stays one line whatever the file holds, and a mesh path
-// that is not a regular file (here a FIFO nobody writes to) is refused, not waited on.
-add({"NewlineInUnknownKey", "{\"format\": \"sightline-scene/1\", \"a\\nb\": 1}\n", "/a\\nb",
-     "unknown key"});
-add({"NewlineInFormatString", patched(R"({"format": "sightline-scene/1\nx"})"), "/format",
-     "unsupported format"});
-add({"NewlineInMaterialName",
-     withObjects(R"([{"type": "sphere", "radius": 1, "material": "re\nd"}])"),
-     "/objects/0/material", "unknown material"});
-add({"ObjIsAFifo",
-     withObjects(R"([{"type": "mesh", "file": "pipe.obj"}])"),
-     "/objects/0/file",
-     "not a regular file",
-     {{"pipe.obj", "", true}},
-     3});
-return c;
+    // --- Robustness: the message stays one line whatever the file holds, and a mesh path
+    // that is not a regular file (here a FIFO nobody writes to) is refused, not waited on.
+    add({"NewlineInUnknownKey", "{\"format\": \"sightline-scene/1\", \"a\\nb\": 1}\n", "/a\\nb",
+         "unknown key"});
+    add({"NewlineInFormatString", patched(R"({"format": "sightline-scene/1\nx"})"), "/format",
+         "unsupported format"});
+    add({"NewlineInMaterialName",
+         withObjects(R"([{"type": "sphere", "radius": 1, "material": "re\nd"}])"),
+         "/objects/0/material", "unknown material"});
+    add({"ObjIsAFifo",
+         withObjects(R"([{"type": "mesh", "file": "pipe.obj"}])"),
+         "/objects/0/file",
+         "not a regular file",
+         {{"pipe.obj", "", true}},
+         3});
+    return c;
 }
 
 class SceneErrorTest : public CliFixture, public ::testing::TestWithParam<ErrorCase> {

@@ -21,7 +21,7 @@ double planeValue(const Vec4d& plane, const Vec3d& p) {
 
 std::string numberText(double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
+    std::snprintf(buf, sizeof buf, "%.6g", v + 0.0); // + 0.0: no "-0"
     return buf;
 }
 
