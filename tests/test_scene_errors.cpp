@@ -357,6 +357,72 @@ std::vector<ErrorCase> errorCases() {
          "expected an integer in [0, 64], got 1000"});
     add({"NonExistentSceneFile", std::nullopt, "", "cannot read scene file"});
 
+    // --- Polyhedra: the pointer is the "planes" member (or the one plane at fault).
+    add({"PolyhedronThreePlanes",
+         withObjects(R"([{"type": "polyhedron", "planes": [[1, 0, 0, -1], [0, 1, 0, -1],
+                                                             [0, 0, 1, -1]]}])"),
+         "/objects/0/planes", "at least 4 planes, got 3"});
+    add({"PolyhedronUnbounded",
+         withObjects(R"([{"type": "polyhedron", "planes": [[1, 0, 0, -1], [-1, 0, 0, -1],
+                          [0, -1, 0, -1], [0, 0, 1, -1], [0, 0, -1, -1]]}])"),
+         "/objects/0/planes", "unbounded"});
+    add({"PolyhedronEmpty",
+         withObjects(R"([{"type": "polyhedron", "planes": [[1, 0, 0, 2], [-1, 0, 0, -1],
+                          [0, 1, 0, -1], [0, -1, 0, -1], [0, 0, 1, -1], [0, 0, -1, -1]]}])"),
+         "/objects/0/planes", "empty"});
+    add({"PolyhedronZeroVolume",
+         withObjects(R"([{"type": "polyhedron", "planes": [[1, 0, 0, 0], [-1, 0, 0, 0],
+                          [0, 1, 0, -1], [0, -1, 0, -1], [0, 0, 1, -1], [0, 0, -1, -1]]}])"),
+         "/objects/0/planes", "zero volume"});
+    add({"PolyhedronZeroNormal",
+         withObjects(R"([{"type": "polyhedron", "planes": [[1, 0, 0, -1], [-1, 0, 0, -1],
+                          [0, 0, 0, -1], [0, -1, 0, -1], [0, 0, 1, -1], [0, 0, -1, -1]]}])"),
+         "/objects/0/planes/2", "normal (a, b, c) must not be zero"});
+    add({"PolyhedronPlaneOfThreeNumbers",
+         withObjects(R"([{"type": "polyhedron", "planes": [[1, 0, 0, -1], [-1, 0, 0, -1],
+                          [0, 1, 0], [0, -1, 0, -1], [0, 0, 1, -1], [0, 0, -1, -1]]}])"),
+         "/objects/0/planes/2", "expected a plane [a, b, c, d]"});
+    add({"PolyhedronNumberOutOfRange",
+         withObjects(R"([{"type": "polyhedron", "planes": [[1, 0, 0, -1], [-1, 0, 0, -1],
+                          [0, 1, 0, -1e31], [0, -1, 0, -1], [0, 0, 1, -1], [0, 0, -1, -1]]}])"),
+         "/objects/0/planes/2/3", "number out of range"});
+    add({"PolyhedronWithoutPlanes", withObjects(R"([{"type": "polyhedron"}])"), "/objects/0",
+         "missing required field 'planes'"});
+
+    // --- Heightfields: the pointer is the member at fault.
+    add({"HeightfieldSyntaxError",
+         withObjects(R"([{"type": "heightfield", "function": "sin(x", "x": [0, 1], "z": [0, 1],
+                          "samples": [4, 4]}])"),
+         "/objects/0/function", "does not parse"});
+    add({"HeightfieldOtherVariable",
+         withObjects(R"([{"type": "heightfield", "function": "x + y", "x": [0, 1], "z": [0, 1],
+                          "samples": [4, 4]}])"),
+         "/objects/0/function", "unknown name 'y'"});
+    add({"HeightfieldNotFiniteAtASample",
+         withObjects(R"j([{"type": "heightfield", "function": "1/(x - 0.5)", "x": [0, 1],
+                            "z": [0, 1], "samples": [3, 2]}])j"),
+         "/objects/0/function", "not finite (inf) at sample [1, 0] (x = 0.5, z = 0)"});
+    add({"HeightfieldOneByOneGrid",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
+                          "samples": [1, 1]}])"),
+         "/objects/0/samples/0", "expected an integer in [2, 4096]"});
+    add({"HeightfieldTooManySamples",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
+                          "samples": [2000, 1000]}])"),
+         "/objects/0/samples", "more than the 1000000 allowed"});
+    add({"HeightfieldSamplesNotAPair",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
+                          "samples": [4]}])"),
+         "/objects/0/samples", "expected [nx, nz]"});
+    add({"HeightfieldEmptyRange",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [2, 2],
+                          "samples": [4, 4]}])"),
+         "/objects/0/z", "min must be less than its max"});
+    add({"HeightfieldUnknownKey",
+         withObjects(R"([{"type": "heightfield", "function": "x", "x": [0, 1], "z": [0, 1],
+                          "samples": [4, 4], "y": [0, 1]}])"),
+         "/objects/0/y", "unknown key 'y'"});
+
     // --- Animation (docs/scene-format.md, "Animation")
     add({"AnimationUnknownKey", patched(R"({"animation": {"frames": 10, "speed": 2}})"),
          "/animation/speed", "unknown key 'speed'"});
