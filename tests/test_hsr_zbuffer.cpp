@@ -114,6 +114,11 @@ TEST(HsrZBuffer, BunnySceneSmall) {
     expectZBufferMatchesOracle(loadSmall("scenes/bunny.json", 160, 90), 4, 0.5);
 }
 
+// The #20 solids and the #25 surface: polyhedra and a heightfield over the floor.
+TEST(HsrZBuffer, PolyhedraAndHeightfieldSmall) {
+    expectZBufferMatchesOracle(loadSmall("scenes/bodies.json", 160, 120), 5, 0.5);
+}
+
 // #32's section variant: pixels whose nearest surface lies in front of the plane show what
 // lies behind it, exactly as the oracle finds by passing through the cut-away hits.
 void expectSectionMatchesOracle(const Scene& scene, const std::array<double, 4>& plane,
