@@ -1,6 +1,8 @@
 #include "cli/Methods.h"
 
 #include "core/scene/SceneError.h"
+#include "hsr/ScanlineZBufferRenderer.h"
+#include "hsr/SpanScanlineRenderer.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
 
@@ -28,6 +30,20 @@ const std::vector<MethodInfo>& methods() {
              z.tessellation.chordError = o.chordError;
              z.section = o.section;
              return std::make_unique<ZBufferRenderer>(z);
+         }},
+        {"scanline-zbuffer",
+         "#34 scanline Z-buffer: y-groups, active polygon and edge lists, incremental z (--section "
+         "as zbuffer)",
+         [](const MethodOptions& o) {
+             return std::make_unique<ScanlineZBufferRenderer>(
+                 ZBufferOptions{{o.chordError}, o.section});
+         }},
+        {"span-scanline",
+         "#34 interval scanline: spans between edge crossings, split at depth crossings (--section "
+         "as zbuffer)",
+         [](const MethodOptions& o) {
+             return std::make_unique<SpanScanlineRenderer>(
+                 ZBufferOptions{{o.chordError}, o.section});
          }},
     };
     return list;
