@@ -130,7 +130,7 @@ void SpanScanlineRenderer::resolveInterval(int row, int left, int right, RowCoun
             const double t = (p.wAt(xl) - wFront) / slope;
             crossing = std::min(crossing, std::isfinite(t) ? xl + t : xl);
         }
-        if (crossing > xr) {
+        if (crossing > xr || right - left == 1) {
             fill(row, left, right, *front);
             ++counts.spans;
             return;

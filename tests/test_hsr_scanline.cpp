@@ -326,6 +326,21 @@ TEST(HsrScanline, DepthCrossingsSplitTheIntervals) {
     const MethodRun span = renderWith<SpanScanlineRenderer>(scene);
     // Each row through the plates has a crossing of the two top faces (and of some side ones).
     EXPECT_GE(span.stats.count("splits at depth crossings"), 60u);
+    // One split per row where both plates show, at their crossing: a split at a wrong x would
+    // still converge to the same image, but only through more splits.
+    std::uint64_t rowsWithBoth = 0;
+    for (int j = 0; j < scene.height; ++j) {
+        bool seen[3] = {false, false, false};
+        for (int i = 0; i < scene.width; ++i) {
+            seen[span.image.objectId(i, j) % 3] = true;
+        }
+        rowsWithBoth += seen[1] && seen[2] ? 1 : 0;
+    }
+    std::printf("[   info   ] crossed plates: %llu splits, %llu rows with both\n",
+                (unsigned long long)span.stats.count("splits at depth crossings"),
+                (unsigned long long)rowsWithBoth);
+    EXPECT_GE(rowsWithBoth, 60u);
+    EXPECT_LE(span.stats.count("splits at depth crossings"), rowsWithBoth + rowsWithBoth / 4);
     // Left of the crossing line x = 0 (the image's middle column) one plate is in front, right
     // of it the other.
     std::size_t side[2][3] = {};
