@@ -481,6 +481,29 @@ TEST(HsrScanline, StagesAndCountersReported) {
     EXPECT_GT(span.stats.count("splits at depth crossings"), 0u);
 }
 
+// The zbuffer's held-out scenes (tests/scenes/) through both methods as well.
+TEST(HsrScanline, TheZBufferTestScenes) {
+    struct Case {
+        const char* file;
+        std::size_t minIds;
+        double minHits;
+    };
+    const Case cases[] = {{"interpenetrating.json", 4, 0.15},
+                          {"cyclic.json", 4, 0.1},
+                          {"open_cylinder.json", 3, 0.5},
+                          {"floor_near.json", 4, 0.4},
+                          {"edge_on.json", 2, 0.1}};
+    int run = 0;
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file);
+        expectBothMatchOracle(loadSmall(std::string("tests/scenes/") + c.file, 160, 120), c.minIds,
+                              c.minHits);
+        expectEqualToZBuffer(loadSmall(std::string("tests/scenes/") + c.file, 160, 120), 1000);
+        ++run;
+    }
+    EXPECT_EQ(run, 5);
+}
+
 class HsrScanlineCli : public test::TempDirTest {};
 
 TEST_F(HsrScanlineCli, BothMethodsListedAndRendered) {
