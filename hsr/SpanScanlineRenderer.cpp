@@ -11,10 +11,13 @@ namespace {
 
 constexpr std::uint32_t kGone = ScanlineActiveLists::kGone;
 
-// Stable insertion sort of pair indices by key: linear on the nearly sorted lists a scanline
-// inherits from the one above.
-void insertionSort(std::vector<std::uint32_t>& list, const std::vector<int>& key) {
-    for (std::size_t i = 1; i < list.size(); ++i) {
+// Sorts pair indices by key. The first `inherited` entries come sorted from the row above and
+// are only slightly out of order on this one: insertion sort, linear for that. The pairs that
+// joined on this row are appended in triangle order, anywhere in x: sorted apart and merged in
+// (through `scratch`, kept between rows, so nothing is allocated per row).
+void sortByKey(std::vector<std::uint32_t>& list, std::size_t inherited, const std::vector<int>& key,
+               std::vector<std::uint32_t>& scratch) {
+    for (std::size_t i = 1; i < inherited; ++i) {
         const std::uint32_t v = list[i];
         const int k = key[v];
         std::size_t j = i;
@@ -23,6 +26,15 @@ void insertionSort(std::vector<std::uint32_t>& list, const std::vector<int>& key
         }
         list[j] = v;
     }
+    if (inherited == list.size()) {
+        return;
+    }
+    const auto less = [&key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; };
+    const auto middle = list.begin() + std::ptrdiff_t(inherited);
+    std::sort(middle, list.end(), less);
+    scratch.resize(list.size());
+    std::merge(list.begin(), middle, middle, list.end(), scratch.begin(), less);
+    list.swap(scratch);
 }
 
 // The list after ScanlineActiveLists::advance: indices renumbered, finished pairs dropped.
@@ -47,7 +59,8 @@ void SpanScanlineRenderer::setScene(const Scene& scene, const RenderSettings& se
     m_shading.setScene(scene, settings);
 }
 
-void SpanScanlineRenderer::prepareRow(int row, const ScanlineSection& section) {
+void SpanScanlineRenderer::prepareRow(int row, std::size_t inherited,
+                                      const ScanlineSection& section) {
     const std::size_t n = m_active.size();
     m_start.resize(n);
     m_end.resize(n);
@@ -78,8 +91,8 @@ void SpanScanlineRenderer::prepareRow(int row, const ScanlineSection& section) {
         m_start[k] = start;
         m_end[k] = end;
     }
-    insertionSort(m_byStart, m_start);
-    insertionSort(m_byEnd, m_end);
+    sortByKey(m_byStart, inherited, m_start, m_scratch);
+    sortByKey(m_byEnd, inherited, m_end, m_scratch);
 }
 
 void SpanScanlineRenderer::fill(int row, int left, int right, const ActiveEdgePair& pair) {
@@ -209,7 +222,7 @@ void SpanScanlineRenderer::scan(const Camera& camera, FrameStats& stats) {
         if (m_active.empty()) {
             continue;
         }
-        prepareRow(row, section);
+        prepareRow(row, before, section);
         sweepRow(row, counts);
         m_active.advance(row, &m_remap);
         applyRemap(m_byStart, m_remap);
@@ -229,10 +242,11 @@ void SpanScanlineRenderer::renderFrame(const Camera& camera, Framebuffer& target
     m_pipeline.run(camera, stats);
     scan(camera, stats);
     m_shading.shade(camera, m_pipeline, m_visible, target, stats);
-    const std::uint64_t rowLists = (m_start.capacity() + m_end.capacity()) * sizeof(int) +
-                                   (m_insideSlot.capacity() + m_byStart.capacity() +
-                                    m_byEnd.capacity() + m_inside.capacity() + m_remap.capacity()) *
-                                       sizeof(std::uint32_t);
+    const std::uint64_t rowLists =
+        (m_start.capacity() + m_end.capacity()) * sizeof(int) +
+        (m_insideSlot.capacity() + m_byStart.capacity() + m_byEnd.capacity() + m_inside.capacity() +
+         m_remap.capacity() + m_scratch.capacity()) *
+            sizeof(std::uint32_t);
     stats.peakBytes = std::max<std::uint64_t>(stats.peakBytes,
                                               m_pipeline.frameBytes() + m_tables.bytes() +
                                                   m_active.bytes() + rowLists + m_visible.bytes());

@@ -13,8 +13,9 @@
 // at which the pairs' spans start and end, exact under the pixel-centre rule (ScanlineTables.h),
 // so an interval is a run of whole pixels whose centres every polygon of the interval covers.
 // Two lists of the active pairs, sorted by span start and by span end, are kept from row to row
-// and re-sorted by insertion (a row's order is nearly the last row's); a sweep over both gives
-// the intervals and the set of polygons inside each.
+// and re-sorted by insertion (a row's order is nearly the last row's; the pairs that join are
+// sorted apart and merged in); a sweep over both gives the intervals and the set of polygons
+// inside each.
 //
 // Depth along a row is w = 1/z, affine in x, so two polygons' depths cross where their w lines
 // meet: x* = x_л + (w₂ − w₁)/(a₁ − a₂) from the values at the left end; the pixels whose centres
@@ -61,8 +62,9 @@ private:
         std::uint64_t intervals = 0, spans = 0, splits = 0;
     };
     void scan(const Camera& camera, FrameStats& stats);
-    // This row's span of each pair (clipped by the section plane) and the sorted lists.
-    void prepareRow(int row, const ScanlineSection& section);
+    // This row's span of each pair (clipped by the section plane) and the sorted lists; the
+    // first `inherited` pairs were active on the row above.
+    void prepareRow(int row, std::size_t inherited, const ScanlineSection& section);
     // The sweep over the crossings of `row`: every interval decided and filled.
     void sweepRow(int row, RowCounts& counts);
     // Interval [left, right) of `row` with the pairs in m_inside: filled front to back.
@@ -80,6 +82,7 @@ private:
     std::vector<std::uint32_t> m_byStart, m_byEnd; // pair indices, sorted by m_start / m_end
     std::vector<std::uint32_t> m_inside;           // the pairs covering the current interval
     std::vector<std::uint32_t> m_remap;
+    std::vector<std::uint32_t> m_scratch; // merge buffer of the sorted lists
     VisibilityBuffer m_visible;
     ShadingPass m_shading;
 };
