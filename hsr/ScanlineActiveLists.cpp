@@ -5,10 +5,8 @@
 
 namespace sightline {
 
-void ScanlineActiveLists::begin(const ScanlineTables& tables,
-                                const std::vector<ProjectedTriangle>& triangles, int width) {
+void ScanlineActiveLists::begin(const ScanlineTables& tables, int width) {
     m_tables = &tables;
-    m_triangles = &triangles;
     m_width = width;
     m_maxActive = 0;
     m_polygons.clear();
@@ -23,8 +21,8 @@ void ScanlineActiveLists::clampSpan(ActiveEdgePair& pair) const {
 
 std::size_t ScanlineActiveLists::activate(int row) {
     const std::vector<ScanlinePolygon>& polygons = m_tables->polygons();
-    const auto joined = m_tables->group(row);
-    for (const std::uint32_t index : joined) {
+    const std::uint32_t first = m_tables->groupBegin(row), end = m_tables->groupBegin(row + 1);
+    for (std::uint32_t index = first; index < end; ++index) {
         const ScanlinePolygon& p = polygons[index];
         ActivePolygon active{index, p.triangle, p.bottom - row, {0, 0}};
         ActiveEdgePair pair;
@@ -39,7 +37,7 @@ std::size_t ScanlineActiveLists::activate(int row) {
             pair.edge[side].start(row);
         }
         clampSpan(pair);
-        const InverseDepthPlane& plane = (*m_triangles)[p.triangle].invZ;
+        const InverseDepthPlane& plane = p.invZ;
         pair.dwdx = plane.a;
         pair.dwdy = plane.b;
         pair.w = plane.at(pair.xStart + 0.5, row + 0.5);
@@ -48,7 +46,7 @@ std::size_t ScanlineActiveLists::activate(int row) {
         m_pairs.push_back(pair);
     }
     m_maxActive = std::max(m_maxActive, m_pairs.size());
-    return joined.size();
+    return end - first;
 }
 
 void ScanlineActiveLists::advance(int row, std::vector<std::uint32_t>* remap) {

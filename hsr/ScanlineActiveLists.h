@@ -43,9 +43,8 @@ class ScanlineActiveLists {
 public:
     static constexpr std::uint32_t kGone = 0xFFFFFFFFu;
 
-    // Empties both lists for a new frame over `tables` (built for the same triangles).
-    void begin(const ScanlineTables& tables, const std::vector<ProjectedTriangle>& triangles,
-               int width);
+    // Empties both lists for a new frame over `tables` .
+    void begin(const ScanlineTables& tables, int width);
     // 2.2 (1–2): the polygons of `row`'s y-group join САМ and their first edges САР. Returns
     // how many joined; the new ones are at the end of both lists.
     std::size_t activate(int row);
@@ -70,7 +69,6 @@ private:
     void clampSpan(ActiveEdgePair& pair) const;
 
     const ScanlineTables* m_tables = nullptr;
-    const std::vector<ProjectedTriangle>* m_triangles = nullptr;
     int m_width = 0;
     std::size_t m_maxActive = 0;
     std::vector<ActivePolygon> m_polygons; // САМ

@@ -34,10 +34,11 @@ bool ScanlinePolygon::chainEdge(int side, int k, ScanlineEdge& out) const {
 }
 
 void ScanlineTables::build(const std::vector<ProjectedTriangle>& triangles, int width, int height) {
-    m_polygons.clear();
+    m_unsorted.clear();
     for (std::uint32_t t = 0; t < triangles.size(); ++t) {
         ScanlinePolygon p{};
         p.triangle = t;
+        p.invZ = triangles[t].invZ;
         std::int64_t gx[3], gy[3];
         for (int k = 0; k < 3; ++k) {
             gx[k] = snapToGrid(triangles[t].raster[k].x);
@@ -75,21 +76,21 @@ void ScanlineTables::build(const std::vector<ProjectedTriangle>& triangles, int 
         if (p.top >= p.bottom || maxX < 128 || minX > scanlineCentre(width - 1)) {
             continue;
         }
-        m_polygons.push_back(p);
+        m_unsorted.push_back(p);
     }
     // The y-groups by counting sort on the top row: stable, so each group is in triangle order.
     m_groupStart.assign(std::size_t(height) + 1, 0);
-    for (const ScanlinePolygon& p : m_polygons) {
+    for (const ScanlinePolygon& p : m_unsorted) {
         ++m_groupStart[std::size_t(p.top) + 1];
     }
     for (int row = 0; row < height; ++row) {
         m_groupStart[std::size_t(row) + 1] += m_groupStart[std::size_t(row)];
     }
-    m_groupPolygons.resize(m_polygons.size());
+    m_polygons.resize(m_unsorted.size());
     // Fill each group from its start; m_groupStart[row] walks to the next group's start and is
     // then shifted back.
-    for (std::uint32_t i = 0; i < m_polygons.size(); ++i) {
-        m_groupPolygons[m_groupStart[std::size_t(m_polygons[i].top)]++] = i;
+    for (const ScanlinePolygon& p : m_unsorted) {
+        m_polygons[m_groupStart[std::size_t(p.top)]++] = p;
     }
     for (int row = height; row > 0; --row) {
         m_groupStart[std::size_t(row)] = m_groupStart[std::size_t(row) - 1];

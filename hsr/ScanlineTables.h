@@ -17,7 +17,6 @@
 #include "hsr/PolygonPipeline.h"
 
 #include <cstdint>
-#include <span>
 #include <vector>
 
 namespace sightline {
@@ -77,6 +76,7 @@ struct ScanlineEdge {
 struct ScanlinePolygon {
     std::int32_t x[3], y[3]; // grid coordinates, y[0] ≤ y[1] ≤ y[2]
     std::uint32_t triangle;  // index into PolygonPipeline::triangles()
+    InverseDepthPlane invZ;  // the triangle's 1/z plane, copied so activation reads one array
     int top, bottom;         // rows, clamped to the image: ΔY = bottom − top
     bool longEdgeLeft;       // the edge from vertex 0 to vertex 2 bounds the row on the left
 
@@ -90,22 +90,20 @@ public:
     // Step 1 for one frame on a width × height image; arrays are reused between frames.
     void build(const std::vector<ProjectedTriangle>& triangles, int width, int height);
 
+    // The polygons in y-group order: group `row` (the polygons whose top row it is; those
+    // starting above the image are in row 0's) is [groupBegin(row), groupBegin(row + 1)),
+    // each group in triangle order. Stored in that order so activation reads them in turn.
     const std::vector<ScanlinePolygon>& polygons() const { return m_polygons; }
-    // The y-group of `row`: the polygons whose top row it is (those starting above the image
-    // are in row 0's group), in triangle order.
-    std::span<const std::uint32_t> group(int row) const {
-        return {m_groupPolygons.data() + m_groupStart[std::size_t(row)],
-                m_groupPolygons.data() + m_groupStart[std::size_t(row) + 1]};
-    }
+    std::uint32_t groupBegin(int row) const { return m_groupStart[std::size_t(row)]; }
     std::uint64_t bytes() const {
-        return m_polygons.capacity() * sizeof(ScanlinePolygon) +
-               (m_groupStart.capacity() + m_groupPolygons.capacity()) * sizeof(std::uint32_t);
+        return (m_polygons.capacity() + m_unsorted.capacity()) * sizeof(ScanlinePolygon) +
+               m_groupStart.capacity() * sizeof(std::uint32_t);
     }
 
 private:
-    std::vector<ScanlinePolygon> m_polygons;
-    std::vector<std::uint32_t> m_groupStart;    // height + 1 offsets into m_groupPolygons
-    std::vector<std::uint32_t> m_groupPolygons; // polygon indices, grouped by top row
+    std::vector<ScanlinePolygon> m_unsorted; // in triangle order, before the counting sort
+    std::vector<ScanlinePolygon> m_polygons; // grouped by top row
+    std::vector<std::uint32_t> m_groupStart; // height + 1 offsets into m_polygons
 };
 
 } // namespace sightline

@@ -34,7 +34,7 @@ void ScanlineZBufferRenderer::scan(const Camera& camera, FrameStats& stats) {
     std::vector<std::uint32_t>& frameTriangle = m_visible.trianglePlane();
     std::vector<float>& frameDepth = m_visible.depthPlane();
 
-    m_active.begin(m_tables, triangles, width);
+    m_active.begin(m_tables, width);
     std::uint64_t tested = 0, written = 0;
     for (int row = 0; row < height; ++row) {
         m_active.activate(row); // 2.2 (1–2)

@@ -208,7 +208,7 @@ void SpanScanlineRenderer::scan(const Camera& camera, FrameStats& stats) {
     m_visible.resize(width, height);
     m_visible.clear();
     const ScanlineSection section = ScanlineSection::along(m_options.section, m_pipeline.film());
-    m_active.begin(m_tables, triangles, width);
+    m_active.begin(m_tables, width);
     m_byStart.clear();
     m_byEnd.clear();
     RowCounts counts;

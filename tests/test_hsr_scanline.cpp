@@ -72,7 +72,7 @@ TEST(HsrScanline, CrossingsCoverExactlyTheCentresOfTheEdgeFunctions) {
         ScanlineTables tables;
         tables.build(triangles, width, height);
         ScanlineActiveLists active;
-        active.begin(tables, triangles, width);
+        active.begin(tables, width);
         // What the scanline lists cover, per triangle and pixel.
         std::vector<std::uint8_t> mark(triangles.size() * width * height, 0);
         for (int row = 0; row < height; ++row) {
