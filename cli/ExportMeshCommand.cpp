@@ -1,5 +1,5 @@
 // `sightline export-mesh SCENE -o OUT.obj [--chord-error E]`: exactly the polygons the
-// hidden-surface methods draw (hsr/ScenePolygons.h, same function, same default), as a
+// hidden-surface methods draw (hsr/ScenePolygons.h over core's tessellateScene, same default), as a
 // Wavefront OBJ: world space, faces counter-clockwise seen from outside, `o object<ID>` before
 // each object's faces, its `v` lines then its `f` lines (1-based indices, counted over the
 // whole file). Written whole or not at all.
@@ -41,7 +41,9 @@ int runExportMesh(const ExportMeshOptions& o) {
     const Scene scene = loadSceneArgument(o.scene);
 
     TessellationPolicy policy;
-    policy.chordError = flags.chordError;
+    if (flags.chordError > 0) {
+        policy.absoluteChordError = flags.chordError;
+    }
     const std::vector<ObjectPolygons> objects = scenePolygons(scene, policy);
 
     AtomicFile file(path);

@@ -22,11 +22,14 @@ const std::vector<MethodInfo>& methods() {
          [](const MethodOptions&) { return std::make_unique<WhittedRenderer>(TracePath::Embree); }},
         {"zbuffer",
          "#32 Z-buffer over the tessellated polygons (--section \"a,b,c,d\": keep what lies on "
-         "or behind the plane)",
+         "or behind the plane; --shading, --shadows)",
          [](const MethodOptions& o) {
              ZBufferOptions z;
-             z.tessellation.chordError = o.chordError;
+             if (o.chordError > 0) {
+                 z.tessellation.absoluteChordError = o.chordError;
+             }
              z.section = o.section;
+             z.shading = o.shading;
              return std::make_unique<ZBufferRenderer>(z);
          }},
     };
@@ -68,6 +71,17 @@ void parsePolygonFlags(const std::string& section, const std::string& chordError
     if (!chordError.empty()) {
         options.chordError = parseChordError(chordError);
     }
+}
+
+void parseShadingFlags(const std::string& mode, bool shadows, int shadowResolution,
+                       MethodOptions& options) {
+    const std::optional<ShadingMode> parsed = shadingModeFromName(mode);
+    if (!parsed) {
+        throw InputError("--shading: '" + mode + "' is not flat, gouraud or phong");
+    }
+    options.shading.mode = *parsed;
+    options.shading.shadows = shadows;
+    options.shading.shadowResolution = shadowResolution;
 }
 
 const MethodInfo* findMethod(std::string_view name) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/render/Renderer.h"
+#include "hsr/ShadingOptions.h"
 
 #include <array>
 #include <functional>
@@ -19,9 +20,13 @@ namespace sightline {
 struct MethodOptions {
     std::string rtPath = "fast"; // the ray tracer's intersection path: fast, seed or embree
     // Polygon methods: `--section "a,b,c,d"` (zbuffer's section plane) and `--chord-error E`
-    // (absolute world-space tessellation bound; 0: the default of hsr/ScenePolygons.h).
+    // (absolute world-space tessellation bound; 0: the default of
+    // core/geometry/SceneTessellation.h).
     std::optional<std::array<double, 4>> section;
     double chordError = 0;
+    // Image methods' shading pass: `--shading flat|gouraud|phong`, `--shadows`,
+    // `--shadow-resolution N` (hsr/ShadingOptions.h).
+    ShadingOptions shading;
 };
 
 // `--section "a,b,c,d"`: four finite numbers with (a, b, c) not zero; throws InputError naming
@@ -31,6 +36,11 @@ std::array<double, 4> parseSection(const std::string& text);
 double parseChordError(const std::string& text);
 // Fills the two fields above from the flags' texts (empty: not given).
 void parsePolygonFlags(const std::string& section, const std::string& chordError,
+                       MethodOptions& options);
+
+// Fills `options.shading` from the flags; throws InputError naming
+// the flag for a mode other than flat, gouraud or phong.
+void parseShadingFlags(const std::string& mode, bool shadows, int shadowResolution,
                        MethodOptions& options);
 
 struct MethodInfo {

@@ -1,67 +1,217 @@
 // The shared shading pass of the image-space methods: see ShadingPass.h.
 #include "hsr/ShadingPass.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace sightline {
 
-void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings) {
-    m_materials = scene.materials;
-    m_lights = scene.lights;
-    m_ambient = scene.ambient;
-    m_background = Vec3f(scene.background);
+void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
+                           const ShadingOptions& options, const TessellationPolicy& policy) {
+    m_options = options;
+    m_shading = SceneShading(scene);
+    m_frames.clear();
+    m_vertexColors.clear();
+    m_transparentTriangle.clear();
+    m_transparentMaterial.clear();
+    for (const ShadingMaterial& m : m_shading.materials()) {
+        m_transparentMaterial.push_back(m.transmit > 0.0f ? 1 : 0);
+    }
+    if (m_options.shadows) {
+        m_shadowMap.setScene(scene, policy, m_options.shadowResolution);
+    }
     m_tiles = std::make_unique<TileScheduler>(settings.threads, settings.tileSize);
+}
+
+std::uint64_t ShadingPass::bytes() const {
+    return m_frames.capacity() * sizeof(BarycentricFrame) +
+           m_vertexColors.capacity() * sizeof(Vec3f) + m_transparentTriangle.capacity() +
+           m_transparency.bytes() + (m_options.shadows ? m_shadowMap.bytes() : 0);
+}
+
+void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
+    // Per scene: the barycentric gradients of every triangle (zero for a degenerate one) and
+    // which triangles are transparent.
+    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    m_frames.resize(triangles.size());
+    m_transparentTriangle.resize(triangles.size());
+    m_anyTransparent = false;
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const Vec3d v0(triangles[t].position[0]);
+        const Vec3d e1 = Vec3d(triangles[t].position[1]) - v0;
+        const Vec3d e2 = Vec3d(triangles[t].position[2]) - v0;
+        const Vec3d n = glm::cross(e1, e2);
+        const double n2 = glm::dot(n, n);
+        const double inv = n2 > 0 ? 1.0 / n2 : 0.0;
+        m_frames[t] = {v0, glm::cross(e2, n) * inv, glm::cross(n, e1) * inv};
+        m_transparentTriangle[t] = m_transparentMaterial[std::size_t(triangles[t].material)];
+        m_anyTransparent = m_anyTransparent || m_transparentTriangle[t] != 0;
+    }
+}
+
+float ShadingPass::transmission(const ShadingMaterial& m, const Vec3f& normal,
+                                const Vec3f& forward) const {
+    if (!m_options.transparencyPower) {
+        return m.transmit;
+    }
+    // #42: t = t_min + (t_max − t_min)(1 − (1 − |n_z|)^p).
+    const float tMax = m.transmit;
+    const float tMin = std::clamp(float(m_options.transparencyMin), 0.0f, tMax);
+    const float nz = std::min(1.0f, std::abs(glm::dot(normal, forward)));
+    return tMin + (tMax - tMin) * (1.0f - std::pow(1.0f - nz, float(*m_options.transparencyPower)));
+}
+
+Vec3f ShadingPass::illuminate(const ShadingMaterial& m, const Vec3d& p, const FacedNormals& n,
+                              const Vec3f& view, std::uint64_t& lookups,
+                              std::uint64_t& blocked) const {
+    const Vec3f pf(p);
+    const Vec3f c = surfaceColor(m, pf, n.geometricNormal);
+    // #37: I = Ia·ka·C + Σ Il·(kd·C·(n·L) + ks·(R·V)^n), each light only where it is seen.
+    Vec3f rgb = ambientTerm(m_shading.ambient(), m, c);
+    const std::vector<ShadingLight>& lights = m_shading.lights();
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+        const Vec3f toLight = normalizedOr(lights[l].position - pf, n.geometricNormal);
+        const std::optional<Vec3f> local =
+            localTerm(m, c, n.normal, n.geometricNormal, toLight, view);
+        if (!local) {
+            continue;
+        }
+        if (m_options.shadows) {
+            ++lookups;
+            // #41: the light's term only where its depth map sees the point.
+            if (!m_shadowMap.lit(l, p, double(glm::dot(n.geometricNormal, toLight)))) {
+                ++blocked;
+                continue;
+            }
+        }
+        rgb += lights[l].color * *local;
+    }
+    return rgb;
+}
+
+void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& eye,
+                                FrameStats& stats) {
+    // #38: the model at each vertex of each triangle, with that vertex's normal, seen from the
+    // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel).
+    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    m_vertexColors.resize(3 * triangles.size());
+    std::atomic<std::uint64_t> lookups{0}, blocked{0};
+    const int count = int(triangles.size());
+    m_tiles->run(count, 1, [&](const Tile& tile) {
+        std::uint64_t tileLookups = 0, tileBlocked = 0;
+        for (int t = tile.x0; t < tile.x1; ++t) {
+            const SceneTriangle& tri = triangles[std::size_t(t)];
+            const ShadingMaterial& m = m_shading.materials()[std::size_t(tri.material)];
+            for (int k = 0; k < 3; ++k) {
+                const Vec3d p(tri.position[k]);
+                const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
+                const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
+                m_vertexColors[3 * std::size_t(t) + std::size_t(k)] =
+                    illuminate(m, p, n, -dir, tileLookups, tileBlocked);
+            }
+        }
+        lookups += tileLookups;
+        blocked += tileBlocked;
+    });
+    if (m_options.shadows) {
+        stats.addCount("shadow lookups", lookups);
+        stats.addCount("shadow lookups blocked", blocked);
+    }
 }
 
 void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
                         const VisibilityBuffer& visible, Framebuffer& target, FrameStats& stats) {
-    StageTimer timer(stats, "shading");
+    if (m_options.shadows) {
+        m_shadowMap.build(stats); // once per scene
+    }
     (void)camera;
-    target.resize(visible.width(), visible.height());
-    const FilmMapping& film = pipeline.film();
-    const std::vector<ProjectedTriangle>& projected = pipeline.triangles();
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    if (m_frames.size() != triangles.size()) {
+        prepareScene(pipeline);
+    }
+    if (m_anyTransparent) {
+        StageTimer timer(stats, "transparency");
+        m_transparency.collect(pipeline, m_transparentTriangle, visible, m_section, stats);
+    }
+    StageTimer timer(stats, "shading");
+    const FilmMapping& film = pipeline.film();
+    if (m_options.mode == ShadingMode::Gouraud) {
+        shadeVertices(pipeline, film.eye, stats);
+    }
+    target.resize(visible.width(), visible.height());
+    const std::vector<ProjectedTriangle>& projected = pipeline.triangles();
+    const Vec3f forward(film.forward);
+    // One surface at pixel (x, y): triangle `s` of the scene at depth z. Returns its colour,
+    // sets its shading normal.
+    const auto surface = [&](int x, int y, std::uint32_t s, float z, Vec3f& normal,
+                             std::uint64_t& tileLookups, std::uint64_t& tileBlocked) {
+        const SceneTriangle& tri = triangles[s];
+        const ShadingMaterial& m = m_shading.materials()[std::size_t(tri.material)];
+        const Vec3d p = film.worldPoint(x + 0.5, y + 0.5, double(z));
+        const Vec3f dir = normalizedOr(Vec3f(p - film.eye), forward);
+        if (m_options.mode == ShadingMode::Flat) {
+            const FacedNormals n = faceNormals(tri.faceNormal, dir);
+            normal = n.normal;
+            return illuminate(m, p, n, -dir, tileLookups, tileBlocked);
+        }
+        const BarycentricFrame& f = m_frames[s];
+        const double b1 = glm::dot(f.g1, p - f.origin);
+        const double b2 = glm::dot(f.g2, p - f.origin);
+        const float w[3] = {float(1.0 - b1 - b2), float(b1), float(b2)};
+        const Vec3f interpolated =
+            w[0] * tri.normal[0] + w[1] * tri.normal[1] + w[2] * tri.normal[2];
+        const FacedNormals n = faceNormals(tri.faceNormal, interpolated, dir);
+        normal = n.normal;
+        if (m_options.mode == ShadingMode::Phong) {
+            return illuminate(m, p, n, -dir, tileLookups, tileBlocked);
+        }
+        const Vec3f* c = &m_vertexColors[3 * std::size_t(s)];
+        return w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+    };
+    std::atomic<std::uint64_t> lookups{0}, blocked{0};
     m_tiles->run(visible.width(), visible.height(), [&](const Tile& tile) {
+        std::uint64_t tileLookups = 0, tileBlocked = 0;
         for (int y = tile.y0; y < tile.y1; ++y) {
             for (int x = tile.x0; x < tile.x1; ++x) {
                 const std::uint32_t t = visible.triangle(x, y);
-                if (t == VisibilityBuffer::kNone) {
-                    target.setMiss(x, y, m_background);
-                    continue;
+                Vec3f rgb = m_shading.background();
+                Vec3f normal(0);
+                float z = visible.depth(x, y);
+                std::uint32_t id = 0;
+                if (t != VisibilityBuffer::kNone) {
+                    const std::uint32_t s = projected[t].source;
+                    rgb = surface(x, y, s, z, normal, tileLookups, tileBlocked);
+                    id = triangles[s].objectId;
                 }
-                const SceneTriangle& tri = triangles[projected[t].source];
-                const float z = visible.depth(x, y);
-                const Vec3d p = film.worldPoint(x + 0.5, y + 0.5, double(z));
-                const Vec3d toEye = glm::normalize(film.eye - p);
-                // The facing rule: shade the side the eye sees.
-                Vec3d n(tri.faceNormal);
-                if (glm::dot(n, toEye) < 0) {
-                    n = -n;
-                }
-                const Material& m = m_materials[std::size_t(tri.material)];
-                const Vec3d c = m.colorAt(p, n);
-                // #37: I = Ia·ka·C + Σ Il·(kd·C·(n·L) + ks·(R·V)^shininess).
-                Vec3d rgb = m_ambient * (m.ka * c);
-                for (const PointLight& light : m_lights) {
-                    const Vec3d toLight = glm::normalize(light.position - p);
-                    const double cosTheta = glm::dot(n, toLight);
-                    if (cosTheta <= 0) {
-                        continue;
+                if (m_anyTransparent) {
+                    // #42: the transparent pieces in front, farthest first, each over what
+                    // lies behind it: I = I_surface + t·I_behind.
+                    const std::span<const TransparentFragment> pieces = m_transparency.at(x, y);
+                    for (std::size_t k = pieces.size(); k-- > 0;) {
+                        const std::uint32_t s = projected[pieces[k].triangle].source;
+                        z = pieces[k].depth;
+                        const Vec3f c = surface(x, y, s, z, normal, tileLookups, tileBlocked);
+                        const ShadingMaterial& m =
+                            m_shading.materials()[std::size_t(triangles[s].material)];
+                        rgb = c + transmission(m, normal, forward) * rgb;
+                        id = triangles[s].objectId;
                     }
-                    Vec3d local = m.kd * cosTheta * c;
-                    if (m.ks > 0) {
-                        const Vec3d r = 2.0 * cosTheta * n - toLight; // #40: R = 2(n·L)n − L
-                        const double cosAlpha = glm::dot(r, toEye);
-                        if (cosAlpha > 0) {
-                            local += Vec3d(m.ks * std::pow(cosAlpha, m.shininess));
-                        }
-                    }
-                    rgb += light.color * local;
                 }
-                target.setHit(x, y, Vec3f(rgb), z, Vec3f(n), tri.objectId);
+                if (id == 0) {
+                    target.setMiss(x, y, m_shading.background());
+                } else {
+                    target.setHit(x, y, rgb, z, normal, id);
+                }
             }
         }
+        lookups += tileLookups;
+        blocked += tileBlocked;
     });
+    if (m_options.shadows) {
+        stats.addCount("shadow lookups", lookups);
+        stats.addCount("shadow lookups blocked", blocked);
+    }
 }
 
 } // namespace sightline

@@ -1,39 +1,103 @@
 // The one pass that turns a VisibilityBuffer into the Framebuffer, for every image-space
 // method: per pixel with a visible triangle, the world point there, the #37 illumination of
-// its material, Z, the normal N and the objectId; elsewhere the background (A = 0, Z = +inf).
+// its material (core/shading/Shading.h: the same functions the ray tracer evaluates), Z, the
+// normal N and the objectId; elsewhere the background (A = 0, Z = +inf).
 //
-// Shading now is flat #37 (the face normal, no shadows, no recursive terms):
-//   I = ambient·ka·C + Σ_lights color_l·(kd·C·(n·L) + ks·(R·V)^shininess),
-// n the face normal turned towards the eye (a surface seen from behind, e.g. an open quadric
-// from inside, is lit on the side the eye sees), C the material's colour or checker cell at
-// the world point, terms with n·L ≤ 0 or R·V ≤ 0 left out. N is that same eye-facing normal.
-// Pixels are independent, so the pass runs in tiles on the TileScheduler: the image is the
-// same for any thread count and tile size.
+// Modes (ShadingOptions::mode; docs/hsr.md, "Shading"):
+//  - flat (#37 with the face normal): the model at each pixel's world point, n the polygon's
+//    face normal;
+//  - gouraud (#38): the model at the three vertices of each triangle with their vertex normals,
+//    once per frame, and the three colours interpolated over the triangle;
+//  - phong (#39): the vertex normals interpolated at each pixel, the model there.
+// Interpolation uses the barycentrics of the pixel's world point in the scene triangle — the
+// ones a ray hit at that point has, so perspective-correct (for a triangle facing the eye they
+// are the screen-linear weights of #38's scanline form). The vertex normals are the
+// tessellation's: exact normals of spheres and quadrics, a smooth mesh's file normals or the
+// area-weighted averages over the triangles sharing a vertex (#38); flat shapes (boxes, planes,
+// meshes not marked smooth) have their face normal at every vertex, so a crease stays sharp —
+// the tessellation duplicates the vertices there. The facing rule is core's faceNormals: the
+// side the eye sees is lit, the shading normal kept on that side.
+//
+// Transparency (#42): polygons whose material has transmit > 0 are not in the method's
+// visibility buffer; their pieces in front of the opaque surface are collected per pixel
+// (hsr/Transparency.h) and composited from back to front by the ray tracer's rule
+//   I = I_surface + t·I_behind
+// (#42's I = ka·Ia + kd·Id + ks·Is + kt·It, It what lies behind, the background where nothing
+// does), t the material's transmit or the notes' curve (ShadingOptions::transparencyPower). So
+// with ior 1 the image is the ray tracer's. Z, N and objectId are the nearest surface's,
+// transparent or not, as in the ray tracer.
+//
+// With ShadingOptions::shadows, each light's term is kept only where the light's cube shadow
+// map (hsr/ShadowMap.h, #41) sees the point; otherwise every light in front of the surface
+// lights it. No reflected terms (reflect) and no refraction: those are the ray tracer's.
+//
+// Pixels are independent, so the pass runs in tiles on the TileScheduler: the image is the same
+// for any thread count and tile size. Stages "shadow map" (the first frame after setScene, with
+// shadows), "transparency" (with transparent materials), "shading"; counters "shadow lookups",
+// "shadow lookups blocked" (with shadows), "transparent fragments".
 #pragma once
 
 #include "core/image/Framebuffer.h"
 #include "core/render/Renderer.h"
 #include "core/render/TileScheduler.h"
+#include "core/shading/Shading.h"
 #include "hsr/PolygonPipeline.h"
+#include "hsr/ShadingOptions.h"
+#include "hsr/ShadowMap.h"
+#include "hsr/Transparency.h"
 #include "hsr/VisibilityBuffer.h"
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace sightline {
 
 class ShadingPass {
 public:
-    void setScene(const Scene& scene, const RenderSettings& settings);
+    // `policy` must be the one the method's PolygonPipeline tessellated with (the shadow maps
+    // draw the same polygons).
+    void setScene(const Scene& scene, const RenderSettings& settings,
+                  const ShadingOptions& options = {}, const TessellationPolicy& policy = {});
     // Writes every pixel of `target` (sized like `visible`); times itself as "shading".
     void shade(const Camera& camera, const PolygonPipeline& pipeline,
                const VisibilityBuffer& visible, Framebuffer& target, FrameStats& stats);
 
+    // zbuffer's --section plane (unit normal), applied to the transparent polygons too.
+    void setSection(const std::optional<std::array<double, 4>>& section) { m_section = section; }
+
+    const ShadingOptions& options() const { return m_options; }
+    // Whether polygons of scene material `material` are transparent (transmit > 0): a method
+    // leaves those out of its visibility buffer, and shade() composites them (#42).
+    bool transparent(int material) const {
+        return m_transparentMaterial[std::size_t(material)] != 0;
+    }
+    std::uint64_t bytes() const;
+
 private:
-    std::vector<Material> m_materials;
-    std::vector<PointLight> m_lights;
-    Vec3d m_ambient{1};
-    Vec3f m_background{0};
+    // Barycentrics of a world point p in scene triangle t: b1 = g1·(p − v0), b2 = g2·(p − v0).
+    struct BarycentricFrame {
+        Vec3d origin{0}, g1{0}, g2{0};
+    };
+    // #37 at world point p with unit normals facing the eye; `view` points to the eye.
+    Vec3f illuminate(const ShadingMaterial& m, const Vec3d& p, const FacedNormals& n,
+                     const Vec3f& view, std::uint64_t& lookups, std::uint64_t& blocked) const;
+    void shadeVertices(const PolygonPipeline& pipeline, const Vec3d& eye, FrameStats& stats);
+    void prepareScene(const PolygonPipeline& pipeline);
+    // #42's transparency coefficient of a surface with this unit shading normal.
+    float transmission(const ShadingMaterial& m, const Vec3f& normal, const Vec3f& forward) const;
+
+    ShadingOptions m_options;
+    SceneShading m_shading;
+    ShadowMap m_shadowMap;
+    std::vector<BarycentricFrame> m_frames;          // per scene triangle, built at the first frame
+    std::vector<Vec3f> m_vertexColors;               // gouraud: 3 per scene triangle, per frame
+    std::vector<std::uint8_t> m_transparentMaterial; // per scene material
+    std::vector<std::uint8_t> m_transparentTriangle; // per scene triangle
+    bool m_anyTransparent = false;
+    TransparencyBuffer m_transparency;
+    std::optional<std::array<double, 4>> m_section;
     std::unique_ptr<TileScheduler> m_tiles;
 };
 

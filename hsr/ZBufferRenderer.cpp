@@ -24,7 +24,8 @@ ZBufferRenderer::ZBufferRenderer(ZBufferOptions options) : m_options(options) {
 
 void ZBufferRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_pipeline.setScene(scene, m_options.tessellation);
-    m_shading.setScene(scene, settings);
+    m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
+    m_shading.setSection(m_options.section);
 }
 
 void ZBufferRenderer::scanConvert(const Camera& camera, FrameStats& stats) {
@@ -54,7 +55,8 @@ void ZBufferRenderer::scanConvert(const Camera& camera, FrameStats& stats) {
     TriangleCoverage cover;
     for (std::uint32_t t = 0; t < triangles.size(); ++t) {
         const ProjectedTriangle& tri = triangles[t];
-        if (!setupCoverage(tri, width, height, cover)) {
+        // Transparent polygons are the ShadingPass's (#42: the opaque ones first).
+        if (m_shading.transparent(tri.material) || !setupCoverage(tri, width, height, cover)) {
             continue;
         }
         // #32 step 3: every covered pixel centre of the polygon, in any order.
@@ -98,8 +100,8 @@ void ZBufferRenderer::renderFrame(const Camera& camera, Framebuffer& target, Fra
     m_pipeline.run(camera, stats);
     scanConvert(camera, stats);
     m_shading.shade(camera, m_pipeline, m_visible, target, stats);
-    stats.peakBytes =
-        std::max<std::uint64_t>(stats.peakBytes, m_pipeline.frameBytes() + m_visible.bytes());
+    stats.peakBytes = std::max<std::uint64_t>(
+        stats.peakBytes, m_pipeline.frameBytes() + m_visible.bytes() + m_shading.bytes());
     stats.wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }

@@ -8,6 +8,9 @@
 // through the ShadingPass. Ties: a pixel keeps the first polygon drawn at its depth (strict
 // "nearer" test), and polygons are drawn in scene order (objectId, then triangle order).
 //
+// Polygons of transparent materials (transmit > 0) are left out here and composited over the
+// opaque result by the ShadingPass (#42's Z-buffer with transparency buffers).
+//
 // Section-plane variant (#32, "Замечание"): with `section` = (a, b, c, d), a pixel's candidate
 // is accepted only where its world point p has a·p.x + b·p.y + c·p.z + d ≤ 0: what lies on the
 // plane or behind it is kept, "behind" being the side (a, b, c) does not point to. With (a, b, c)
@@ -21,6 +24,7 @@
 
 #include "core/render/Renderer.h"
 #include "hsr/PolygonPipeline.h"
+#include "hsr/ShadingOptions.h"
 #include "hsr/ShadingPass.h"
 #include "hsr/VisibilityBuffer.h"
 
@@ -32,6 +36,7 @@ namespace sightline {
 struct ZBufferOptions {
     TessellationPolicy tessellation;
     std::optional<std::array<double, 4>> section; // (a, b, c, d); (a, b, c) must not be zero
+    ShadingOptions shading;                       // the ShadingPass's mode and shadows
 };
 
 class ZBufferRenderer : public Renderer {
