@@ -7,6 +7,7 @@
 #include "cli/Commands.h"
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
+#include "cli/ShadingFlags.h"
 #include "core/image/AtomicFile.h"
 #include "core/scene/AnimationPlayer.h"
 #include "core/scene/SceneError.h"
@@ -50,11 +51,9 @@ struct BenchOptions {
     int sweepSteps = 3; // counts per decade
     bool vsPovray = false;
     int povrayRuns = 3;
-    std::string section;           // polygon methods: "a,b,c,d"
-    std::string chordError;        // polygon methods: absolute tessellation bound
-    std::string shading = "phong"; // image methods: flat, gouraud or phong
-    bool shadows = false;          // image methods: #41 shadow maps
-    int shadowResolution = 1024;
+    std::string section;    // polygon methods: "a,b,c,d"
+    std::string chordError; // polygon methods: absolute tessellation bound
+    ShadingFlags shading;   // image methods: --shading, --shadows, ...
 };
 
 // One scene the bench runs: a file, or a generated scene of the sweep.
@@ -198,7 +197,7 @@ int runBench(const BenchOptions& o) {
     }
     MethodOptions polygonOptions;
     parsePolygonFlags(o.section, o.chordError, polygonOptions);
-    parseShadingFlags(o.shading, o.shadows, o.shadowResolution, polygonOptions);
+    parseShadingFlags(o.shading, polygonOptions);
     if (sizes.empty() || methodNames.empty() || rtPaths.empty()) {
         throw InputError("--sizes, --methods and --rt-path need at least one entry each");
     }
@@ -484,13 +483,7 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
                     "zbuffer: keep only what lies on or behind the plane a*x+b*y+c*z+d = 0");
     cmd->add_option("--chord-error", o->chordError,
                     "polygon methods: absolute world-space tessellation error");
-    cmd->add_option("--shading", o->shading,
-                    "image methods: flat (#37, face normal), gouraud (#38) or phong (#39, the "
-                    "default)");
-    cmd->add_flag("--shadows", o->shadows, "image methods: #41 shadow Z-buffers (cube maps)");
-    cmd->add_option("--shadow-resolution", o->shadowResolution,
-                    "texels along each shadow cube face's edge (default 1024)")
-        ->check(CLI::Range(16, 8192));
+    addShadingFlags(*cmd, o->shading);
     cmd->add_option("--json", o->json, "write the results as JSON");
     cmd->add_option("--csv", o->csv, "write one row per frame as CSV");
     cmd->callback([o, &run] { run = [o] { return runBench(*o); }; });

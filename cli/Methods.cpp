@@ -73,17 +73,6 @@ void parsePolygonFlags(const std::string& section, const std::string& chordError
     }
 }
 
-void parseShadingFlags(const std::string& mode, bool shadows, int shadowResolution,
-                       MethodOptions& options) {
-    const std::optional<ShadingMode> parsed = shadingModeFromName(mode);
-    if (!parsed) {
-        throw InputError("--shading: '" + mode + "' is not flat, gouraud or phong");
-    }
-    options.shading.mode = *parsed;
-    options.shading.shadows = shadows;
-    options.shading.shadowResolution = shadowResolution;
-}
-
 const MethodInfo* findMethod(std::string_view name) {
     for (const MethodInfo& m : methods()) {
         if (name == m.name) {

@@ -24,8 +24,7 @@ struct MethodOptions {
     // core/geometry/SceneTessellation.h).
     std::optional<std::array<double, 4>> section;
     double chordError = 0;
-    // Image methods' shading pass: `--shading flat|gouraud|phong`, `--shadows`,
-    // `--shadow-resolution N` (hsr/ShadingOptions.h).
+    // Image methods' shading pass (hsr/ShadingOptions.h; the flags: cli/ShadingFlags.h).
     ShadingOptions shading;
 };
 
@@ -36,11 +35,6 @@ std::array<double, 4> parseSection(const std::string& text);
 double parseChordError(const std::string& text);
 // Fills the two fields above from the flags' texts (empty: not given).
 void parsePolygonFlags(const std::string& section, const std::string& chordError,
-                       MethodOptions& options);
-
-// Fills `options.shading` from the flags; throws InputError naming
-// the flag for a mode other than flat, gouraud or phong.
-void parseShadingFlags(const std::string& mode, bool shadows, int shadowResolution,
                        MethodOptions& options);
 
 struct MethodInfo {

@@ -2,6 +2,7 @@
 #include "cli/Commands.h"
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
+#include "cli/ShadingFlags.h"
 #include "core/image/ExrWriter.h"
 #include "core/image/PngWriter.h"
 #include "core/scene/AnimationPlayer.h"
@@ -33,12 +34,10 @@ struct RenderOptions {
     bool floatColor = false;
     std::string png;
     bool stats = false;
-    std::string frames;            // "A-B" or "A": render frames of the animation
-    std::string section;           // polygon methods: "a,b,c,d"
-    std::string chordError;        // polygon methods: absolute tessellation bound
-    std::string shading = "phong"; // image methods: flat, gouraud or phong
-    bool shadows = false;          // image methods: #41 shadow maps
-    int shadowResolution = 1024;
+    std::string frames;     // "A-B" or "A": render frames of the animation
+    std::string section;    // polygon methods: "a,b,c,d"
+    std::string chordError; // polygon methods: absolute tessellation bound
+    ShadingFlags shading;   // image methods: --shading, --shadows, ...
 };
 
 // `--frames A-B` (or `A`): the inclusive frame range.
@@ -116,7 +115,7 @@ int runRender(const RenderOptions& o) {
     MethodOptions methodOptions;
     methodOptions.rtPath = o.rtPath;
     parsePolygonFlags(o.section, o.chordError, methodOptions);
-    parseShadingFlags(o.shading, o.shadows, o.shadowResolution, methodOptions);
+    parseShadingFlags(o.shading, methodOptions);
     const ExrOptions exrOptions{o.floatColor, [&] {
                                     try {
                                         return AovSelection::parse(o.aovs);
@@ -260,13 +259,7 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--chord-error", o->chordError,
                     "polygon methods: absolute world-space tessellation error (default 1e-3 x "
                     "each object's bounds diagonal)");
-    cmd->add_option("--shading", o->shading,
-                    "image methods: flat (#37, face normal), gouraud (#38) or phong (#39, the "
-                    "default)");
-    cmd->add_flag("--shadows", o->shadows, "image methods: #41 shadow Z-buffers (cube maps)");
-    cmd->add_option("--shadow-resolution", o->shadowResolution,
-                    "texels along each shadow cube face's edge (default 1024)")
-        ->check(CLI::Range(16, 8192));
+    addShadingFlags(*cmd, o->shading);
     cmd->callback([o, &run] { run = [o] { return runRender(*o); }; });
 }
 

@@ -130,11 +130,11 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
     if (m_frames.size() != triangles.size()) {
         prepareScene(pipeline);
     }
+    // "shading" includes collecting the transparent pieces: the #1 stages stay five.
+    StageTimer timer(stats, "shading");
     if (m_anyTransparent) {
-        StageTimer timer(stats, "transparency");
         m_transparency.collect(pipeline, m_transparentTriangle, visible, m_section, stats);
     }
-    StageTimer timer(stats, "shading");
     const FilmMapping& film = pipeline.film();
     if (m_options.mode == ShadingMode::Gouraud) {
         shadeVertices(pipeline, film.eye, stats);

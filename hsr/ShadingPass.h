@@ -33,8 +33,8 @@
 //
 // Pixels are independent, so the pass runs in tiles on the TileScheduler: the image is the same
 // for any thread count and tile size. Stages "shadow map" (the first frame after setScene, with
-// shadows), "transparency" (with transparent materials), "shading"; counters "shadow lookups",
-// "shadow lookups blocked" (with shadows), "transparent fragments".
+// shadows), "shading" (with the collection of transparent pieces); counters "shadow map
+// texels", "shadow lookups", "shadow lookups blocked" (with shadows), "transparent fragments".
 #pragma once
 
 #include "core/image/Framebuffer.h"

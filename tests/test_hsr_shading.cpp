@@ -501,7 +501,7 @@ TEST_F(HsrShadingCli, ShadingFlagsRenderAndBadValuesExitTwo) {
     for (const char* m : {"flat", "gouraud", "phong"}) {
         const test::CliResult r =
             test::runCli({"render", scene, "--method", "zbuffer", "--shading", m, "--shadows",
-                          "--shadow-resolution", "256", "-o", exr},
+                          "--shadow-resolution", "256", "--transparency-power", "2", "-o", exr},
                          dir());
         EXPECT_EQ(r.status, 0) << r.err;
         EXPECT_TRUE(std::filesystem::exists(exr));
@@ -518,7 +518,19 @@ TEST_F(HsrShadingCli, ShadingFlagsRenderAndBadValuesExitTwo) {
         {"bench", scene, "--methods", "zbuffer", "--shading", "wire", "--frames", "1"}, "--shading",
         dir());
     ++cases;
-    EXPECT_EQ(cases, 7);
+    for (const char* bad : {"0", "-1", "nan", "x"}) {
+        test::expectBadInput({"render", scene, "--method", "zbuffer", "--transparency-power",
+                              std::string(bad), "-o", exr},
+                             "--transparency-power", dir());
+        ++cases;
+    }
+    for (const char* bad : {"-0.1", "1.5", "y"}) {
+        test::expectBadInput({"render", scene, "--method", "zbuffer", "--transparency-power", "2",
+                              "--transparency-min", std::string(bad), "-o", exr},
+                             "--transparency-min", dir());
+        ++cases;
+    }
+    EXPECT_EQ(cases, 14);
     EXPECT_FALSE(std::filesystem::exists(exr));
 }
 
