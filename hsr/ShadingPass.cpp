@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 
 namespace sightline {
 
@@ -98,7 +99,8 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& ey
     m_vertexColors.resize(3 * triangles.size());
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
     const int count = int(triangles.size());
-    m_tiles->run(count, 1, [&](const Tile& tile) {
+    // std::cref: a std::function holding a reference_wrapper does not allocate.
+    const auto body = [&](const Tile& tile) {
         std::uint64_t tileLookups = 0, tileBlocked = 0;
         for (int t = tile.x0; t < tile.x1; ++t) {
             const SceneTriangle& tri = triangles[std::size_t(t)];
@@ -113,7 +115,8 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& ey
         }
         lookups += tileLookups;
         blocked += tileBlocked;
-    });
+    };
+    m_tiles->run(count, 1, std::cref(body));
     if (m_options.shadows) {
         stats.addCount("shadow lookups", lookups);
         stats.addCount("shadow lookups blocked", blocked);
@@ -170,7 +173,7 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
         return w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
     };
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
-    m_tiles->run(visible.width(), visible.height(), [&](const Tile& tile) {
+    const auto pixels = [&](const Tile& tile) {
         std::uint64_t tileLookups = 0, tileBlocked = 0;
         for (int y = tile.y0; y < tile.y1; ++y) {
             for (int x = tile.x0; x < tile.x1; ++x) {
@@ -207,7 +210,8 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
         }
         lookups += tileLookups;
         blocked += tileBlocked;
-    });
+    };
+    m_tiles->run(visible.width(), visible.height(), std::cref(pixels));
     if (m_options.shadows) {
         stats.addCount("shadow lookups", lookups);
         stats.addCount("shadow lookups blocked", blocked);
