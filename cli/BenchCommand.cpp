@@ -6,6 +6,7 @@
 #include "cli/Commands.h"
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
+#include "cli/ShadingFlags.h"
 #include "core/scene/SceneError.h"
 #include "core/scene/SceneLoader.h"
 
@@ -42,6 +43,7 @@ struct BenchOptions {
     int povrayRuns = 3;
     std::string section;    // polygon methods: "a,b,c,d"
     std::string chordError; // polygon methods: absolute tessellation bound
+    ShadingFlags shading;   // image methods: --shading, --shadows, ...
 };
 
 std::vector<std::string> splitList(const std::string& text) {
@@ -152,6 +154,7 @@ BenchMethods benchMethods(const MethodOptions& base) {
 int runBenchCommand(const BenchOptions& o) {
     MethodOptions methodOptions;
     parsePolygonFlags(o.section, o.chordError, methodOptions);
+    parseShadingFlags(o.shading, methodOptions);
     return runBench(benchConfig(o), benchMethods(methodOptions),
                     BenchScenes{[](const std::string& path) { return loadSceneArgument(path); },
                                 "scenes/whitted.json"});
@@ -195,6 +198,7 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
                     "zbuffer: keep only what lies on or behind the plane a*x+b*y+c*z+d = 0");
     cmd->add_option("--chord-error", o->chordError,
                     "polygon methods: absolute world-space tessellation error");
+    addShadingFlags(*cmd, o->shading);
     cmd->add_option("--json", o->json, "write the results as JSON");
     cmd->add_option("--csv", o->csv, "write one row per frame as CSV");
     cmd->callback([o, &run] { run = [o] { return runBenchCommand(*o); }; });

@@ -11,6 +11,21 @@
 
 namespace sightline {
 
+namespace {
+
+// The options every polygon method shares, from the command line's.
+ZBufferOptions polygonOptions(const MethodOptions& o) {
+    ZBufferOptions z;
+    if (o.chordError > 0) {
+        z.tessellation.absoluteChordError = o.chordError;
+    }
+    z.section = o.section;
+    z.shading = o.shading;
+    return z;
+}
+
+} // namespace
+
 const std::vector<MethodInfo>& methods() {
     static const std::vector<MethodInfo> list = {
         {"raytrace",
@@ -24,26 +39,23 @@ const std::vector<MethodInfo>& methods() {
          [](const MethodOptions&) { return std::make_unique<WhittedRenderer>(TracePath::Embree); }},
         {"zbuffer",
          "#32 Z-buffer over the tessellated polygons (--section \"a,b,c,d\": keep what lies on "
-         "or behind the plane)",
+         "or behind the plane; --shading, --shadows)",
          [](const MethodOptions& o) {
-             ZBufferOptions z;
-             z.tessellation.chordError = o.chordError;
-             z.section = o.section;
-             return std::make_unique<ZBufferRenderer>(z);
+             return std::make_unique<ZBufferRenderer>(polygonOptions(o));
          }},
         {"scanline-zbuffer",
-         "#34 scanline Z-buffer: y-groups, active polygon and edge lists, incremental z (--section "
-         "as zbuffer)",
+         "#34 scanline Z-buffer: y-groups, active polygon and edge lists, incremental z "
+         "(--section, "
+         "--shading, --shadows as zbuffer)",
          [](const MethodOptions& o) {
-             return std::make_unique<ScanlineZBufferRenderer>(
-                 ZBufferOptions{{o.chordError}, o.section});
+             return std::make_unique<ScanlineZBufferRenderer>(polygonOptions(o));
          }},
         {"span-scanline",
-         "#34 interval scanline: spans between edge crossings, split at depth crossings (--section "
-         "as zbuffer)",
+         "#34 interval scanline: spans between edge crossings, split at depth crossings "
+         "(--section, "
+         "--shading, --shadows as zbuffer)",
          [](const MethodOptions& o) {
-             return std::make_unique<SpanScanlineRenderer>(
-                 ZBufferOptions{{o.chordError}, o.section});
+             return std::make_unique<SpanScanlineRenderer>(polygonOptions(o));
          }},
     };
     return list;

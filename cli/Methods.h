@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/render/Renderer.h"
+#include "hsr/ShadingOptions.h"
 
 #include <array>
 #include <functional>
@@ -19,9 +20,12 @@ namespace sightline {
 struct MethodOptions {
     std::string rtPath = "fast"; // the ray tracer's intersection path: fast, seed or embree
     // Polygon methods: `--section "a,b,c,d"` (zbuffer's section plane) and `--chord-error E`
-    // (absolute world-space tessellation bound; 0: the default of hsr/ScenePolygons.h).
+    // (absolute world-space tessellation bound; 0: the default of
+    // core/geometry/SceneTessellation.h).
     std::optional<std::array<double, 4>> section;
     double chordError = 0;
+    // Image methods' shading pass (hsr/ShadingOptions.h; the flags: cli/ShadingFlags.h).
+    ShadingOptions shading;
 };
 
 // `--section "a,b,c,d"`: four finite numbers with (a, b, c) not zero; throws InputError naming

@@ -2,6 +2,7 @@
 #include "cli/Commands.h"
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
+#include "cli/ShadingFlags.h"
 #include "core/image/ExrWriter.h"
 #include "core/image/PngWriter.h"
 #include "core/scene/AnimationPlayer.h"
@@ -36,6 +37,7 @@ struct RenderOptions {
     std::string frames;     // "A-B" or "A": render frames of the animation
     std::string section;    // polygon methods: "a,b,c,d"
     std::string chordError; // polygon methods: absolute tessellation bound
+    ShadingFlags shading;   // image methods: --shading, --shadows, ...
 };
 
 // `--frames A-B` (or `A`): the inclusive frame range.
@@ -132,6 +134,7 @@ int runRender(const RenderOptions& o) {
     MethodOptions methodOptions;
     methodOptions.rtPath = o.rtPath;
     parsePolygonFlags(o.section, o.chordError, methodOptions);
+    parseShadingFlags(o.shading, methodOptions);
     const ExrOptions exrOptions{o.floatColor, [&] {
                                     try {
                                         return AovSelection::parse(o.aovs);
@@ -278,6 +281,7 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--chord-error", o->chordError,
                     "polygon methods: absolute world-space tessellation error (default 1e-3 x "
                     "each object's bounds diagonal)");
+    addShadingFlags(*cmd, o->shading);
     cmd->callback([o, &run] { run = [o] { return runRender(*o); }; });
 }
 

@@ -33,9 +33,14 @@ bool ScanlinePolygon::chainEdge(int side, int k, ScanlineEdge& out) const {
     return true;
 }
 
-void ScanlineTables::build(const std::vector<ProjectedTriangle>& triangles, int width, int height) {
+void ScanlineTables::build(const std::vector<ProjectedTriangle>& triangles, int width, int height,
+                           const ShadingPass& shading) {
     m_unsorted.clear();
     for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+        // Transparent polygons are the ShadingPass's (#42: the opaque ones first).
+        if (shading.transparent(triangles[t].material)) {
+            continue;
+        }
         ScanlinePolygon p{};
         p.triangle = t;
         p.invZ = triangles[t].invZ;

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "hsr/PolygonPipeline.h"
+#include "hsr/ShadingPass.h"
 
 #include <cstdint>
 #include <vector>
@@ -88,7 +89,8 @@ struct ScanlinePolygon {
 class ScanlineTables {
 public:
     // Step 1 for one frame on a width × height image; arrays are reused between frames.
-    void build(const std::vector<ProjectedTriangle>& triangles, int width, int height);
+    void build(const std::vector<ProjectedTriangle>& triangles, int width, int height,
+               const ShadingPass& shading);
 
     // The polygons in y-group order: group `row` (the polygons whose top row it is; those
     // starting above the image are in row 0's) is [groupBegin(row), groupBegin(row + 1)),

@@ -15,7 +15,8 @@ ScanlineZBufferRenderer::ScanlineZBufferRenderer(ZBufferOptions options) : m_opt
 
 void ScanlineZBufferRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_pipeline.setScene(scene, m_options.tessellation);
-    m_shading.setScene(scene, settings);
+    m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
+    m_shading.setSection(m_options.section);
 }
 
 void ScanlineZBufferRenderer::scan(const Camera& camera, FrameStats& stats) {
@@ -23,7 +24,7 @@ void ScanlineZBufferRenderer::scan(const Camera& camera, FrameStats& stats) {
     const std::vector<ProjectedTriangle>& triangles = m_pipeline.triangles();
     {
         StageTimer timer(stats, "y-groups");
-        m_tables.build(triangles, width, height); // step 1
+        m_tables.build(triangles, width, height, m_shading); // step 1
     }
     StageTimer timer(stats, "visibility");
     m_visible.resize(width, height);

@@ -56,7 +56,8 @@ SpanScanlineRenderer::SpanScanlineRenderer(ZBufferOptions options) : m_options(o
 
 void SpanScanlineRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_pipeline.setScene(scene, m_options.tessellation);
-    m_shading.setScene(scene, settings);
+    m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
+    m_shading.setSection(m_options.section);
 }
 
 void SpanScanlineRenderer::prepareRow(int row, std::size_t inherited,
@@ -202,7 +203,7 @@ void SpanScanlineRenderer::scan(const Camera& camera, FrameStats& stats) {
     const std::vector<ProjectedTriangle>& triangles = m_pipeline.triangles();
     {
         StageTimer timer(stats, "y-groups");
-        m_tables.build(triangles, width, height);
+        m_tables.build(triangles, width, height, m_shading);
     }
     StageTimer timer(stats, "visibility");
     m_visible.resize(width, height);
