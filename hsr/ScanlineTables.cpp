@@ -34,11 +34,11 @@ bool ScanlinePolygon::chainEdge(int side, int k, ScanlineEdge& out) const {
 }
 
 void ScanlineTables::build(const std::vector<ProjectedTriangle>& triangles, int width, int height,
-                           const ShadingPass& shading) {
+                           const ShadingPass* shading) {
     m_unsorted.clear();
     for (std::uint32_t t = 0; t < triangles.size(); ++t) {
         // Transparent polygons are the ShadingPass's (#42: the opaque ones first).
-        if (shading.transparent(triangles[t].material)) {
+        if (shading && shading->transparent(triangles[t].material)) {
             continue;
         }
         ScanlinePolygon p{};

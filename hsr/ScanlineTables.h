@@ -90,7 +90,7 @@ class ScanlineTables {
 public:
     // Step 1 for one frame on a width × height image; arrays are reused between frames.
     void build(const std::vector<ProjectedTriangle>& triangles, int width, int height,
-               const ShadingPass& shading);
+               const ShadingPass* shading = nullptr);
 
     // The polygons in y-group order: group `row` (the polygons whose top row it is; those
     // starting above the image are in row 0's) is [groupBegin(row), groupBegin(row + 1)),

@@ -24,7 +24,7 @@ void ScanlineZBufferRenderer::scan(const Camera& camera, FrameStats& stats) {
     const std::vector<ProjectedTriangle>& triangles = m_pipeline.triangles();
     {
         StageTimer timer(stats, "y-groups");
-        m_tables.build(triangles, width, height, m_shading); // step 1
+        m_tables.build(triangles, width, height, &m_shading); // step 1
     }
     StageTimer timer(stats, "visibility");
     m_visible.resize(width, height);

@@ -203,7 +203,7 @@ void SpanScanlineRenderer::scan(const Camera& camera, FrameStats& stats) {
     const std::vector<ProjectedTriangle>& triangles = m_pipeline.triangles();
     {
         StageTimer timer(stats, "y-groups");
-        m_tables.build(triangles, width, height, m_shading);
+        m_tables.build(triangles, width, height, &m_shading);
     }
     StageTimer timer(stats, "visibility");
     m_visible.resize(width, height);
