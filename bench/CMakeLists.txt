@@ -11,5 +11,6 @@ add_executable(sightline-micro ${MICRO_SOURCES})
 # cairo (CAIRO_ANTIALIAS_NONE) is the side-by-side peer of the raster line and fill kernels.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(sightline-micro PRIVATE sightline::core sightline::bench sightline::raytrace sightline::raster
+                      sightline::hsr
                       benchmark::benchmark PkgConfig::CAIRO sightline_warnings)
 target_compile_definitions(sightline-micro PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

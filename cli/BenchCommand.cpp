@@ -52,6 +52,7 @@ struct BenchOptions {
     int povrayRuns = 3;
     std::string section;    // polygon methods: "a,b,c,d"
     std::string chordError; // polygon methods: absolute tessellation bound
+    std::string zbufferPath = "fast";
 };
 
 // One scene the bench runs: a file, or a generated scene of the sweep.
@@ -195,6 +196,7 @@ int runBench(const BenchOptions& o) {
     }
     MethodOptions polygonOptions;
     parsePolygonFlags(o.section, o.chordError, polygonOptions);
+    polygonOptions.zbufferPath = parseZBufferPath(o.zbufferPath);
     if (sizes.empty() || methodNames.empty() || rtPaths.empty()) {
         throw InputError("--sizes, --methods and --rt-path need at least one entry each");
     }
@@ -480,6 +482,8 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
                     "zbuffer: keep only what lies on or behind the plane a*x+b*y+c*z+d = 0");
     cmd->add_option("--chord-error", o->chordError,
                     "polygon methods: absolute world-space tessellation error");
+    cmd->add_option("--zbuffer-path", o->zbufferPath,
+                    "zbuffer's implementation: fast (default) or notes (#32 as written)");
     cmd->add_option("--json", o->json, "write the results as JSON");
     cmd->add_option("--csv", o->csv, "write one row per frame as CSV");
     cmd->callback([o, &run] { run = [o] { return runBench(*o); }; });

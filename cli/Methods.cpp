@@ -1,6 +1,7 @@
 #include "cli/Methods.h"
 
 #include "core/scene/SceneError.h"
+#include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
 
@@ -22,8 +23,13 @@ const std::vector<MethodInfo>& methods() {
          [](const MethodOptions&) { return std::make_unique<WhittedRenderer>(TracePath::Embree); }},
         {"zbuffer",
          "#32 Z-buffer over the tessellated polygons (--section \"a,b,c,d\": keep what lies on "
-         "or behind the plane)",
-         [](const MethodOptions& o) {
+         "or behind the plane; --zbuffer-path notes|fast, default fast: binned tiles, SIMD)",
+         [](const MethodOptions& o) -> std::unique_ptr<Renderer> {
+             if (o.zbufferPath == "fast" && !o.section) {
+                 ZBufferFastOptions f;
+                 f.tessellation.chordError = o.chordError;
+                 return std::make_unique<ZBufferFastRenderer>(f);
+             }
              ZBufferOptions z;
              z.tessellation.chordError = o.chordError;
              z.section = o.section;
@@ -49,6 +55,13 @@ std::array<double, 4> parseSection(const std::string& text) {
         throw InputError("--section: '" + text + "' has a zero normal (a, b, c)");
     }
     return v;
+}
+
+std::string parseZBufferPath(const std::string& text) {
+    if (text != "notes" && text != "fast") {
+        throw InputError("--zbuffer-path: unknown path '" + text + "' (expected notes or fast)");
+    }
+    return text;
 }
 
 double parseChordError(const std::string& text) {

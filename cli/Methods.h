@@ -22,6 +22,10 @@ struct MethodOptions {
     // (absolute world-space tessellation bound; 0: the default of hsr/ScenePolygons.h).
     std::optional<std::array<double, 4>> section;
     double chordError = 0;
+    // `--zbuffer-path notes|fast`: zbuffer's implementation, the same image either way (notes:
+    // hsr/ZBufferRenderer.h, written beside #32; fast: hsr/ZBufferFast.h, binned tiles and
+    // SIMD). A section plane always runs the notes path.
+    std::string zbufferPath = "fast";
 };
 
 // `--section "a,b,c,d"`: four finite numbers with (a, b, c) not zero; throws InputError naming
@@ -29,6 +33,8 @@ struct MethodOptions {
 std::array<double, 4> parseSection(const std::string& text);
 // `--chord-error E`: a finite number E > 0; throws InputError naming the flag otherwise.
 double parseChordError(const std::string& text);
+// `--zbuffer-path P`: "notes" or "fast"; throws InputError naming the flag otherwise.
+std::string parseZBufferPath(const std::string& text);
 // Fills the two fields above from the flags' texts (empty: not given).
 void parsePolygonFlags(const std::string& section, const std::string& chordError,
                        MethodOptions& options);

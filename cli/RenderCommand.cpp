@@ -36,6 +36,7 @@ struct RenderOptions {
     std::string frames;     // "A-B" or "A": render frames of the animation
     std::string section;    // polygon methods: "a,b,c,d"
     std::string chordError; // polygon methods: absolute tessellation bound
+    std::string zbufferPath = "fast";
 };
 
 // `--frames A-B` (or `A`): the inclusive frame range.
@@ -113,6 +114,7 @@ int runRender(const RenderOptions& o) {
     MethodOptions methodOptions;
     methodOptions.rtPath = o.rtPath;
     parsePolygonFlags(o.section, o.chordError, methodOptions);
+    methodOptions.zbufferPath = parseZBufferPath(o.zbufferPath);
     const ExrOptions exrOptions{o.floatColor, [&] {
                                     try {
                                         return AovSelection::parse(o.aovs);
@@ -256,6 +258,9 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--chord-error", o->chordError,
                     "polygon methods: absolute world-space tessellation error (default 1e-3 x "
                     "each object's bounds diagonal)");
+    cmd->add_option("--zbuffer-path", o->zbufferPath,
+                    "zbuffer's implementation: fast (binned tiles, SIMD; default) or notes (#32 "
+                    "as written); the same image");
     cmd->callback([o, &run] { run = [o] { return runRender(*o); }; });
 }
 

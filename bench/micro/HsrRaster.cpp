@@ -1,0 +1,121 @@
+// Micro-benchmarks of the Z-buffer's rasterisation (#32): the fast path's per-tile kernels
+// (hsr/ZBufferFastKernel.h, SIMD and scalar) on small (about 2 px across) and large (about
+// 100 px) screen triangles in a 1280 × 720 buffer, and whole frames of the fast and the notes
+// paths on the sweep's random triangle soup. Items are triangles.
+#include "bench/Sweep.h"
+#include "hsr/ZBufferFast.h"
+#include "hsr/ZBufferFastKernel.h"
+#include "hsr/ZBufferRenderer.h"
+
+#include <benchmark/benchmark.h>
+
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace sightline {
+namespace {
+
+constexpr int kWidth = 1280, kHeight = 720;
+
+// 4096 random screen triangles of about `size` pixels across, each with a depth plane that
+// gives every one a different depth; the same set for every benchmark of a size.
+struct TriangleSet {
+    std::vector<ProjectedTriangle> projected;
+    std::vector<SnappedTriangle> snapped;
+};
+
+TriangleSet makeTriangles(double size) {
+    std::mt19937 rng(32);
+    std::uniform_real_distribution<double> x(0, kWidth), y(0, kHeight), d(-0.5, 0.5), depth(1, 100);
+    TriangleSet set;
+    while (set.projected.size() < 4096) {
+        ProjectedTriangle p{};
+        const double cx = x(rng), cy = y(rng);
+        for (int k = 0; k < 3; ++k) {
+            p.raster[k] = Vec3d(cx + size * d(rng), cy + size * d(rng), 1);
+        }
+        p.invZ = {1e-6, -1e-6, 1.0 / depth(rng)};
+        SnappedTriangle s;
+        if (snapTriangle(p, kWidth, kHeight, s)) {
+            set.projected.push_back(p);
+            set.snapped.push_back(s);
+        }
+    }
+    return set;
+}
+
+void drawSet(benchmark::State& state, double size, bool simd) {
+    const TriangleSet set = makeTriangles(size);
+    std::vector<std::uint32_t> ids(std::size_t(kWidth) * kHeight);
+    std::vector<float> depths(ids.size());
+    const TileTarget whole{ids.data(), depths.data(), std::size_t(kWidth), 0, 0, kWidth, kHeight};
+    KernelCounts counts;
+    for (auto _ : state) {
+        std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
+        for (std::uint32_t t = 0; t < set.snapped.size(); ++t) {
+#if defined(SIGHTLINE_ZFAST_SIMD)
+            if (simd) {
+                drawTriangleSimd(set.snapped[t], set.projected[t].invZ, t, whole, counts);
+                continue;
+            }
+#endif
+            drawTriangleScalar(set.snapped[t], set.projected[t].invZ, t, whole, counts);
+        }
+        benchmark::DoNotOptimize(ids.data());
+    }
+    (void)simd;
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(set.snapped.size()));
+    state.counters["pixels/s"] =
+        benchmark::Counter(double(counts.tested), benchmark::Counter::kIsRate);
+}
+
+void HsrKernel_SmallSimd(benchmark::State& state) {
+    drawSet(state, 2.5, true);
+}
+void HsrKernel_SmallScalar(benchmark::State& state) {
+    drawSet(state, 2.5, false);
+}
+void HsrKernel_LargeSimd(benchmark::State& state) {
+    drawSet(state, 100, true);
+}
+void HsrKernel_LargeScalar(benchmark::State& state) {
+    drawSet(state, 100, false);
+}
+BENCHMARK(HsrKernel_SmallSimd);
+BENCHMARK(HsrKernel_SmallScalar);
+BENCHMARK(HsrKernel_LargeSimd);
+BENCHMARK(HsrKernel_LargeScalar);
+
+// Whole frames (pipeline, binning or the notes' loop, shading) on the sweep soup of
+// state.range(0) triangles at 1280 × 720, two threads.
+template <typename R>
+void frameOfSoup(benchmark::State& state, R& renderer) {
+    const Scene scene =
+        generateSweepScene(SweepGenerator::Triangles, state.range(0), kWidth, kHeight);
+    RenderSettings settings;
+    settings.threads = 2;
+    renderer.setScene(scene, settings);
+    const Camera camera(scene.camera, scene.width, scene.height);
+    Framebuffer image(kWidth, kHeight);
+    for (auto _ : state) {
+        FrameStats stats;
+        renderer.renderFrame(camera, image, stats);
+        benchmark::DoNotOptimize(image.objectIdPlane().data());
+    }
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * state.range(0));
+}
+
+void HsrFrame_SoupFast(benchmark::State& state) {
+    ZBufferFastRenderer renderer;
+    frameOfSoup(state, renderer);
+}
+void HsrFrame_SoupNotes(benchmark::State& state) {
+    ZBufferRenderer renderer;
+    frameOfSoup(state, renderer);
+}
+BENCHMARK(HsrFrame_SoupFast)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(HsrFrame_SoupNotes)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+} // namespace
+} // namespace sightline

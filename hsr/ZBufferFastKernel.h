@@ -1,0 +1,60 @@
+// The inner loop of the fast Z-buffer (hsr/ZBufferFast.h): one triangle drawn into one tile of
+// the visibility buffer, #32 step 3 restricted to the tile. Two kernels give the same result
+// bit for bit: a scalar one (64-bit integer edge functions, as hsr/Coverage.h) and, where the
+// build targets AVX-512, one over eight pixels of a row at a time.
+//
+// Why the SIMD kernel is exact: the edge functions a·px + b·py + c have integer coefficients on
+// the 1/256-pixel grid with |a|, |b| < 2^24 and |px|, |py|, |c| < 2^47 for images up to 2^16
+// pixels a side, so every product and sum is an integer below 2^53 and double arithmetic
+// (fused or not) gives it exactly; the coverage decision is the integer one. Depth is computed
+// as the notes path does, 1/z = a·x + b·y + c in double at the centre, z = 1/(1/z) rounded to
+// float, accepted when strictly nearer; the SIMD kernel evaluates that expression with one
+// fused multiply-add, as the compiler contracts the scalar code when FMA is available (the
+// test of the fast path against the notes path checks both agree bit for bit).
+#pragma once
+
+#include "hsr/PolygonPipeline.h"
+#include "hsr/TileBins.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace sightline {
+
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
+#define SIGHTLINE_ZFAST_SIMD 512
+#endif
+
+// Whether the SIMD kernel was compiled in.
+constexpr bool zfastSimdAvailable() {
+#if defined(SIGHTLINE_ZFAST_SIMD)
+    return true;
+#else
+    return false;
+#endif
+}
+
+// The part of the visibility buffer one tile owns: pixels [x0, x1) × [y0, y1), rows `stride`
+// apart.
+struct TileTarget {
+    std::uint32_t* id;
+    float* depth;
+    std::size_t stride;
+    int x0, y0, x1, y1;
+};
+
+struct KernelCounts {
+    std::uint64_t tested = 0;  // covered pixel centres
+    std::uint64_t written = 0; // accepted (nearer) pixels
+};
+
+// Draws triangle `t` (snapped `s`, depth plane `invZ`) into `tile`; true when it covers at
+// least one pixel centre there.
+bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+                        const TileTarget& tile, KernelCounts& counts);
+#if defined(SIGHTLINE_ZFAST_SIMD)
+bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+                      const TileTarget& tile, KernelCounts& counts);
+#endif
+
+} // namespace sightline

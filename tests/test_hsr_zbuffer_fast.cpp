@@ -1,0 +1,298 @@
+// The fast path of `zbuffer` (hsr/ZBufferFast.h) against the notes path (hsr/ZBufferRenderer.h):
+// the same visibility buffer bit for bit (triangle, hence objectId, and float Z at every pixel)
+// and the same counters, on the shipped scenes and on random triangle soups built to break a
+// binned SIMD rasteriser (triangles across tile borders, sub-pixel slivers, huge triangles
+// through the near plane), for every thread count and tile size. The notes path is itself
+// tested against the Embree ray-cast oracle; here the fast path is also held to that oracle on
+// a scene of its own, and its kernels are checked pixel by pixel against the brute-force
+// coverage rule of hsr/Coverage.h on triangles whose edges run through pixel centres.
+#include "HsrOracle.h"
+
+#include "bench/Sweep.h"
+#include "core/scene/SceneLoader.h"
+#include "hsr/Coverage.h"
+#include "hsr/ZBufferFast.h"
+#include "hsr/ZBufferFastKernel.h"
+#include "hsr/ZBufferRenderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+#include <random>
+#include <set>
+#include <string>
+
+namespace sightline {
+namespace {
+
+struct Frame {
+    Framebuffer image;
+    FrameStats stats;
+    VisibilityBuffer visible;
+};
+
+template <typename R>
+Frame renderWith(R& renderer, const Scene& scene, int threads, int tile) {
+    RenderSettings settings;
+    settings.threads = threads;
+    settings.tileSize = tile;
+    renderer.setScene(scene, settings);
+    const Camera camera(scene.camera, scene.width, scene.height);
+    Frame f{Framebuffer(scene.width, scene.height), {}, {}};
+    renderer.renderFrame(camera, f.image, f.stats);
+    f.visible = renderer.visibility();
+    return f;
+}
+
+Frame renderNotes(const Scene& scene) {
+    ZBufferRenderer notes;
+    return renderWith(notes, scene, 1, 16);
+}
+
+Frame renderFast(const Scene& scene, int threads = 2, int renderTile = 16, int binTile = 64,
+                 bool simd = true) {
+    ZBufferFastOptions options;
+    options.binTileSize = binTile;
+    options.simd = simd;
+    ZBufferFastRenderer fast(options);
+    return renderWith(fast, scene, threads, renderTile);
+}
+
+// Bit-for-bit equality of the two visibility buffers and of the objectId and Z channels.
+void expectSameFrame(const Frame& expected, const Frame& actual, const std::string& what) {
+    ASSERT_EQ(expected.visible.width(), actual.visible.width()) << what;
+    ASSERT_EQ(expected.visible.height(), actual.visible.height()) << what;
+    const std::size_t n = expected.visible.trianglePlane().size();
+    ASSERT_GT(n, 0u);
+    std::size_t triangleDiffs = 0, depthDiffs = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        triangleDiffs += expected.visible.trianglePlane()[i] != actual.visible.trianglePlane()[i];
+        depthDiffs += std::memcmp(&expected.visible.depthPlane()[i],
+                                  &actual.visible.depthPlane()[i], sizeof(float)) != 0;
+    }
+    EXPECT_EQ(triangleDiffs, 0u) << what << ": pixels with another triangle";
+    EXPECT_EQ(depthDiffs, 0u) << what << ": pixels with another depth";
+    EXPECT_TRUE(expected.image.objectIdPlane() == actual.image.objectIdPlane()) << what;
+    EXPECT_EQ(std::memcmp(expected.image.depthPlane().data(), actual.image.depthPlane().data(),
+                          n * sizeof(float)),
+              0)
+        << what;
+    for (const char* counter : {"polygons drawn", "pixels tested", "pixels written"}) {
+        EXPECT_EQ(expected.stats.count(counter), actual.stats.count(counter))
+            << what << ": " << counter;
+    }
+}
+
+// How much the notes frame shows, so a blank or one-triangle scene cannot pass.
+std::size_t distinctTriangles(const Frame& f) {
+    return std::set<std::uint32_t>(f.visible.trianglePlane().begin(),
+                                   f.visible.trianglePlane().end())
+        .size();
+}
+
+Scene loadSized(const std::string& relative, int width, int height) {
+    Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/" + relative);
+    scene.width = width;
+    scene.height = height;
+    return scene;
+}
+
+// A soup of `count` random triangles: centres in [−1, 1]³, vertices up to `spread` from the
+// centre, seen from (0, 0, −eyeDistance). With a spread larger than eyeDistance many
+// triangles pass through the near plane and around the eye.
+Scene triangleSoup(int count, double spread, double eyeDistance, int width, int height,
+                   std::uint32_t seed) {
+    Scene s;
+    s.width = width;
+    s.height = height;
+    s.camera.eye = {0, 0, -eyeDistance};
+    s.camera.lookAt = {0, 0, 0};
+    s.camera.fovY = 50;
+    s.lights.push_back({Vec3d(-3, 5, -6), Vec3d(1)});
+    s.materials.push_back(Material{});
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> pos(-1, 1);
+    auto mesh = std::make_shared<TriangleMesh>();
+    for (int i = 0; i < count; ++i) {
+        const Vec3d c(pos(rng), pos(rng), pos(rng));
+        const auto base = std::uint32_t(mesh->positions.size());
+        for (int v = 0; v < 3; ++v) {
+            mesh->positions.push_back(Vec3f(c + spread * Vec3d(pos(rng), pos(rng), pos(rng))));
+        }
+        mesh->triangles.push_back({base, base + 1, base + 2});
+    }
+    SceneObject o;
+    o.shape = MeshShape{mesh, "soup", false};
+    s.objects.push_back(std::move(o));
+    return s;
+}
+
+// Slivers: long triangles thinner than a pixel, in every direction.
+Scene sliverSoup(int count, int width, int height, std::uint32_t seed) {
+    Scene s = triangleSoup(0, 0, 3, width, height, seed);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> pos(-1, 1), thin(-0.004, 0.004);
+    auto mesh = std::make_shared<TriangleMesh>();
+    for (int i = 0; i < count; ++i) {
+        const Vec3d a(pos(rng), pos(rng), pos(rng)), b(pos(rng), pos(rng), pos(rng));
+        const Vec3d offset(thin(rng), thin(rng), thin(rng));
+        mesh->positions.push_back(Vec3f(a));
+        mesh->positions.push_back(Vec3f(b));
+        mesh->positions.push_back(Vec3f(0.5 * (a + b) + offset));
+        const auto base = std::uint32_t(3 * i);
+        mesh->triangles.push_back({base, base + 1, base + 2});
+    }
+    s.objects.back().shape = MeshShape{mesh, "slivers", false};
+    return s;
+}
+
+void expectFastEqualsNotes(const Scene& scene, std::size_t minTriangles, const std::string& what) {
+    const Frame notes = renderNotes(scene);
+    ASSERT_GE(distinctTriangles(notes), minTriangles) << what;
+    ASSERT_GT(notes.stats.count("pixels written"), 0u) << what;
+    expectSameFrame(notes, renderFast(scene), what + " (SIMD kernel)");
+    expectSameFrame(notes, renderFast(scene, 1, 16, 64, false), what + " (scalar kernel)");
+}
+
+TEST(HsrZBufferFast, EqualsNotesPathOnShippedScenes) {
+    int scenes = 0;
+    for (const char* file :
+         {"scenes/whitted.json", "scenes/quadrics.json", "scenes/spheres-10k.json"}) {
+        expectFastEqualsNotes(loadSized(file, 203, 117), 50, file);
+        ++scenes;
+    }
+    EXPECT_EQ(scenes, 3);
+}
+
+TEST(HsrZBufferFast, EqualsNotesPathOnTheBunny) {
+    if (!std::filesystem::exists("/usr/share/glmark2/models/bunny.obj")) {
+        GTEST_SKIP() << "glmark2-data is not installed";
+    }
+    expectFastEqualsNotes(loadSized("scenes/bunny.json", 320, 180), 2000, "bunny");
+}
+
+TEST(HsrZBufferFast, EqualsNotesPathOnTriangleSoups) {
+    int soups = 0;
+    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+        // Triangles of a few pixels to half the image: many cross bin tile borders.
+        expectFastEqualsNotes(triangleSoup(400, 0.3, 4, 211, 143, seed), 100, "medium soup");
+        // Sub-pixel triangles, as in the 1M-triangle benchmark soup.
+        expectFastEqualsNotes(triangleSoup(20000, 0.01, 4, 160, 120, seed), 2000, "tiny soup");
+        // Huge triangles through the near plane and around the eye.
+        expectFastEqualsNotes(triangleSoup(60, 6, 1.5, 173, 131, seed), 10, "huge soup");
+        expectFastEqualsNotes(sliverSoup(3000, 190, 110, seed), 500, "slivers");
+        soups += 4;
+    }
+    EXPECT_EQ(soups, 12);
+}
+
+TEST(HsrZBufferFast, EqualsNotesPathOnTheSweepSoup) {
+    const Scene scene = generateSweepScene(SweepGenerator::Triangles, 30000, 256, 144);
+    expectFastEqualsNotes(scene, 3000, "sweep soup");
+}
+
+TEST(HsrZBufferFast, SameImageForAnyThreadCountAndTileSize) {
+    const Scene scene = triangleSoup(600, 0.25, 3, 250, 170, 7);
+    const Frame reference = renderFast(scene, 1, 16, 64);
+    ASSERT_GE(distinctTriangles(reference), 200u);
+    int runs = 0;
+    for (int threads : {1, 2, 3}) {
+        for (int binTile : {8, 16, 24, 64, 256}) {
+            for (int renderTile : {7, 16, 64}) {
+                const std::string what = "threads " + std::to_string(threads) + ", bin tile " +
+                                         std::to_string(binTile) + ", tile " +
+                                         std::to_string(renderTile);
+                const Frame f = renderFast(scene, threads, renderTile, binTile);
+                expectSameFrame(reference, f, what);
+                EXPECT_TRUE(reference.image.rgbaPlane() == f.image.rgbaPlane()) << what;
+                ++runs;
+            }
+        }
+    }
+    EXPECT_EQ(runs, 45);
+}
+
+TEST(HsrZBufferFast, MatchesTheRayCastOracle) {
+    const Scene scene = triangleSoup(300, 0.4, 4, 160, 120, 11);
+    const Frame f = renderFast(scene);
+    const test::RayCastOracle oracle(scenePolygons(scene, {}));
+    const Camera camera(scene.camera, scene.width, scene.height);
+    const test::OracleImage reference = oracle.render(camera);
+    const test::OracleComparison c = test::compareWithOracle(reference, f.image);
+    ASSERT_EQ(c.pixels, std::size_t(scene.width) * std::size_t(scene.height));
+    ASSERT_GE(double(reference.hits()), 0.5 * double(c.pixels));
+    test::expectMatchesOracle(c, "soup");
+}
+
+// The kernels against brute force: setupCoverage + covers at every pixel of the image, for
+// triangles with vertices on the half-pixel lattice, so many pixel centres lie exactly on
+// edges and the top-left rule decides them; a second triangle sharing the first's edge must
+// cover no centre twice.
+TEST(HsrZBufferFast, KernelsFollowTheTopLeftRuleAtEveryPixel) {
+    const int width = 77, height = 53, binTile = 16;
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> coord(-20, 2 * 80 + 20); // half pixels, beyond the image
+    std::vector<std::uint32_t> ids(std::size_t(width * height));
+    std::vector<float> depths(ids.size());
+    int triangles = 0, onEdge = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        ProjectedTriangle p{};
+        for (int k = 0; k < 3; ++k) {
+            p.raster[k] = Vec3d(0.5 * coord(rng), 0.5 * coord(rng), 1);
+        }
+        p.invZ = {0.001, -0.002, 0.5};
+        TriangleCoverage cover;
+        SnappedTriangle s;
+        const bool any = setupCoverage(p, width, height, cover);
+        ASSERT_EQ(any, snapTriangle(p, width, height, s));
+        if (!any) {
+            continue;
+        }
+        for (int simd = 0; simd < (zfastSimdAvailable() ? 2 : 1); ++simd) {
+            std::fill(ids.begin(), ids.end(), VisibilityBuffer::kNone);
+            std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
+            KernelCounts counts;
+            for (int ty = 0; ty < height; ty += binTile) {
+                for (int tx = 0; tx < width; tx += binTile) {
+                    const TileTarget tile{ids.data(),
+                                          depths.data(),
+                                          std::size_t(width),
+                                          tx,
+                                          ty,
+                                          std::min(width, tx + binTile),
+                                          std::min(height, ty + binTile)};
+#if defined(SIGHTLINE_ZFAST_SIMD)
+                    if (simd) {
+                        drawTriangleSimd(s, p.invZ, 1, tile, counts);
+                        continue;
+                    }
+#endif
+                    drawTriangleScalar(s, p.invZ, 1, tile, counts);
+                }
+            }
+            std::uint64_t covered = 0;
+            for (int j = 0; j < height; ++j) {
+                for (int i = 0; i < width; ++i) {
+                    const bool expected = i >= cover.x0 && i < cover.x1 && j >= cover.y0 &&
+                                          j < cover.y1 && cover.covers(i, j);
+                    covered += expected ? 1 : 0;
+                    const std::uint32_t got = ids[std::size_t(j * width + i)];
+                    ASSERT_EQ(expected, got == 1u)
+                        << "trial " << trial << " pixel " << i << "," << j << " simd " << simd;
+                    for (int k = 0; k < 3 && expected && simd == 0; ++k) {
+                        onEdge += cover.edge[k].at(TriangleCoverage::centre(i),
+                                                   TriangleCoverage::centre(j)) == 0;
+                    }
+                }
+            }
+            EXPECT_EQ(counts.tested, covered);
+        }
+        ++triangles;
+    }
+    EXPECT_GE(triangles, 200);
+    EXPECT_GE(onEdge, 200); // the rule was exercised, not just interiors
+}
+
+} // namespace
+} // namespace sightline
