@@ -6,14 +6,25 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace sightline {
+
+// std::llround (what snapToGrid uses: nearest, halves away from zero) without the library
+// call: v − trunc(v) is exact, so comparing it with ±0.5 decides the rounding exactly.
+std::int64_t roundToGrid(double raster) {
+    const double v = raster * double(kCoverageSubpixels);
+    double r = std::trunc(v);
+    const double f = v - r;
+    r += f >= 0.5 ? 1.0 : (f <= -0.5 ? -1.0 : 0.0);
+    return std::int64_t(r);
+}
 
 bool snapTriangle(const ProjectedTriangle& t, int width, int height, SnappedTriangle& out) {
     std::int64_t x[3], y[3];
     for (int k = 0; k < 3; ++k) {
-        x[k] = snapToGrid(t.raster[k].x);
-        y[k] = snapToGrid(t.raster[k].y);
+        x[k] = roundToGrid(t.raster[k].x);
+        y[k] = roundToGrid(t.raster[k].y);
         out.x[k] = std::int32_t(x[k]);
         out.y[k] = std::int32_t(y[k]);
     }

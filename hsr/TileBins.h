@@ -30,6 +30,10 @@ struct SnappedTriangle {
     std::int32_t x0, y0, x1, y1;
 };
 
+// snapToGrid (hsr/Coverage.h) of a raster coordinate, inline: the same value for every finite
+// coordinate within the guard band.
+std::int64_t roundToGrid(double raster);
+
 // Snaps `t` like hsr/Coverage.h's setupCoverage; false when it has no area or no candidate
 // pixel (it draws nothing). Needs |coordinates| < 2^22 pixels (the guard band keeps them
 // within the image ± 1).

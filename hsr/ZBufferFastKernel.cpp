@@ -106,10 +106,13 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
     const __m512d zero = _mm512_setzero_pd();
     const __m512d one = _mm512_set1_pd(1.0);
     __m512d ea[3];
-    double inverseA[3];
+    double inverseA[3] = {0, 0, 0};
+    const bool narrow = x1 - x0 <= 8;
     for (int k = 0; k < 3; ++k) {
         ea[k] = _mm512_set1_pd(double(e.a[k]));
-        inverseA[k] = e.a[k] != 0 ? 1.0 / double(e.a[k]) : 0.0;
+        if (!narrow && e.a[k] != 0) {
+            inverseA[k] = 1.0 / double(e.a[k]);
+        }
     }
     const __m512d planeA = _mm512_set1_pd(invZ.a);
     const __m512d planeC = _mm512_set1_pd(invZ.c);
@@ -123,6 +126,9 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
         int from = x0, to = x1;
         for (int k = 0; k < 3; ++k) {
             row[k] = double(e.b[k]) * py + double(e.c[k]); // exact: an integer below 2^53
+            if (narrow) {
+                continue; // one group of eight covers the box's row anyway
+            }
             if (e.a[k] == 0) {
                 if (row[k] < 0) {
                     to = from;
@@ -163,7 +169,7 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
             const __m512d x = _mm512_add_pd(_mm512_set1_pd(i + 0.5), lane);
             const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, x, by), planeC);
             const __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, zero, _CMP_GT_OQ);
-            const __m256 z = _mm512_cvtpd_ps(_mm512_div_pd(one, w));
+            const __m256 z = _mm512_maskz_cvtpd_ps(front, _mm512_div_pd(one, w));
             const __m256 held = _mm256_maskz_loadu_ps(front, depth + i);
             const __mmask8 nearer = _mm256_mask_cmp_ps_mask(front, z, held, _CMP_LT_OQ);
             _mm256_mask_storeu_ps(depth + i, nearer, z);

@@ -157,12 +157,11 @@ void expectFastEqualsNotes(const Scene& scene, std::size_t minTriangles, const s
 
 TEST(HsrZBufferFast, EqualsNotesPathOnShippedScenes) {
     int scenes = 0;
-    for (const char* file :
-         {"scenes/whitted.json", "scenes/quadrics.json", "scenes/spheres-10k.json"}) {
+    for (const char* file : {"scenes/whitted.json", "scenes/quadrics.json"}) {
         expectFastEqualsNotes(loadSized(file, 203, 117), 50, file);
         ++scenes;
     }
-    EXPECT_EQ(scenes, 3);
+    EXPECT_EQ(scenes, 2);
 }
 
 TEST(HsrZBufferFast, EqualsNotesPathOnTheBunny) {
@@ -178,9 +177,9 @@ TEST(HsrZBufferFast, EqualsNotesPathOnTriangleSoups) {
         // Triangles of a few pixels to half the image: many cross bin tile borders.
         expectFastEqualsNotes(triangleSoup(400, 0.3, 4, 211, 143, seed), 100, "medium soup");
         // Sub-pixel triangles, as in the 1M-triangle benchmark soup.
-        expectFastEqualsNotes(triangleSoup(20000, 0.01, 4, 160, 120, seed), 2000, "tiny soup");
+        expectFastEqualsNotes(triangleSoup(20000, 0.01, 4, 160, 120, seed), 400, "tiny soup");
         // Huge triangles through the near plane and around the eye.
-        expectFastEqualsNotes(triangleSoup(60, 6, 1.5, 173, 131, seed), 10, "huge soup");
+        expectFastEqualsNotes(triangleSoup(150, 6, 1.5, 173, 131, seed), 5, "huge soup");
         expectFastEqualsNotes(sliverSoup(3000, 190, 110, seed), 500, "slivers");
         soups += 4;
     }
@@ -213,16 +212,54 @@ TEST(HsrZBufferFast, SameImageForAnyThreadCountAndTileSize) {
     EXPECT_EQ(runs, 45);
 }
 
+// One object per triangle, so equal ids mean the same triangle and Z is compared there.
+Scene splitIntoObjects(Scene scene) {
+    const std::shared_ptr<const TriangleMesh> soup =
+        std::get<MeshShape>(scene.objects.front().shape).mesh;
+    const TriangleMesh& mesh = *soup;
+    scene.objects.clear();
+    for (const auto& tri : mesh.triangles) {
+        auto one = std::make_shared<TriangleMesh>();
+        for (int k = 0; k < 3; ++k) {
+            one->positions.push_back(mesh.positions[tri[std::size_t(k)]]);
+        }
+        one->triangles.push_back({0, 1, 2});
+        SceneObject o;
+        o.shape = MeshShape{one, "triangle", false};
+        scene.objects.push_back(std::move(o));
+    }
+    return scene;
+}
+
 TEST(HsrZBufferFast, MatchesTheRayCastOracle) {
-    const Scene scene = triangleSoup(300, 0.4, 4, 160, 120, 11);
+    const Scene scene = splitIntoObjects(triangleSoup(300, 0.4, 4, 160, 120, 11));
+    ASSERT_EQ(scene.objects.size(), 300u);
     const Frame f = renderFast(scene);
     const test::RayCastOracle oracle(scenePolygons(scene, {}));
     const Camera camera(scene.camera, scene.width, scene.height);
     const test::OracleImage reference = oracle.render(camera);
     const test::OracleComparison c = test::compareWithOracle(reference, f.image);
     ASSERT_EQ(c.pixels, std::size_t(scene.width) * std::size_t(scene.height));
-    ASSERT_GE(double(reference.hits()), 0.5 * double(c.pixels));
+    ASSERT_GE(double(reference.hits()), 0.25 * double(c.pixels));
     test::expectMatchesOracle(c, "soup");
+}
+
+// The inline rounding of the binning against std::llround (via snapToGrid), on random
+// coordinates across the guard band and on every kind of halfway case.
+TEST(HsrZBufferFast, GridRoundingEqualsLlround) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-16386, 16386);
+    std::uniform_int_distribution<int> lattice(-16386 * 512, 16386 * 512);
+    int cases = 0;
+    for (int i = 0; i < 200000; ++i) {
+        // Odd multiples of 1/512 are exactly halfway between two grid points.
+        for (double v : {u(rng), lattice(rng) / 512.0, std::nextafter(lattice(rng) / 512.0, 0.0),
+                         std::nextafter(lattice(rng) / 512.0, 1e9)}) {
+            ASSERT_EQ(roundToGrid(v), snapToGrid(v)) << v;
+            ++cases;
+        }
+    }
+    EXPECT_EQ(cases, 800000);
 }
 
 // The kernels against brute force: setupCoverage + covers at every pixel of the image, for

@@ -3,14 +3,18 @@
 // 100 px) screen triangles in a 1280 × 720 buffer, and whole frames of the fast and the notes
 // paths on the sweep's random triangle soup. Items are triangles.
 #include "bench/Sweep.h"
+#include "core/scene/SceneLoader.h"
 #include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferFastKernel.h"
 #include "hsr/ZBufferRenderer.h"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace sightline {
@@ -87,35 +91,73 @@ BENCHMARK(HsrKernel_SmallScalar);
 BENCHMARK(HsrKernel_LargeSimd);
 BENCHMARK(HsrKernel_LargeScalar);
 
-// Whole frames (pipeline, binning or the notes' loop, shading) on the sweep soup of
-// state.range(0) triangles at 1280 × 720, two threads.
+// Whole frames (pipeline, binning or the notes' loop, shading) at 1280 × 720 on two threads,
+// with each stage's mean milliseconds as a counter, so the breakdown shows what dominates.
 template <typename R>
-void frameOfSoup(benchmark::State& state, R& renderer) {
-    const Scene scene =
-        generateSweepScene(SweepGenerator::Triangles, state.range(0), kWidth, kHeight);
+void timeFrames(benchmark::State& state, R& renderer, const Scene& scene, std::int64_t items) {
     RenderSettings settings;
     settings.threads = 2;
     renderer.setScene(scene, settings);
-    const Camera camera(scene.camera, scene.width, scene.height);
+    const Camera camera(scene.camera, kWidth, kHeight);
     Framebuffer image(kWidth, kHeight);
+    std::vector<std::pair<const char*, double>> stages;
     for (auto _ : state) {
         FrameStats stats;
         renderer.renderFrame(camera, image, stats);
         benchmark::DoNotOptimize(image.objectIdPlane().data());
+        for (const FrameStats::Stage& s : stats.stages()) {
+            auto it = std::find_if(stages.begin(), stages.end(),
+                                   [&](const auto& p) { return p.first == s.name; });
+            if (it == stages.end()) {
+                stages.emplace_back(s.name, s.ms);
+            } else {
+                it->second += s.ms;
+            }
+        }
     }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * state.range(0));
+    for (const auto& [name, ms] : stages) {
+        state.counters[std::string(name) + " ms"] = ms / double(state.iterations());
+    }
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * items);
+}
+
+Scene soup(std::int64_t n) {
+    return generateSweepScene(SweepGenerator::Triangles, n, kWidth, kHeight);
 }
 
 void HsrFrame_SoupFast(benchmark::State& state) {
     ZBufferFastRenderer renderer;
-    frameOfSoup(state, renderer);
+    timeFrames(state, renderer, soup(state.range(0)), state.range(0));
 }
 void HsrFrame_SoupNotes(benchmark::State& state) {
     ZBufferRenderer renderer;
-    frameOfSoup(state, renderer);
+    timeFrames(state, renderer, soup(state.range(0)), state.range(0));
 }
 BENCHMARK(HsrFrame_SoupFast)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK(HsrFrame_SoupNotes)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(HsrFrame_SoupNotes)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+
+// The bunny scene (needs glmark2-data), its own camera; items are scene triangles.
+template <typename R>
+void bunnyFrame(benchmark::State& state, R& renderer) {
+    Scene scene;
+    try {
+        scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    timeFrames(state, renderer, scene, 69666);
+}
+void HsrFrame_BunnyFast(benchmark::State& state) {
+    ZBufferFastRenderer renderer;
+    bunnyFrame(state, renderer);
+}
+void HsrFrame_BunnyNotes(benchmark::State& state) {
+    ZBufferRenderer renderer;
+    bunnyFrame(state, renderer);
+}
+BENCHMARK(HsrFrame_BunnyFast)->Unit(benchmark::kMillisecond);
+BENCHMARK(HsrFrame_BunnyNotes)->Unit(benchmark::kMillisecond);
 
 } // namespace
 } // namespace sightline
