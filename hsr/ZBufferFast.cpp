@@ -13,6 +13,9 @@
 
 namespace sightline {
 
+// Candidate boxes of at most this many pixels are drawn by the scalar kernel.
+constexpr int kScalarBoxPixels = 12;
+
 ZBufferFastRenderer::ZBufferFastRenderer(ZBufferFastOptions options) : m_options(options) {
     m_options.binTileSize = std::max(8, m_options.binTileSize);
 }
@@ -59,9 +62,12 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
             m_bins.forEach(tile, [&](std::uint32_t t) {
                 const SnappedTriangle& s = m_bins.snapped(t);
 #if defined(SIGHTLINE_ZFAST_SIMD)
+                // A box of a few pixels is cheaper pixel by pixel than with the SIMD set-up
+                // (HsrKernel_Small*); both kernels give the same result.
+                const bool wide = (s.x1 - s.x0) * (s.y1 - s.y0) > kScalarBoxPixels;
                 const bool covered =
-                    simd ? drawTriangleSimd(s, triangles[t].invZ, t, target, counts)
-                         : drawTriangleScalar(s, triangles[t].invZ, t, target, counts);
+                    simd && wide ? drawTriangleSimd(s, triangles[t].invZ, t, target, counts)
+                                 : drawTriangleScalar(s, triangles[t].invZ, t, target, counts);
 #else
                 const bool covered = drawTriangleScalar(s, triangles[t].invZ, t, target, counts);
 #endif

@@ -278,6 +278,12 @@ TEST(HsrZBufferFast, KernelsFollowTheTopLeftRuleAtEveryPixel) {
         for (int k = 0; k < 3; ++k) {
             p.raster[k] = Vec3d(0.5 * coord(rng), 0.5 * coord(rng), 1);
         }
+        // Horizontal and vertical edges too, where the top/left/bottom/right cases differ.
+        if (trial % 3 == 1) {
+            p.raster[1].y = p.raster[0].y;
+        } else if (trial % 3 == 2) {
+            p.raster[1].x = p.raster[0].x;
+        }
         p.invZ = {0.001, -0.002, 0.5};
         TriangleCoverage cover;
         SnappedTriangle s;
