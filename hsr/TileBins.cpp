@@ -61,11 +61,10 @@ void TileBins::configure(int width, int height, int tileSize, int chunks) {
 
 void TileBins::bin(const std::vector<ProjectedTriangle>& triangles, tbb::task_arena& arena) {
     const auto count = std::uint32_t(triangles.size());
-    m_snapped.resize(count);
     const int tiles = tileCount();
     arena.execute([&] {
         tbb::parallel_for(0, m_chunks, [&](int c) {
-            std::vector<std::uint32_t>* bins = &m_bins[std::size_t(c) * std::size_t(tiles)];
+            std::vector<BinnedTriangle>* bins = &m_bins[std::size_t(c) * std::size_t(tiles)];
             for (int i = 0; i < tiles; ++i) {
                 bins[i].clear();
             }
@@ -73,9 +72,8 @@ void TileBins::bin(const std::vector<ProjectedTriangle>& triangles, tbb::task_ar
             const auto last = std::uint32_t(std::uint64_t(count) * std::uint64_t(c + 1) / m_chunks);
             std::uint64_t binned = 0;
             for (std::uint32_t t = first; t < last; ++t) {
-                SnappedTriangle& s = m_snapped[t];
+                SnappedTriangle s;
                 if (!snapTriangle(triangles[t], m_width, m_height, s)) {
-                    s.x1 = s.x0; // marks "draws nothing" for anyone reading it
                     continue;
                 }
                 ++binned;
@@ -83,7 +81,7 @@ void TileBins::bin(const std::vector<ProjectedTriangle>& triangles, tbb::task_ar
                 const int ty0 = s.y0 / m_tileSize, ty1 = (s.y1 - 1) / m_tileSize;
                 for (int ty = ty0; ty <= ty1; ++ty) {
                     for (int tx = tx0; tx <= tx1; ++tx) {
-                        bins[ty * m_tilesX + tx].push_back(t);
+                        bins[ty * m_tilesX + tx].push_back({s, triangles[t].invZ, t});
                     }
                 }
             }
@@ -109,10 +107,9 @@ std::uint64_t TileBins::triangles() const {
 }
 
 std::uint64_t TileBins::bytes() const {
-    std::uint64_t n = m_snapped.capacity() * sizeof(SnappedTriangle) +
-                      m_bins.capacity() * sizeof(std::vector<std::uint32_t>);
+    std::uint64_t n = m_bins.capacity() * sizeof(std::vector<BinnedTriangle>);
     for (const auto& b : m_bins) {
-        n += b.capacity() * sizeof(std::uint32_t);
+        n += b.capacity() * sizeof(BinnedTriangle);
     }
     return n;
 }

@@ -39,6 +39,14 @@ std::int64_t roundToGrid(double raster);
 // within the image ± 1).
 bool snapTriangle(const ProjectedTriangle& t, int width, int height, SnappedTriangle& out);
 
+// What a tile needs of one triangle, copied into its bin so the tile reads its bin in one
+// sequential sweep (an index into the frame's triangles would cost a cache miss per triangle).
+struct BinnedTriangle {
+    SnappedTriangle snapped;
+    InverseDepthPlane invZ;
+    std::uint32_t index; // into PolygonPipeline::triangles()
+};
+
 class TileBins {
 public:
     // tileSize ≥ 8; chunks ≥ 1.
@@ -50,14 +58,13 @@ public:
     int tilesX() const { return m_tilesX; }
     int tilesY() const { return m_tilesY; }
     int tileCount() const { return m_tilesX * m_tilesY; }
-    const SnappedTriangle& snapped(std::uint32_t t) const { return m_snapped[t]; }
-
-    // Calls f(t) for every triangle binned in `tile`, in increasing t.
+    // Calls f(b) for every triangle b binned in `tile`, in increasing b.index.
     template <typename F>
     void forEach(int tile, F&& f) const {
         for (int c = 0; c < m_chunks; ++c) {
-            for (std::uint32_t t : m_bins[std::size_t(c) * std::size_t(tileCount()) + tile]) {
-                f(t);
+            for (const BinnedTriangle& b :
+                 m_bins[std::size_t(c) * std::size_t(tileCount()) + tile]) {
+                f(b);
             }
         }
     }
@@ -79,9 +86,8 @@ private:
     int m_tileSize = 64;
     int m_tilesX = 0, m_tilesY = 0;
     int m_chunks = 1;
-    std::vector<SnappedTriangle> m_snapped;         // per projected triangle
-    std::vector<std::vector<std::uint32_t>> m_bins; // [chunk][tile]
-    std::vector<std::uint64_t> m_chunkTriangles;    // binned triangles per chunk
+    std::vector<std::vector<BinnedTriangle>> m_bins; // [chunk][tile]
+    std::vector<std::uint64_t> m_chunkTriangles;     // binned triangles per chunk
 };
 
 } // namespace sightline

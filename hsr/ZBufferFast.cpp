@@ -38,7 +38,7 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
     StageTimer timer(stats, "visibility");
     m_drawn.assign(triangles.size(), 0);
     const int tiles = m_bins.tileCount();
-    m_tileCounts.assign(2 * std::size_t(tiles), 0);
+    m_tileCounts.assign(3 * std::size_t(tiles), 0);
     // The SIMD kernel is exact for images up to 2^16 pixels a side (ZBufferFastKernel.h).
     const bool simd = m_options.simd && zfastSimdAvailable() && width <= 65536 && height <= 65536;
     std::uint32_t* ids = m_visible.trianglePlane().data();
@@ -59,25 +59,34 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
                           std::numeric_limits<float>::infinity());
             }
             KernelCounts counts;
-            m_bins.forEach(tile, [&](std::uint32_t t) {
-                const SnappedTriangle& s = m_bins.snapped(t);
+            std::uint64_t inOneTile = 0;
+            m_bins.forEach(tile, [&](const BinnedTriangle& b) {
+                const SnappedTriangle& s = b.snapped;
+                const std::uint32_t t = b.index;
 #if defined(SIGHTLINE_ZFAST_SIMD)
                 // A box of a few pixels is cheaper pixel by pixel than with the SIMD set-up
                 // (HsrKernel_Small*); both kernels give the same result.
                 const bool wide = (s.x1 - s.x0) * (s.y1 - s.y0) > kScalarBoxPixels;
-                const bool covered =
-                    simd && wide ? drawTriangleSimd(s, triangles[t].invZ, t, target, counts)
-                                 : drawTriangleScalar(s, triangles[t].invZ, t, target, counts);
+                const bool covered = simd && wide
+                                         ? drawTriangleSimd(s, b.invZ, t, target, counts)
+                                         : drawTriangleScalar(s, b.invZ, t, target, counts);
 #else
-                const bool covered = drawTriangleScalar(s, triangles[t].invZ, t, target, counts);
+                const bool covered = drawTriangleScalar(s, b.invZ, t, target, counts);
 #endif
-                if (covered) {
+                if (!covered) {
+                    return;
+                }
+                if (s.x0 >= target.x0 && s.x1 <= target.x1 && s.y0 >= target.y0 &&
+                    s.y1 <= target.y1) {
+                    ++inOneTile; // counted here only: no shared write per small triangle
+                } else {
                     // Several tiles may mark the same triangle: the same value, atomically.
                     std::atomic_ref<std::uint8_t>(m_drawn[t]).store(1, std::memory_order_relaxed);
                 }
             });
-            m_tileCounts[2 * std::size_t(tile)] = counts.tested;
-            m_tileCounts[2 * std::size_t(tile) + 1] = counts.written;
+            m_tileCounts[3 * std::size_t(tile)] = counts.tested;
+            m_tileCounts[3 * std::size_t(tile) + 1] = counts.written;
+            m_tileCounts[3 * std::size_t(tile) + 2] = inOneTile;
         });
     });
     (void)simd;
@@ -86,8 +95,9 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
         drawn += d;
     }
     for (int tile = 0; tile < tiles; ++tile) {
-        tested += m_tileCounts[2 * std::size_t(tile)];
-        written += m_tileCounts[2 * std::size_t(tile) + 1];
+        tested += m_tileCounts[3 * std::size_t(tile)];
+        written += m_tileCounts[3 * std::size_t(tile) + 1];
+        drawn += m_tileCounts[3 * std::size_t(tile) + 2];
     }
     stats.addCount("polygons drawn", drawn);
     stats.addCount("pixels tested", tested);

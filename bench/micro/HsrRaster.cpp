@@ -101,6 +101,10 @@ void timeFrames(benchmark::State& state, R& renderer, const Scene& scene, std::i
     const Camera camera(scene.camera, kWidth, kHeight);
     Framebuffer image(kWidth, kHeight);
     std::vector<std::pair<const char*, double>> stages;
+    {
+        FrameStats warm; // the first frame sizes every per-frame array: not timed
+        renderer.renderFrame(camera, image, warm);
+    }
     for (auto _ : state) {
         FrameStats stats;
         renderer.renderFrame(camera, image, stats);
