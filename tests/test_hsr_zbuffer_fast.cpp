@@ -6,6 +6,7 @@
 // tested against the Embree ray-cast oracle; here the fast path is also held to that oracle on
 // a scene of its own, and its kernels are checked pixel by pixel against the brute-force
 // coverage rule of hsr/Coverage.h on triangles whose edges run through pixel centres.
+#include "CliRunner.h"
 #include "HsrOracle.h"
 
 #include "bench/Sweep.h"
@@ -335,6 +336,20 @@ TEST(HsrZBufferFast, KernelsFollowTheTopLeftRuleAtEveryPixel) {
     }
     EXPECT_GE(triangles, 200);
     EXPECT_GE(onEdge, 200); // the rule was exercised, not just interiors
+}
+
+// `--zbuffer-path` takes notes or fast; anything else is bad input on render and bench alike.
+TEST(HsrZBufferFast, UnknownPathIsBadInput) {
+    const auto dir = std::filesystem::temp_directory_path() / "sightline_zfast_cli";
+    std::filesystem::create_directories(dir);
+    const std::string out = (dir / "never.exr").string();
+    test::expectBadInput({"render", "--method", "zbuffer", "--zbuffer-path", "quick", "-o", out},
+                         "--zbuffer-path", dir);
+    test::expectBadInput({"bench", "--methods", "zbuffer", "--zbuffer-path", "quick", "--sizes",
+                          "32x24", "--frames", "1"},
+                         "--zbuffer-path", dir);
+    EXPECT_FALSE(std::filesystem::exists(out));
+    std::filesystem::remove_all(dir);
 }
 
 } // namespace
