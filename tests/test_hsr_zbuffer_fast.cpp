@@ -165,6 +165,17 @@ TEST(HsrZBufferFast, EqualsNotesPathOnShippedScenes) {
     EXPECT_EQ(scenes, 2);
 }
 
+TEST(HsrZBufferFast, EqualsNotesPathOnTheOracleScenes) {
+    int scenes = 0;
+    for (const char* file : {"tests/scenes/interpenetrating.json", "tests/scenes/cyclic.json",
+                             "tests/scenes/open_cylinder.json", "tests/scenes/floor_near.json",
+                             "tests/scenes/edge_on.json"}) {
+        expectFastEqualsNotes(loadSized(file, 161, 119), 3, file);
+        ++scenes;
+    }
+    EXPECT_EQ(scenes, 5);
+}
+
 TEST(HsrZBufferFast, EqualsNotesPathOnTheBunny) {
     if (!std::filesystem::exists("/usr/share/glmark2/models/bunny.obj")) {
         GTEST_SKIP() << "glmark2-data is not installed";
