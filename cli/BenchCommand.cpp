@@ -44,6 +44,7 @@ struct BenchOptions {
     std::string section;    // polygon methods: "a,b,c,d"
     std::string chordError; // polygon methods: absolute tessellation bound
     ShadingFlags shading;   // image methods: --shading, --shadows, ...
+    std::string zbufferPath = "fast";
 };
 
 std::vector<std::string> splitList(const std::string& text) {
@@ -155,6 +156,7 @@ int runBenchCommand(const BenchOptions& o) {
     MethodOptions methodOptions;
     parsePolygonFlags(o.section, o.chordError, methodOptions);
     parseShadingFlags(o.shading, methodOptions);
+    methodOptions.zbufferPath = parseZBufferPath(o.zbufferPath);
     return runBench(benchConfig(o), benchMethods(methodOptions),
                     BenchScenes{[](const std::string& path) { return loadSceneArgument(path); },
                                 "scenes/whitted.json"});
@@ -199,6 +201,8 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--chord-error", o->chordError,
                     "polygon methods: absolute world-space tessellation error");
     addShadingFlags(*cmd, o->shading);
+    cmd->add_option("--zbuffer-path", o->zbufferPath,
+                    "zbuffer's implementation: fast (default) or notes (#32 as written)");
     cmd->add_option("--json", o->json, "write the results as JSON");
     cmd->add_option("--csv", o->csv, "write one row per frame as CSV");
     cmd->callback([o, &run] { run = [o] { return runBenchCommand(*o); }; });

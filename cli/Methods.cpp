@@ -3,6 +3,7 @@
 #include "core/scene/SceneError.h"
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
+#include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
 
@@ -39,9 +40,15 @@ const std::vector<MethodInfo>& methods() {
          [](const MethodOptions&) { return std::make_unique<WhittedRenderer>(TracePath::Embree); }},
         {"zbuffer",
          "#32 Z-buffer over the tessellated polygons (--section \"a,b,c,d\": keep what lies on "
-         "or behind the plane; --shading, --shadows)",
-         [](const MethodOptions& o) {
-             return std::make_unique<ZBufferRenderer>(polygonOptions(o));
+         "or behind the plane; --shading, --shadows; --zbuffer-path notes|fast, default fast: "
+         "binned tiles, SIMD)",
+         [](const MethodOptions& o) -> std::unique_ptr<Renderer> {
+             const ZBufferOptions z = polygonOptions(o);
+             if (o.zbufferPath == "fast" && !z.section) {
+                 return std::make_unique<ZBufferFastRenderer>(
+                     ZBufferFastOptions{z.tessellation, z.shading});
+             }
+             return std::make_unique<ZBufferRenderer>(z);
          }},
         {"scanline-zbuffer",
          "#34 scanline Z-buffer: y-groups, active polygon and edge lists, incremental z "
@@ -77,6 +84,13 @@ std::array<double, 4> parseSection(const std::string& text) {
         throw InputError("--section: '" + text + "' has a zero normal (a, b, c)");
     }
     return v;
+}
+
+std::string parseZBufferPath(const std::string& text) {
+    if (text != "notes" && text != "fast") {
+        throw InputError("--zbuffer-path: unknown path '" + text + "' (expected notes or fast)");
+    }
+    return text;
 }
 
 double parseChordError(const std::string& text) {

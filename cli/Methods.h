@@ -26,6 +26,10 @@ struct MethodOptions {
     double chordError = 0;
     // Image methods' shading pass (hsr/ShadingOptions.h; the flags: cli/ShadingFlags.h).
     ShadingOptions shading;
+    // `--zbuffer-path notes|fast`: zbuffer's implementation, the same image either way (notes:
+    // hsr/ZBufferRenderer.h, written beside #32; fast: hsr/ZBufferFast.h, binned tiles and
+    // SIMD). A section plane always runs the notes path.
+    std::string zbufferPath = "fast";
 };
 
 // `--section "a,b,c,d"`: four finite numbers with (a, b, c) not zero; throws InputError naming
@@ -33,6 +37,8 @@ struct MethodOptions {
 std::array<double, 4> parseSection(const std::string& text);
 // `--chord-error E`: a finite number E > 0; throws InputError naming the flag otherwise.
 double parseChordError(const std::string& text);
+// `--zbuffer-path P`: "notes" or "fast"; throws InputError naming the flag otherwise.
+std::string parseZBufferPath(const std::string& text);
 // Fills the two fields above from the flags' texts (empty: not given).
 void parsePolygonFlags(const std::string& section, const std::string& chordError,
                        MethodOptions& options);

@@ -38,6 +38,7 @@ struct RenderOptions {
     std::string section;    // polygon methods: "a,b,c,d"
     std::string chordError; // polygon methods: absolute tessellation bound
     ShadingFlags shading;   // image methods: --shading, --shadows, ...
+    std::string zbufferPath = "fast";
 };
 
 // `--frames A-B` (or `A`): the inclusive frame range.
@@ -135,6 +136,7 @@ int runRender(const RenderOptions& o) {
     methodOptions.rtPath = o.rtPath;
     parsePolygonFlags(o.section, o.chordError, methodOptions);
     parseShadingFlags(o.shading, methodOptions);
+    methodOptions.zbufferPath = parseZBufferPath(o.zbufferPath);
     const ExrOptions exrOptions{o.floatColor, [&] {
                                     try {
                                         return AovSelection::parse(o.aovs);
@@ -282,6 +284,9 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
                     "polygon methods: absolute world-space tessellation error (default 1e-3 x "
                     "each object's bounds diagonal)");
     addShadingFlags(*cmd, o->shading);
+    cmd->add_option("--zbuffer-path", o->zbufferPath,
+                    "zbuffer's implementation: fast (binned tiles, SIMD; default) or notes (#32 "
+                    "as written); the same image");
     cmd->callback([o, &run] { run = [o] { return runRender(*o); }; });
 }
 
