@@ -1,6 +1,7 @@
 #include "cli/Methods.h"
 
 #include "core/scene/SceneError.h"
+#include "hsr/WarnockRenderer.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
 
@@ -28,6 +29,14 @@ const std::vector<MethodInfo>& methods() {
              z.tessellation.chordError = o.chordError;
              z.section = o.section;
              return std::make_unique<ZBufferRenderer>(z);
+         }},
+        {"warnock",
+         "#29-#30 Warnock window subdivision over the tessellated polygons (classes: disjoint, "
+         "contained, intersecting, surrounding)",
+         [](const MethodOptions& o) {
+             WarnockOptions w;
+             w.tessellation.chordError = o.chordError;
+             return std::make_unique<WarnockRenderer>(w);
          }},
     };
     return list;
