@@ -233,6 +233,27 @@ TEST(HsrWarnockWindow, CornerTestsAgainstPointInPolygon) {
     EXPECT_GE(out, kCases / 5);
 }
 
+TEST(HsrWarnockWindow, ContactIsIntersectingNotDisjoint) {
+    // The random cases avoid contact; here a triangle only touches the window (pixels 2..5 in
+    // both directions), by a vertex at each corner and by an edge along each side. Such a
+    // triangle may cover the centre it touches (coverage rule), so it must not be dropped.
+    const GridRect w = windowCentres(2, 2, 6, 6);
+    const std::int64_t cx[4] = {w.x0, w.x1, w.x1, w.x0}, cy[4] = {w.y0, w.y0, w.y1, w.y1};
+    const std::int64_t out[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}; // away from the window
+    std::size_t cases = 0;
+    for (int c = 0; c < 4; ++c) {
+        const std::int64_t dx = out[c][0] * 300, dy = out[c][1] * 300;
+        const std::int64_t vx[3] = {cx[c], cx[c] + dx, cx[c] + dx / 3};
+        const std::int64_t vy[3] = {cy[c], cy[c] + dy / 3, cy[c] + dy};
+        EXPECT_EQ(classifyAgainstWindow(gridTriangle(vx, vy), w), WindowClass::Intersecting) << c;
+        const std::int64_t ex[3] = {w.x0 - 500, w.x0, w.x0};
+        const std::int64_t ey[3] = {cy[c], w.y0, w.y1}; // edge on the left side, apex outside
+        EXPECT_EQ(classifyAgainstWindow(gridTriangle(ex, ey), w), WindowClass::Intersecting) << c;
+        cases += 2;
+    }
+    EXPECT_EQ(cases, 8u);
+}
+
 TEST(HsrWarnockWindow, RayThroughAVertexCountsOnce) {
     // The ray from (0, 0) to +x passes through the vertex (10, 0): inside when the triangle
     // spans the ray's line there, outside when both edges at it lie on one side.
