@@ -3,6 +3,7 @@
 #include "core/scene/SceneError.h"
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
+#include "hsr/WarnockRenderer.h"
 #include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
@@ -63,6 +64,13 @@ const std::vector<MethodInfo>& methods() {
          "--shading, --shadows as zbuffer)",
          [](const MethodOptions& o) {
              return std::make_unique<SpanScanlineRenderer>(polygonOptions(o));
+         }},
+        {"warnock",
+         "#29-#30 Warnock window subdivision over the tessellated polygons (classes: disjoint, "
+         "contained, intersecting, surrounding; --shading, --shadows as zbuffer)",
+         [](const MethodOptions& o) {
+             const ZBufferOptions z = polygonOptions(o);
+             return std::make_unique<WarnockRenderer>(WarnockOptions{z.tessellation, z.shading});
          }},
     };
     return list;
