@@ -86,8 +86,8 @@ void writeFrameCsv(const std::string& path, const std::vector<BenchRecord>& reco
     file.commit();
 }
 
-nlohmann::json reportResults(const std::vector<BenchRecord>& records, int threads, bool povrayTable,
-                             const std::string& povrayVersion, int povrayRuns) {
+nlohmann::json reportResults(const std::vector<BenchRecord>& records, int threads,
+                             const ReportPeers& peers) {
     nlohmann::json results = nlohmann::json::array();
     std::printf("%-28s %-10s %-5s %-10s %9s %9s %9s %9s %8s %7s %7s %5s %5s %9s\n", "scene",
                 "method", "path", "size", "median", "p95", "p99", "max", "fps", ">33ms", ">40ms",
@@ -139,12 +139,20 @@ nlohmann::json reportResults(const std::vector<BenchRecord>& records, int thread
             r["povray_trace_ms"] = c.povrayMs;
             r["povray_ratio"] = s.medianMs > 0 ? c.povrayMs / s.medianMs : 0.0;
         }
+        if (c.llvmpipeMs >= 0) {
+            r["llvmpipe_median_ms"] = c.llvmpipeMs;
+            r["llvmpipe_frame_ms"] = c.llvmpipeFrameMs;
+            r["llvmpipe_median_cpu_ms"] = c.llvmpipeCpuMs;
+            r["llvmpipe_triangles"] = c.llvmpipeTriangles;
+            // The convention of povray_ratio: > 1 when sightline is faster.
+            r["vs_llvmpipe"] = s.medianMs > 0 ? c.llvmpipeMs / s.medianMs : 0.0;
+        }
         results.push_back(r);
     }
-    if (povrayTable) {
+    if (peers.povray) {
         std::printf("\nPOV-Ray 3.7 (%s, +WT%d, -A; its Trace Time, median of %d) against the "
                     "median frame; ratio > 1: sightline is faster\n",
-                    povrayVersion.c_str(), threads, povrayRuns);
+                    peers.povrayVersion.c_str(), threads, peers.povrayRuns);
         std::printf("%-28s %-10s %-5s %-10s %11s %11s %7s\n", "scene", "method", "path", "size",
                     "povray_ms", "median_ms", "ratio");
         for (std::size_t i = 0; i < records.size(); ++i) {
@@ -153,6 +161,21 @@ nlohmann::json reportResults(const std::vector<BenchRecord>& records, int thread
             std::printf("%-28s %-10s %-5s %-10s %11.2f %11.2f %7.2f\n", c.scene.c_str(),
                         c.method.c_str(), c.rtPath.c_str(), c.size().c_str(), c.povrayMs,
                         r["median_ms"].get<double>(), r["povray_ratio"].get<double>());
+        }
+    }
+    if (peers.llvmpipe) {
+        std::printf("\n%s (LP_NUM_THREADS=%d; median frame, glClear + draws + glFinish) against "
+                    "the median frame; ratio > 1: sightline is faster\n",
+                    peers.llvmpipeRenderer.c_str(), threads);
+        std::printf("%-28s %-10s %-5s %-10s %11s %9s %11s %11s %7s\n", "scene", "method", "path",
+                    "size", "triangles", "lp_ms", "lp_cpu_ms", "median_ms", "ratio");
+        for (std::size_t i = 0; i < records.size(); ++i) {
+            const BenchRecord& c = records[i];
+            const auto& r = results[i];
+            std::printf("%-28s %-10s %-5s %-10s %11lld %9.2f %11.2f %11.2f %7.2f\n",
+                        c.scene.c_str(), c.method.c_str(), c.rtPath.c_str(), c.size().c_str(),
+                        c.llvmpipeTriangles, c.llvmpipeMs, c.llvmpipeCpuMs,
+                        r["median_ms"].get<double>(), r["vs_llvmpipe"].get<double>());
         }
     }
     return results;

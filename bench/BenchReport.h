@@ -24,17 +24,30 @@ struct BenchRecord {
     long long objects = 0;      // sweep only
     const char* animation = ""; // animationModeName
     bool rebuildPerFrame = false;
-    std::vector<double> frameMs;        // wall time of each timed frame
-    std::vector<FrameStats> frameStats; // what the method reported for each timed frame
-    double povrayMs = -1;               // --vs-povray: POV-Ray's median trace time
+    std::vector<double> frameMs;         // wall time of each timed frame
+    std::vector<FrameStats> frameStats;  // what the method reported for each timed frame
+    double povrayMs = -1;                // --vs-povray: POV-Ray's median trace time
+    double llvmpipeMs = -1;              // --vs-llvmpipe: llvmpipe's median frame (wall)
+    std::vector<double> llvmpipeFrameMs; // its timed frames
+    double llvmpipeCpuMs = -1;           // its median process CPU time per frame
+    long long llvmpipeTriangles = 0;     // the triangles it drew per frame
 
     std::string size() const { return std::to_string(width) + "x" + std::to_string(height); }
 };
 
-// The results table (and the POV-Ray table with --vs-povray) on stdout, the "results" array
-// of the JSON, in the order of `records`.
-nlohmann::json reportResults(const std::vector<BenchRecord>& records, int threads, bool povrayTable,
-                             const std::string& povrayVersion, int povrayRuns);
+// Which peer tables to print, and what their headings say.
+struct ReportPeers {
+    bool povray = false;
+    std::string povrayVersion;
+    int povrayRuns = 0;
+    bool llvmpipe = false;
+    std::string llvmpipeRenderer;
+};
+
+// The results table (and the POV-Ray and llvmpipe tables with --vs-povray and --vs-llvmpipe)
+// on stdout, the "results" array of the JSON, in the order of `records`.
+nlohmann::json reportResults(const std::vector<BenchRecord>& records, int threads,
+                             const ReportPeers& peers);
 
 // Per (generator, method, path, size) of a sweep: the fit of t ≈ c·N^k and the largest N within
 // the budgets, printed as a table and returned as the JSON's "sweeps".

@@ -4,6 +4,7 @@
 #include "bench/BenchRunner.h"
 
 #include "bench/BenchReport.h"
+#include "bench/LlvmpipePeer.h"
 #include "bench/PovRayPeer.h"
 #include "core/image/AtomicFile.h"
 #include "core/scene/AnimationPlayer.h"
@@ -63,6 +64,13 @@ std::vector<SceneEntry> buildScenes(const BenchConfig& o, const BenchScenes& sce
         paths.push_back("");
     }
     for (const std::string& path : paths) {
+        if (const auto generated = parseGeneratedSceneName(path)) {
+            entries.push_back({path,
+                               std::make_shared<Scene>(generateNamedScene(
+                                   *generated, o.sizes.front().first, o.sizes.front().second)),
+                               "", 0});
+            continue;
+        }
         entries.push_back({path.empty() ? scenes.defaultLabel : path,
                            std::make_shared<Scene>(scenes.load(path)), "", 0});
     }
@@ -173,6 +181,34 @@ nlohmann::json runPovRayPeer(const BenchConfig& o, const std::string& povray, in
             {"timing", "POV-Ray's Trace Time (median of runs)"}};
 }
 
+// llvmpipe after sightline's frames, once per scene and size, with the bench's threads and
+// frame count (its own two warm-up frames first). Returns the JSON's "llvmpipe" record.
+nlohmann::json runLlvmpipePeer(const BenchConfig& o, int threads, std::vector<Config>& configs) {
+    std::map<std::pair<const SceneEntry*, std::string>, LlvmpipeResult> done;
+    LlvmpipeOptions options;
+    options.tessellation = o.peers.tessellation;
+    LlvmpipeResult last;
+    for (Config& c : configs) {
+        BenchRecord& r = c.record;
+        const auto key = std::make_pair(c.entry, r.size());
+        if (!done.count(key)) {
+            std::fprintf(stderr, "bench: llvmpipe on %s at %s\n", r.scene.c_str(),
+                         r.size().c_str());
+            done[key] = runLlvmpipe(*c.entry->scene, r.width, r.height, threads, o.frames, options);
+            last = done[key];
+        }
+        const LlvmpipeResult& run = done[key];
+        r.llvmpipeMs = run.medianMs;
+        r.llvmpipeFrameMs = run.frameMs;
+        r.llvmpipeCpuMs = run.medianCpuMs;
+        r.llvmpipeTriangles = static_cast<long long>(run.triangles);
+    }
+    return {{"renderer", last.renderer},
+            {"version", last.version},
+            {"threads", last.workerThreads},
+            {"upload", llvmpipeUploadName(options.upload)}};
+}
+
 } // namespace
 
 int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScenes& scenes) {
@@ -181,8 +217,8 @@ int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScene
         throw InputError("--sizes, --methods and --rt-path need at least one entry each");
     }
     const std::vector<SceneEntry> entries = buildScenes(o, scenes);
-    // POV-Ray renders one still image: the comparison is with the scene's own camera.
-    const bool still = o.still || o.peers.povray;
+    // POV-Ray and llvmpipe render one still view: the comparison is with the scene's camera.
+    const bool still = o.still || o.peers.povray || o.peers.llvmpipe;
     std::string povray;
     if (o.peers.povray) {
         povray = findPovRay();
@@ -205,6 +241,10 @@ int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScene
     if (o.peers.povray) {
         povrayInfo = runPovRayPeer(o, povray, threads, configs);
     }
+    nlohmann::json llvmpipeInfo;
+    if (o.peers.llvmpipe) {
+        llvmpipeInfo = runLlvmpipePeer(o, threads, configs);
+    }
 
     std::vector<BenchRecord> records;
     records.reserve(configs.size());
@@ -214,9 +254,14 @@ int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScene
     if (!o.csvPath.empty()) {
         writeFrameCsv(o.csvPath, records, threads);
     }
-    const nlohmann::json results = reportResults(
-        records, threads, o.peers.povray,
-        povrayInfo.is_null() ? "" : povrayInfo["version"].get<std::string>(), o.peers.povrayRuns);
+    ReportPeers peers;
+    peers.povray = o.peers.povray;
+    peers.povrayVersion = povrayInfo.is_null() ? "" : povrayInfo["version"].get<std::string>();
+    peers.povrayRuns = o.peers.povrayRuns;
+    peers.llvmpipe = o.peers.llvmpipe;
+    peers.llvmpipeRenderer =
+        llvmpipeInfo.is_null() ? "" : llvmpipeInfo["renderer"].get<std::string>();
+    const nlohmann::json results = reportResults(records, threads, peers);
     const nlohmann::json sweeps = o.sweep ? reportSweeps(records) : nlohmann::json();
     if (!o.jsonPath.empty()) {
         AtomicFile file(o.jsonPath);
@@ -228,6 +273,9 @@ int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScene
             }
             if (!povrayInfo.is_null()) {
                 doc["povray"] = povrayInfo;
+            }
+            if (!llvmpipeInfo.is_null()) {
+                doc["llvmpipe"] = llvmpipeInfo;
             }
             out << doc.dump(2) << '\n';
         }

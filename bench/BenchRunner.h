@@ -6,6 +6,7 @@
 #pragma once
 
 #include "bench/Sweep.h"
+#include "core/geometry/SceneTessellation.h"
 #include "core/render/Renderer.h"
 #include "core/scene/Scene.h"
 
@@ -53,11 +54,18 @@ struct BenchSweep {
 struct BenchPeers {
     bool povray = false; // --vs-povray (implies a still camera)
     int povrayRuns = 3;  // --povray-runs
+    // --vs-llvmpipe (implies a still camera): Mesa's llvmpipe (bench/LlvmpipePeer.h) draws the
+    // polygons of `tessellation` (the polygon methods' --chord-error) with the bench's thread
+    // count and frame count.
+    bool llvmpipe = false;
+    TessellationPolicy tessellation;
 };
 
 // Everything `bench` was asked for, already parsed (the CLI checks the flags' syntax).
 struct BenchConfig {
-    std::vector<std::string> scenes; // scene files; "" is the caller's default scene
+    // Scene files; "" is the caller's default scene, "gen:KIND:N" a generated scene
+    // (parseGeneratedSceneName in bench/Sweep.h), built by the runner for the first size.
+    std::vector<std::string> scenes;
     std::vector<std::string> methods{"raytrace"};
     std::vector<std::string> rtPaths{"fast"};
     std::vector<std::pair<int, int>> sizes{{640, 480}};

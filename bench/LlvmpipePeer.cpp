@@ -1,7 +1,7 @@
 #include "bench/LlvmpipePeer.h"
 
 #include "bench/FrameStatistics.h"
-#include "core/geometry/Tessellation.h"
+#include "core/geometry/SceneTessellation.h"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>
@@ -15,17 +15,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 #include <time.h>
 
 namespace sightline {
 
 namespace {
-
-// EmbreeIntersector's chord error, relative to the object's world-bounds diagonal.
-constexpr double kRelativeChordError = 1e-3;
 
 // One interleaved vertex: position, then normal (what glVertexPointer/glNormalPointer read).
 struct PackedVertex {
@@ -261,17 +260,13 @@ const char* llvmpipeUploadName(LlvmpipeUpload upload) {
     return "?";
 }
 
-std::vector<TriangleMesh> llvmpipeTriangles(const Scene& scene) {
-    // The plane extent and chord error of EmbreeIntersector::build.
-    Box3d extent = scene.boundedExtent();
-    extent.expand(scene.camera.eye);
-    const double reach = 1e3 * std::max(1.0, glm::length(extent.extent()));
-    const Box3d planeExtent{extent.center() - Vec3d(reach), extent.center() + Vec3d(reach)};
+std::vector<TriangleMesh> llvmpipeTriangles(const Scene& scene, const TessellationPolicy& policy) {
+    // The polygon methods' own tessellation, so both sides draw the same triangles.
+    std::vector<TessellatedObject> objects = tessellateScene(scene, policy);
     std::vector<TriangleMesh> meshes;
-    meshes.reserve(scene.objects.size());
-    for (const SceneObject& o : scene.objects) {
-        const double size = o.bounded() ? glm::length(o.worldBounds().extent()) : 1.0;
-        meshes.push_back(tessellate(o, kRelativeChordError * size, planeExtent));
+    meshes.reserve(objects.size());
+    for (TessellatedObject& o : objects) {
+        meshes.push_back(std::move(o.mesh));
     }
     return meshes;
 }
@@ -378,7 +373,7 @@ LlvmpipeResult runLlvmpipe(const Scene& scene, int width, int height, int thread
 
     const auto uploadStart = std::chrono::steady_clock::now();
     const Camera camera(scene.camera, width, height);
-    const std::vector<TriangleMesh> meshes = llvmpipeTriangles(scene);
+    const std::vector<TriangleMesh> meshes = llvmpipeTriangles(scene, options.tessellation);
     const ClipRange clip = llvmpipeClipRange(scene, camera, meshes);
     const PackedScene packed = packScene(scene, meshes);
     result.triangles = packed.indices.size() / 3;

@@ -13,6 +13,7 @@
 // process (bench/tools/LlvmpipeTool.cpp does).
 #pragma once
 
+#include "core/geometry/SceneTessellation.h"
 #include "core/geometry/TriangleMesh.h"
 #include "core/math/Camera.h"
 #include "core/scene/Scene.h"
@@ -36,7 +37,8 @@ struct LlvmpipeOptions {
     int warmupFrames = 2; // untimed frames first (llvmpipe compiles its shaders on first use)
     // The three cost the same per frame on the bunny (docs/bench-harness.md, "llvmpipe peer").
     LlvmpipeUpload upload = LlvmpipeUpload::VertexBuffer;
-    bool readBack = false; // fill LlvmpipeResult::rgba from the last frame (glReadPixels)
+    bool readBack = false;           // fill LlvmpipeResult::rgba from the last frame (glReadPixels)
+    TessellationPolicy tessellation; // the polygon methods' policy (llvmpipeTriangles)
 };
 
 struct LlvmpipeResult {
@@ -59,11 +61,11 @@ struct LlvmpipeResult {
     std::vector<std::uint8_t> rgba;
 };
 
-// The world-space triangles of every object, in scene order, as the polygon methods see them:
-// `tessellate` with the chord-error and plane-extent policy of EmbreeIntersector::build (chord
-// 1e-3 × the object's world-bounds diagonal; planes clipped to the square of half-size
-// 1e3·max(1, |extent|) around the centre of the bounded extent with the eye included).
-std::vector<TriangleMesh> llvmpipeTriangles(const Scene& scene);
+// The world-space triangles of every object, in scene order: the meshes of
+// tessellateScene(scene, policy) (core/geometry/SceneTessellation.h), the very polygons the
+// polygon methods draw under the same policy (`--chord-error`).
+std::vector<TriangleMesh> llvmpipeTriangles(const Scene& scene,
+                                            const TessellationPolicy& policy = {});
 
 // The depth range of the frustum. far: the deepest tessellated vertex (plane polygons
 // included, so nothing the polygon methods draw is cut off), × 1.01. near: half the nearest

@@ -3,6 +3,7 @@
 #include "core/scene/SceneError.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -128,6 +129,44 @@ Scene generateSweepScene(SweepGenerator g, long long n, int width, int height, s
         }
         s.objects.push_back(std::move(o));
     }
+    return s;
+}
+
+std::optional<GeneratedSceneName> parseGeneratedSceneName(const std::string& argument) {
+    const std::string prefix = kGeneratedScenePrefix;
+    if (argument.rfind(prefix, 0) != 0) {
+        return std::nullopt;
+    }
+    const std::string rest = argument.substr(prefix.size());
+    const std::size_t colon = rest.find(':');
+    const std::string expected = "expected gen:KIND:N with KIND spheres, triangles or polyhedra "
+                                 "and 1 <= N <= " +
+                                 std::to_string(kMaxSweepObjects);
+    const std::string kind = rest.substr(0, colon);
+    const auto g = parseSweepGenerator(kind);
+    if (!g) {
+        throw InputError("scene '" + argument + "': unknown generated scene kind '" + kind + "' (" +
+                         expected + ")");
+    }
+    long long n = 0;
+    int used = 0;
+    const std::string count = colon == std::string::npos ? "" : rest.substr(colon + 1);
+    if (std::sscanf(count.c_str(), "%lld%n", &n, &used) != 1 || used != int(count.size()) ||
+        count.empty() || !std::isdigit(static_cast<unsigned char>(count[0])) || n < 1 ||
+        n > kMaxSweepObjects) {
+        throw InputError("scene '" + argument + "': '" + count + "' is not an object count (" +
+                         expected + ")");
+    }
+    return GeneratedSceneName{*g, n};
+}
+
+Scene generateNamedScene(const GeneratedSceneName& name, int width, int height) {
+    Scene s = generateSweepScene(name.generator, name.objects, width, height);
+    // At distance D the frame's half-height is D·tan(fovY/2) and its half-width that × aspect;
+    // both within the cube's half-edge 1 at its mid-plane z = 0 when D = 1 / (tan · max(a, 1)).
+    const double aspect = double(width) / double(height);
+    const double distance = 1.0 / (std::tan(radians(s.camera.fovY) * 0.5) * std::max(aspect, 1.0));
+    s.camera.eye = {0, 0, -distance};
     return s;
 }
 

@@ -37,6 +37,24 @@ std::vector<long long> sweepCounts(const SweepRange& range, int perDecade);
 Scene generateSweepScene(SweepGenerator g, long long n, int width, int height,
                          std::uint32_t seed = 1974);
 
+// A scene argument of `sightline bench` that names a generated scene instead of a file:
+// "gen:KIND:N" with KIND spheres, triangles or polyhedra and 1 <= N <= kMaxSweepObjects, so a
+// workload of a performance target is one command (gen:triangles:1000000 is the random soup).
+struct GeneratedSceneName {
+    SweepGenerator generator = SweepGenerator::Triangles;
+    long long objects = 0;
+};
+constexpr const char* kGeneratedScenePrefix = "gen:";
+// nullopt when `argument` does not start with "gen:" (a file name); throws InputError naming
+// the argument and what is wrong when it does but is not a valid name.
+std::optional<GeneratedSceneName> parseGeneratedSceneName(const std::string& argument);
+
+// The sweep's scene of `name` (generateSweepScene, same objects and seed) with the camera moved
+// along its axis to the distance at which the cube's mid-plane z = 0 just covers the frame of
+// aspect width/height: every pixel's ray then crosses at least half the cube, so the objects
+// fill the whole view and overlap in depth (docs/bench-harness.md, "Generated scenes").
+Scene generateNamedScene(const GeneratedSceneName& name, int width, int height);
+
 // Least squares on (log N, log t): log t = log c + k·log N. Needs at least two distinct N and
 // positive times; otherwise `points` < 2 and k = c = 0.
 struct PowerFit {

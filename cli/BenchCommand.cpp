@@ -40,6 +40,7 @@ struct BenchOptions {
     int sweepSteps = 3; // counts per decade
     bool vsPovray = false;
     int povrayRuns = 3;
+    bool vsLlvmpipe = false;
     std::string section;    // polygon methods: "a,b,c,d"
     std::string chordError; // polygon methods: absolute tessellation bound
 };
@@ -111,6 +112,7 @@ BenchConfig benchConfig(const BenchOptions& o) {
     c.still = o.still;
     c.peers.povray = o.vsPovray;
     c.peers.povrayRuns = o.povrayRuns;
+    c.peers.llvmpipe = o.vsLlvmpipe;
     c.jsonPath = o.json;
     c.csvPath = o.csv;
     c.buildType = SIGHTLINE_BUILD_TYPE;
@@ -152,7 +154,12 @@ BenchMethods benchMethods(const MethodOptions& base) {
 int runBenchCommand(const BenchOptions& o) {
     MethodOptions methodOptions;
     parsePolygonFlags(o.section, o.chordError, methodOptions);
-    return runBench(benchConfig(o), benchMethods(methodOptions),
+    BenchConfig config = benchConfig(o);
+    // llvmpipe draws the polygons the polygon methods draw under the same --chord-error.
+    if (methodOptions.chordError > 0) {
+        config.peers.tessellation.absoluteChordError = methodOptions.chordError;
+    }
+    return runBench(config, benchMethods(methodOptions),
                     BenchScenes{[](const std::string& path) { return loadSceneArgument(path); },
                                 "scenes/whitted.json"});
 }
@@ -162,7 +169,9 @@ int runBenchCommand(const BenchOptions& o) {
 void addBenchCommand(CLI::App& app, std::function<int()>& run) {
     auto o = std::make_shared<BenchOptions>();
     CLI::App* cmd = app.add_subcommand("bench", "time frames of scenes x methods x sizes");
-    cmd->add_option("scenes", o->scenes, "scene files (default: the built-in whitted scene)");
+    cmd->add_option("scenes", o->scenes,
+                    "scene files, or gen:KIND:N for a generated scene of N spheres, triangles or "
+                    "polyhedra (default: the built-in whitted scene)");
     cmd->add_option("--methods", o->methods, "comma-separated methods (default raytrace)");
     cmd->add_option("--rt-path", o->rtPaths,
                     "ray tracer paths to run, comma-separated: fast, seed, embree");
@@ -191,6 +200,10 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
                   "implies --static");
     cmd->add_option("--povray-runs", o->povrayRuns, "POV-Ray renders per scene and size (median)")
         ->check(CLI::Range(1, 100));
+    cmd->add_flag("--vs-llvmpipe", o->vsLlvmpipe,
+                  "also render each scene and size with Mesa's llvmpipe (OSMesa; the polygon "
+                  "methods' triangles, same threads and frames) and record the ratio of its "
+                  "median frame to ours; implies --static");
     cmd->add_option("--section", o->section,
                     "zbuffer: keep only what lies on or behind the plane a*x+b*y+c*z+d = 0");
     cmd->add_option("--chord-error", o->chordError,

@@ -7,6 +7,8 @@
 // maximum are too. Tiny scenes and sizes: each run takes well under 1 s.
 #include "bench/BenchRunner.h"
 #include "bench/PovRayPeer.h"
+#include "bench/Sweep.h"
+#include "core/math/Camera.h"
 #include "core/scene/SceneError.h"
 #include "core/scene/SceneLoader.h"
 #include "tests/CliRunner.h"
@@ -20,6 +22,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -272,6 +275,160 @@ TEST_F(BenchOutput, VsPovrayRecordsTheRatio) {
                 r["povray_trace_ms"].get<double>() / r["median_ms"].get<double>(), 1e-9);
     EXPECT_EQ(doc["povray"]["runs"], 1);
     EXPECT_NE(doc["povray"]["command"].get<std::string>().find("-A +WT1"), std::string::npos);
+}
+
+// The middle one of an odd number of values.
+double middleOf(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values[values.size() / 2];
+}
+
+// --vs-llvmpipe: llvmpipe runs once per scene and size after our frames, with our frame count
+// and thread count; every result carries its fields, and the ratio is the quotient of the two
+// medians, each recomputed here from the raw frame times.
+TEST_F(BenchOutput, VsLlvmpipeRecordsTheRatio) {
+    test::writeText(dir() / "still.json", kStillScene);
+    const json doc =
+        runBench({(dir() / "still.json").string(), "--methods", "zbuffer,raytrace", "--sizes",
+                  "16x12", "--frames", "3", "--warmup", "0", "--vs-llvmpipe"});
+    EXPECT_EQ(schemaErrors(doc), "");
+    ASSERT_EQ(doc["results"].size(), 2u);
+    for (const json& r : doc["results"]) {
+        EXPECT_EQ(r["animation"], "static"); // --vs-llvmpipe compares the same still view
+        ASSERT_TRUE(r.contains("llvmpipe_frame_ms")) << r.dump();
+        ASSERT_EQ(r["llvmpipe_frame_ms"].size(), 3u);
+        const double lp = middleOf(r["llvmpipe_frame_ms"].get<std::vector<double>>());
+        const double ours = middleOf(r["frame_ms"].get<std::vector<double>>());
+        EXPECT_DOUBLE_EQ(r["llvmpipe_median_ms"].get<double>(), lp);
+        EXPECT_GT(r["llvmpipe_median_cpu_ms"].get<double>(), 0);
+        EXPECT_NEAR(r["vs_llvmpipe"].get<double>(), lp / ours, 1e-9 * lp / ours);
+        EXPECT_GT(r["llvmpipe_triangles"].get<long long>(), 0);
+    }
+    // One llvmpipe run per scene and size: both methods' rows carry the same one.
+    EXPECT_EQ(doc["results"][0]["llvmpipe_frame_ms"], doc["results"][1]["llvmpipe_frame_ms"]);
+    EXPECT_EQ(doc["llvmpipe"]["threads"], 1);
+    EXPECT_EQ(doc["llvmpipe"]["upload"], "vbo");
+    EXPECT_EQ(doc["llvmpipe"]["renderer"].get<std::string>().rfind("llvmpipe", 0), 0u);
+    // The table: one line per result ending in its ratio.
+    std::ostringstream ratio;
+    ratio.precision(2);
+    ratio << std::fixed << doc["results"][1]["vs_llvmpipe"].get<double>();
+    EXPECT_NE(m_out.find("ratio > 1: sightline is faster"), std::string::npos) << m_out;
+    EXPECT_NE(m_out.find(ratio.str() + "\n"), std::string::npos) << m_out;
+}
+
+// A scene argument gen:KIND:N is the generated scene: the zbuffer draws its N triangles and so
+// does llvmpipe.
+TEST_F(BenchOutput, GeneratedSceneArgument) {
+    const json doc = runBench({"gen:triangles:300", "--methods", "zbuffer", "--sizes", "32x18",
+                               "--frames", "1", "--warmup", "0", "--vs-llvmpipe"});
+    EXPECT_EQ(schemaErrors(doc), "");
+    ASSERT_EQ(doc["results"].size(), 1u);
+    const json& r = doc["results"][0];
+    EXPECT_EQ(r["scene"], "gen:triangles:300");
+    EXPECT_EQ(r["counters"]["polygons in"], 300);
+    EXPECT_EQ(r["llvmpipe_triangles"], 300);
+}
+
+TEST_F(BenchOutput, BadGeneratedSceneNamesAreInputErrors) {
+    int checked = 0;
+    for (const char* name :
+         {"gen:cubes:10", "gen:triangles:0", "gen:triangles:abc", "gen:triangles", "gen:spheres:-5",
+          "gen:spheres:10000001", "gen:polyhedra:12x", "gen:"}) {
+        const test::CliResult r = test::runCli({"bench", name, "--frames", "1", "--warmup", "0",
+                                                "--json", (dir() / "bad.json").string()},
+                                               dir());
+        EXPECT_EQ(r.status, 2) << name;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_NE(r.err.find(std::string("'") + name + "'"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("gen:KIND:N"), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir() / "bad.json")) << name;
+        ++checked;
+    }
+    EXPECT_EQ(checked, 8);
+    EXPECT_FALSE(parseGeneratedSceneName("scenes/bunny.json").has_value());
+    const auto soup = parseGeneratedSceneName("gen:triangles:1000000");
+    ASSERT_TRUE(soup.has_value());
+    EXPECT_EQ(soup->generator, SweepGenerator::Triangles);
+    EXPECT_EQ(soup->objects, 1000000);
+}
+
+// Möller–Trumbore in double precision: whether the ray hits the triangle at t > 0.
+bool rayHits(const RayD& ray, const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+    const Vec3d e1 = b - a, e2 = c - a;
+    const Vec3d p = glm::cross(ray.direction, e2);
+    const double det = glm::dot(e1, p);
+    if (std::abs(det) < 1e-300) {
+        return false;
+    }
+    const Vec3d s = ray.origin - a;
+    const double u = glm::dot(s, p) / det;
+    if (u < 0 || u > 1) {
+        return false;
+    }
+    const Vec3d q = glm::cross(s, e1);
+    const double v = glm::dot(ray.direction, q) / det;
+    return v >= 0 && u + v <= 1 && glm::dot(e2, q) / det > 0;
+}
+
+// The length of the part of `ray` (unit direction) inside the cube [−1, 1]³ (slab method).
+double lengthInUnitCube(const RayD& ray) {
+    double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+        const double o = ray.origin[k], d = ray.direction[k];
+        if (d == 0) {
+            if (o < -1 || o > 1) {
+                return 0;
+            }
+            continue;
+        }
+        const double a = (-1 - o) / d, b = (1 - o) / d;
+        t0 = std::max(t0, std::min(a, b));
+        t1 = std::min(t1, std::max(a, b));
+    }
+    return t1 > t0 ? (t1 - t0) * glm::length(ray.direction) : 0;
+}
+
+// The soup of gen:triangles:N is a random soup that fills the view: on a 9 × 9 grid of pixel
+// centres over the whole 16:9 frame (corners and edges included) every ray crosses at least
+// half of the cube of triangles (slab test), and a brute-force ray cast counting every triangle
+// each ray crosses finds more than one per ray on average and few empty rays (the soup is
+// random: a ray's count is about Poisson, so a pixel may see none).
+TEST(GeneratedScene, TriangleSoupFillsTheViewWithDepthComplexityAboveOne) {
+    constexpr int kW = 1280, kH = 720;
+    const Scene scene =
+        generateNamedScene(*parseGeneratedSceneName("gen:triangles:200000"), kW, kH);
+    ASSERT_EQ(scene.objects.size(), 1u);
+    const TriangleMesh& mesh = *std::get<MeshShape>(scene.objects[0].shape).mesh;
+    ASSERT_EQ(mesh.triangles.size(), 200000u);
+    const Camera camera(scene.camera, kW, kH);
+    int rays = 0, empty = 0;
+    long long crossings = 0;
+    double shortest = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < 9; ++j) {
+        for (int i = 0; i < 9; ++i) {
+            const RayD ray =
+                camera.generateRayD(i * (kW - 1) / 8.0 + 0.5, j * (kH - 1) / 8.0 + 0.5);
+            shortest = std::min(shortest, lengthInUnitCube(ray));
+            int hits = 0;
+            for (const auto& t : mesh.triangles) {
+                hits += rayHits(ray, Vec3d(mesh.positions[t[0]]), Vec3d(mesh.positions[t[1]]),
+                                Vec3d(mesh.positions[t[2]]))
+                            ? 1
+                            : 0;
+            }
+            empty += hits == 0 ? 1 : 0;
+            crossings += hits;
+            ++rays;
+        }
+    }
+    ASSERT_EQ(rays, 81);
+    EXPECT_GE(shortest, 1.0);
+    EXPECT_GT(double(crossings) / rays, 1.0);
+    EXPECT_LE(empty, rays / 4);
+    std::printf("gen:triangles:200000 at %dx%d: %.2f triangles per ray, %d of %d rays empty, "
+                "shortest path in the cube %.3f\n",
+                kW, kH, double(crossings) / rays, empty, rays, shortest);
 }
 
 // bench/plot.py on a real results file with a sweep: every chart it promises is a PNG.

@@ -3,6 +3,7 @@
 // Möller–Trumbore ray cast of the same triangles through the pixel centres (double precision).
 // llvmpipe fixes its thread count per process, so every test here uses kThreads.
 #include "bench/LlvmpipePeer.h"
+#include "core/geometry/SceneTessellation.h"
 
 #include <gtest/gtest.h>
 
@@ -97,9 +98,27 @@ double hitTriangle(const RayD& ray, const Vec3d& a, const Vec3d& b, const Vec3d&
     return t > 0 ? t : inf;
 }
 
+// The polygons the hsr methods draw (core's tessellateScene), not the peer's own call of it.
+std::vector<TriangleMesh> methodPolygons(const Scene& scene,
+                                         const TessellationPolicy& policy = {}) {
+    std::vector<TriangleMesh> meshes;
+    for (const TessellatedObject& o : tessellateScene(scene, policy)) {
+        meshes.push_back(o.mesh);
+    }
+    return meshes;
+}
+
+std::size_t triangleCount(const std::vector<TriangleMesh>& meshes) {
+    std::size_t n = 0;
+    for (const TriangleMesh& m : meshes) {
+        n += m.triangleCount();
+    }
+    return n;
+}
+
 // Per pixel (row 0 at the top): 1 + the index of the nearest object, 0 for none.
 std::vector<int> referenceIds(const Scene& scene) {
-    const std::vector<TriangleMesh> meshes = llvmpipeTriangles(scene);
+    const std::vector<TriangleMesh> meshes = methodPolygons(scene);
     const Camera camera(scene.camera, kWidth, kHeight);
     std::vector<int> ids(std::size_t(kWidth) * kHeight, 0);
     for (int j = 0; j < kHeight; ++j) {
@@ -221,12 +240,28 @@ TEST(LlvmpipePeer, ReportsFramesRendererThreadsAndTriangles) {
     EXPECT_EQ(r.workerThreads, kThreads);
     EXPECT_EQ(r.lights, 1);
     EXPECT_TRUE(r.rgba.empty());
-    std::size_t triangles = 0;
-    for (const TriangleMesh& m : llvmpipeTriangles(scene)) {
-        triangles += m.triangleCount();
+    const std::vector<TriangleMesh> polygons = methodPolygons(scene);
+    EXPECT_EQ(r.triangles, triangleCount(polygons));
+    EXPECT_EQ(r.triangles, 12u + 12u + 4u + polygons[0].triangleCount());
+}
+
+// `--chord-error` reaches the peer: it draws what the methods draw under the same policy, and
+// a coarser bound gives fewer sphere triangles than the default (so the policy is not ignored).
+TEST(LlvmpipePeer, DrawsThePolygonsOfTheGivenTessellationPolicy) {
+    const Scene scene = testScene(false);
+    LlvmpipeOptions options;
+    options.tessellation.absoluteChordError = 0.05;
+    const LlvmpipeResult coarse = runLlvmpipe(scene, 32, 24, kThreads, 1, options);
+    EXPECT_EQ(coarse.triangles, triangleCount(methodPolygons(scene, options.tessellation)));
+    EXPECT_LT(coarse.triangles, triangleCount(methodPolygons(scene)));
+    const std::vector<TriangleMesh> peer = llvmpipeTriangles(scene, options.tessellation);
+    const std::vector<TriangleMesh> methods = methodPolygons(scene, options.tessellation);
+    ASSERT_EQ(peer.size(), 4u);
+    ASSERT_EQ(methods.size(), peer.size());
+    for (std::size_t i = 0; i < peer.size(); ++i) {
+        EXPECT_EQ(peer[i].positions, methods[i].positions) << i;
+        EXPECT_EQ(peer[i].triangles, methods[i].triangles) << i;
     }
-    EXPECT_EQ(r.triangles, triangles);
-    EXPECT_EQ(triangles, 12u + 12u + 4u + llvmpipeTriangles(scene)[0].triangleCount());
 }
 
 TEST(LlvmpipePeer, AnotherThreadCountInTheSameProcessThrows) {
