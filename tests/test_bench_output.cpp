@@ -2,7 +2,8 @@
 // bench/results.schema.json (by the small JSON-Schema subset validator below: type, required,
 // properties, additionalProperties, items, enum, minimum, maximum, pattern), the CSV against its
 // documented header and rows, the statistics recomputed from the raw frame times, the animation
-// modes, the sweep and (where povray is installed) --vs-povray; and the runner as a library with a
+// modes, the sweep, (where povray is installed) --vs-povray, --vs-llvmpipe and gen:KIND:N scene
+// arguments (the soup checked by a brute-force ray cast); and the runner as a library with a
 // fake method whose per-frame stages, counters and peak bytes are known, so their medians and
 // maximum are too. Tiny scenes and sizes: each run takes well under 1 s.
 #include "bench/BenchRunner.h"
@@ -315,6 +316,33 @@ TEST_F(BenchOutput, VsLlvmpipeRecordsTheRatio) {
     ratio << std::fixed << doc["results"][1]["vs_llvmpipe"].get<double>();
     EXPECT_NE(m_out.find("ratio > 1: sightline is faster"), std::string::npos) << m_out;
     EXPECT_NE(m_out.find(ratio.str() + "\n"), std::string::npos) << m_out;
+}
+
+// llvmpipe draws as many triangles as the zbuffer takes in, under the default tessellation and
+// under the same --chord-error (which reaches both: the coarse bound gives fewer).
+TEST_F(BenchOutput, VsLlvmpipeDrawsThePolygonMethodsTriangles) {
+    test::writeText(dir() / "still.json", kStillScene);
+    std::vector<long long> counts;
+    for (const std::vector<std::string>& extra :
+         {std::vector<std::string>{}, std::vector<std::string>{"--chord-error", "0.05"}}) {
+        std::vector<std::string> args{(dir() / "still.json").string(),
+                                      "--methods",
+                                      "zbuffer",
+                                      "--sizes",
+                                      "16x12",
+                                      "--frames",
+                                      "1",
+                                      "--warmup",
+                                      "0",
+                                      "--vs-llvmpipe"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const json doc = runBench(args);
+        const json& r = doc["results"][0];
+        EXPECT_EQ(r["llvmpipe_triangles"], r["counters"]["polygons in"]);
+        counts.push_back(r["llvmpipe_triangles"].get<long long>());
+    }
+    ASSERT_EQ(counts.size(), 2u);
+    EXPECT_LT(counts[1], counts[0]);
 }
 
 // A scene argument gen:KIND:N is the generated scene: the zbuffer draws its N triangles and so
