@@ -1,6 +1,7 @@
 #include "cli/Methods.h"
 
 #include "core/scene/SceneError.h"
+#include "hsr/BspRenderer.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
 
@@ -28,6 +29,14 @@ const std::vector<MethodInfo>& methods() {
              z.tessellation.chordError = o.chordError;
              z.section = o.section;
              return std::make_unique<ZBufferRenderer>(z);
+         }},
+        {"bsp",
+         "Fuchs-Kedem-Naylor BSP tree over the polygons, painted back to front from the eye "
+         "(beyond the notes; --chord-error)",
+         [](const MethodOptions& o) {
+             BspOptions b;
+             b.tessellation.chordError = o.chordError;
+             return std::make_unique<BspRenderer>(b);
          }},
     };
     return list;

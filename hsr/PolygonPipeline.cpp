@@ -44,6 +44,23 @@ void PolygonPipeline::setScene(const Scene& scene, const TessellationPolicy& pol
             m_triangles.push_back(s);
         }
     }
+    prepare(scene);
+}
+
+void PolygonPipeline::setTriangles(const Scene& scene, std::vector<SceneTriangle> triangles) {
+    m_worldPositions.clear();
+    m_triangleIndex.clear();
+    m_triangles = std::move(triangles);
+    for (const SceneTriangle& s : m_triangles) {
+        for (const Vec3f& p : s.position) {
+            m_triangleIndex.push_back(std::uint32_t(m_worldPositions.size()));
+            m_worldPositions.push_back(p);
+        }
+    }
+    prepare(scene);
+}
+
+void PolygonPipeline::prepare(const Scene& scene) {
     // Room for a frame where every triangle passes unclipped, so the first frame does not grow
     // the arrays step by step (clipping can still need more: up to 8 vertices a triangle).
     m_cameraPositions.reserve(m_worldPositions.size());

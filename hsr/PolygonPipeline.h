@@ -80,6 +80,11 @@ class PolygonPipeline {
 public:
     // Tessellates the scene with `policy` (the same polygons export-mesh writes).
     void setScene(const Scene& scene, const TessellationPolicy& policy);
+    // Runs on the given world-space triangles instead of the scene's own (each with its own
+    // three vertices, none shared), e.g. the fragments a BSP tree cut the scene's triangles
+    // into; `scene` gives only the near distance. Projected triangles keep `source` = index
+    // into `triangles`, and come out in that order.
+    void setTriangles(const Scene& scene, std::vector<SceneTriangle> triangles);
 
     // The three stages for one frame; the result stays valid until the next run/setScene.
     void run(const Camera& camera, FrameStats& stats);
@@ -93,6 +98,7 @@ public:
 
 private:
     void clip(std::uint32_t t);
+    void prepare(const Scene& scene); // array reservations and the near distance
 
     std::vector<Vec3f> m_worldPositions;        // all vertices of all objects
     std::vector<std::uint32_t> m_triangleIndex; // 3 per triangle, into m_worldPositions
