@@ -8,6 +8,7 @@
 // nothing, area summed independently from the scene's tessellation).
 #include "HsrOracle.h"
 
+#include "bench/Sweep.h"
 #include "core/scene/SceneLoader.h"
 #include "hsr/BspRenderer.h"
 
@@ -140,6 +141,12 @@ TEST(HsrBsp, WhittedSceneSmall) {
 TEST(HsrBsp, BunnySceneSmall) {
     // 220 000 fragments: a few T-junction cracks (1 at this size) may show the bunny's back.
     expectBspMatchesOracle(loadSmall("scenes/bunny.json", 160, 90), 4, 0.5, 0, 5);
+}
+
+TEST(HsrBsp, RandomTrianglesOfTheBenchSweep) {
+    // The benchmark's scene: mutually intersecting random triangles, split everywhere.
+    expectBspMatchesOracle(generateSweepScene(SweepGenerator::Triangles, 300, 160, 120), 2, 0.07,
+                           50);
 }
 
 // Twice the area of a triangle, in double.
