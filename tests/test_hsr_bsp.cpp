@@ -6,7 +6,9 @@
 // front (back) subtree lies on the front (back) side of the node's plane, every node's own
 // fragments lie on its plane, and the fragments' total area is the scene's (splits lose
 // nothing, area summed independently from the scene's tessellation).
+#include "CliRunner.h"
 #include "HsrOracle.h"
+#include "TempDirTest.h"
 
 #include "bench/Sweep.h"
 #include "core/scene/SceneLoader.h"
@@ -15,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -274,6 +277,20 @@ TEST(HsrBsp, SecondFrameFromAnotherSideOfTheSameTree) {
         ++frames;
     }
     EXPECT_EQ(frames, 2);
+}
+
+class HsrBspCli : public test::TempDirTest {};
+
+TEST_F(HsrBspCli, RenderWritesTheImageAndTheMethodIsListed) {
+    const std::string exr = (dir() / "bsp.exr").string();
+    const test::CliResult r =
+        test::runCli({"render", std::string(SIGHTLINE_SOURCE_DIR) + "/tests/scenes/cyclic.json",
+                      "--method", "bsp", "--chord-error", "0.01", "-o", exr},
+                     dir());
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::exists(exr));
+    const test::CliResult list = test::runCli({"render", "--method", "list"}, dir());
+    EXPECT_NE(list.out.find("bsp"), std::string::npos);
 }
 
 } // namespace
