@@ -1,6 +1,7 @@
 #include "cli/Methods.h"
 
 #include "core/scene/SceneError.h"
+#include "hsr/BspRenderer.h"
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
 #include "hsr/WarnockRenderer.h"
@@ -71,6 +72,13 @@ const std::vector<MethodInfo>& methods() {
          [](const MethodOptions& o) {
              const ZBufferOptions z = polygonOptions(o);
              return std::make_unique<WarnockRenderer>(WarnockOptions{z.tessellation, z.shading});
+         }},
+        {"bsp",
+         "Fuchs-Kedem-Naylor BSP tree over the polygons, painted back to front from the eye "
+         "(beyond the notes; --shading, --shadows as zbuffer)",
+         [](const MethodOptions& o) {
+             const ZBufferOptions z = polygonOptions(o);
+             return std::make_unique<BspRenderer>(BspOptions{z.tessellation, z.shading});
          }},
     };
     return list;
