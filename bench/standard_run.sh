@@ -50,6 +50,18 @@ echo "== animation: the animated scene (objects move: scene rebuilt per frame), 
 "$sightline" bench scenes/animated.json --sizes 640x480 --threads "$threads" --frames 40 \
     --json "$out/animated.json"
 
+echo "== hidden-surface methods beside Mesa llvmpipe (same triangles, same camera), 1280x720"
+"$sightline" bench scenes/bunny.json --methods zbuffer,raytrace --shading gouraud \
+    --sizes 1280x720 --threads "$threads" --static --vs-llvmpipe --frames 15 --warmup 2 \
+    --json "$out/bunny-llvmpipe.json"
+"$sightline" bench gen:triangles:1000000 --methods zbuffer --shading gouraud --sizes 1280x720 \
+    --threads "$threads" --static --vs-llvmpipe --frames 5 --warmup 1 --json "$out/soup-llvmpipe.json"
+
+echo "== hidden-surface methods: largest N at 30 and 25 Hz, random triangles, 640x480, still camera"
+"$sightline" bench --sweep objects=1000..100000 --sweep-scenes triangles --sweep-steps 3 \
+    --methods zbuffer,scanline-zbuffer,span-scanline,warnock,bsp --sizes 640x480 --static \
+    --threads "$threads" --frames 7 --warmup 1 --json "$out/hsr-sweep.json"
+
 echo "== charts (bench/plot.py, Debian's python3-matplotlib)"
 /usr/bin/python3 bench/plot.py "$out/whitted.json" "$out/quadrics.json" "$out/large.json" \
     "$out/animated.json" "$out/sweep.json" --out "$out/plots"

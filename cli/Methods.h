@@ -1,5 +1,5 @@
 // The visible-surface methods the CLI and the benchmark harness can run, by name
-// (INTERFACES.md, `--method`). The CLI is the one place that links both raytrace/ and hsr/.
+// (docs/cli.md, `--method`). The CLI is the one place that links both raytrace/ and hsr/.
 #pragma once
 
 #include "core/render/Renderer.h"

@@ -1,4 +1,4 @@
-// Argument parsing shared by the `sightline raster` subcommands (INTERFACES.md): points
+// Argument parsing shared by the `sightline raster` subcommands (docs/cli.md): points
 // "X,Y", point lists "x,y x,y ...", sizes "WxH". Every parse error is an InputError naming the
 // flag and the offending text, so the CLI prints one line and exits with status 2.
 #pragma once

@@ -1,4 +1,4 @@
-// `sightline raster card -o CARD.png` (INTERFACES.md): every algorithm of raster/ drawn on one
+// `sightline raster card -o CARD.png` (docs/cli.md): every algorithm of raster/ drawn on one
 // labelled test card (raster/TestCard.h), written as an 8-bit RGB PNG through an AtomicFile
 // (complete or absent). stdout: {"card": PATH, "panels": N, "width": W, "height": H}.
 // Bad input (no -o, a directory that does not exist or cannot be written): one line, exit 2.

@@ -1,4 +1,4 @@
-// `sightline raster clip-line | clip-polygon | convex | transform` (INTERFACES.md): the
+// `sightline raster clip-line | clip-polygon | convex | transform` (docs/cli.md): the
 // clipping family (#13-#19) and the 2D transforms (#43), one call each, JSON on stdout.
 // Bad input -> InputError naming the flag (one line on stderr, exit 2).
 #include "cli/RasterArgs.h"

@@ -1,4 +1,4 @@
-// `sightline raster ...`: one subcommand group per family of 2D algorithms (INTERFACES.md).
+// `sightline raster ...`: one subcommand group per family of 2D algorithms (docs/cli.md).
 // Each family registers its subcommands on the `raster` app and sets `run` when chosen.
 #pragma once
 

@@ -1,4 +1,4 @@
-// `sightline raster fill | seedfill | encode` (INTERFACES.md, docs/raster-fills.md): the polygon
+// `sightline raster fill | seedfill | encode` (docs/cli.md, docs/raster-fills.md): the polygon
 // fills (#6, #8, #9), the seed fills (#10, #11) and the encodings (#6, #7), one call each, one
 // JSON document on stdout. Everything is computed before anything is printed, so bad input
 // (one line on stderr naming the flag, exit 2) never leaves partial output.

@@ -1,4 +1,4 @@
-// `sightline raster line|aaline|circle|ellipse|curve` (INTERFACES.md): the line family of
+// `sightline raster line|aaline|circle|ellipse|curve` (docs/cli.md): the line family of
 // raster/ (#2-#5, #12), one algorithm per call, {"pixels": [...]} on stdout in drawing order,
 // `--trace` adds the notes' decision variables of every step. Bad input: one line, exit 2.
 #include "cli/RasterArgs.h"

@@ -1,4 +1,4 @@
-// sightline: render scenes, benchmark and validate visible-surface methods (INTERFACES.md).
+// sightline: render scenes, benchmark and validate visible-surface methods (docs/cli.md).
 // Exit status: 0 success, 2 bad input (one line on stderr naming file, place, problem), 1 other.
 #include "cli/Commands.h"
 #include "core/scene/SceneError.h"

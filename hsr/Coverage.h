@@ -1,5 +1,5 @@
 // Which pixels a projected triangle covers, decided exactly, for every image-space method
-// (INTERFACES.md "Coverage"): pixel (i, j) is covered when its centre (i + 0.5, j + 0.5) lies
+// (docs/hsr.md "Coverage"): pixel (i, j) is covered when its centre (i + 0.5, j + 0.5) lies
 // inside the triangle; a centre exactly on an edge follows the top-left rule of raster/'s
 // fills: it belongs to a left edge (interior towards +x) or a top edge (horizontal, interior
 // towards +y, y growing downwards), not to a right or bottom one. So triangles sharing an edge

@@ -1,5 +1,5 @@
 // The one set of polygons every hidden-surface method draws and `sightline export-mesh`
-// writes (INTERFACES.md, "One set of polygons"): core's tessellateScene
+// writes (docs/hsr.md, "One set of polygons"): core's tessellateScene
 // (core/geometry/SceneTessellation.h, the one place the chord-error and plane-extent policy is
 // defined, shared with the Embree path), each object tagged with its material.
 #pragma once

@@ -1,7 +1,7 @@
 // #3: the digital differential analyser. The longer of |Δx|, |Δy| is the step interval
 // (step ±1 on that axis), the other coordinate advances by the float increment Δy/Δx (or
 // Δx/Δy) per step, y_{i+1} = y_i + Δy, and every step plots the nearest pixel: round half up,
-// floor(v + 0.5). Endpoints are pixel coordinates (INTERFACES.md): the segment joins the
+// floor(v + 0.5). Endpoints are pixel coordinates (docs/cli.md): the segment joins the
 // centres of pixels `from` and `to`.
 #pragma once
 

@@ -2,7 +2,7 @@
 // named, selectable implementation with one entry point, plus a dispatcher for callers (the CLI,
 // the test card) that pick an algorithm by name.
 //
-// Pixel rules (INTERFACES.md): pixel (x, y) is [x, x+1) x [y, y+1), centre (x + 0.5, y + 0.5),
+// Pixel rules (docs/cli.md): pixel (x, y) is [x, x+1) x [y, y+1), centre (x + 0.5, y + 0.5),
 // y grows downwards (row 0 is the top). A fill covers a pixel when its centre is inside the
 // region by the even-odd rule; a centre exactly on an edge follows the top-left rule: an edge
 // counts on scanline y when y_top <= y + 0.5 < y_bottom, and a crossing at x_c covers the centres
@@ -11,7 +11,7 @@
 //
 // Every algorithm clips to the image [0, width) x [0, height) and decides every tie exactly:
 // vertices are snapped to a 1/256-pixel grid (kFillSubpixels) and all crossings are computed in
-// integer arithmetic, so all of them give identical pixel sets (ALGORITHMS.md: "all fills agree
+// integer arithmetic, so all of them give identical pixel sets (docs/raster-fills.md: "all fills agree
 // exactly"). Vertex coordinates must be finite with |v| <= kFillCoordinateLimit; a contour needs
 // at least 3 vertices. Violations throw std::invalid_argument.
 #pragma once

@@ -21,7 +21,7 @@ enum class LineAlgorithm { Dda, BresenhamFloat, BresenhamInt, Bresenham };
 enum class AaLineAlgorithm { BresenhamAa, Supersample };
 enum class CircleAlgorithm { Bresenham, Midpoint };
 
-// The CLI names (INTERFACES.md): "dda", "bresenham-float", "bresenham-int", "bresenham";
+// The CLI names (docs/cli.md): "dda", "bresenham-float", "bresenham-int", "bresenham";
 // "bresenham-aa", "supersample"; "bresenham", "midpoint".
 std::string_view algorithmName(LineAlgorithm algorithm);
 std::string_view algorithmName(AaLineAlgorithm algorithm);

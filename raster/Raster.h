@@ -1,4 +1,4 @@
-// The types every 2D raster algorithm shares (INTERFACES.md, `sightline raster`):
+// The types every 2D raster algorithm shares (docs/cli.md, `sightline raster`):
 // - Pixel (x, y) is the unit square [x, x+1) x [y, y+1), centre (x + 0.5, y + 0.5);
 // - a Polygon is a closed vertex list (last vertex joins the first), in pixel coordinates;
 // - a Bitmap is a small row-major image of 32-bit values (colours or labels) for the fills.

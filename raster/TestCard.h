@@ -1,4 +1,4 @@
-// The raster test card (INTERFACES.md, `sightline raster card`): every 2D algorithm of raster/
+// The raster test card (docs/cli.md, `sightline raster card`): every 2D algorithm of raster/
 // drawn on one labelled image, each in its own panel, its pixels magnified (one raster pixel =
 // a `scale` x `scale` block with a faint grid line on its right and bottom edge) so that every
 // pixel decision of the algorithm can be seen and checked by eye against the notes.

@@ -1,4 +1,4 @@
-// The reference every polygon hidden-surface method is tested against (INTERFACES.md,
+// The reference every polygon hidden-surface method is tested against (docs/hsr.md,
 // "Coverage"): Intel Embree ray casts the very triangles the method draws (the export-mesh
 // polygons) through every pixel centre, one ray per pixel, and reports the nearest hit's object
 // and depth. It shares nothing with hsr/ but the triangles: no clipping, no projection, no

@@ -1,4 +1,4 @@
-// Camera rays against directions computed by hand from INTERFACES.md's formula.
+// Camera rays against directions computed by hand from docs/scene-format.md's formula.
 #include "core/math/Camera.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The clipping family through the real CLI (INTERFACES.md, `sightline raster`): JSON on stdout,
+// The clipping family through the real CLI (docs/cli.md, `sightline raster`): JSON on stdout,
 // --outer and --trace, holes, `convex`; bad input (non-convex window, bad rectangle, malformed
 // point lists, too few vertices, zero area, unknown algorithm) one line on stderr naming the
 // flag, exit 2.
@@ -18,7 +18,7 @@ namespace sightline {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// Through the real CLI (INTERFACES.md): JSON on stdout; bad input one line on stderr naming the
+// Through the real CLI (docs/cli.md): JSON on stdout; bad input one line on stderr naming the
 // flag, exit 2.
 
 class RasterClipLineCli : public test::TempDirTest {

@@ -1,4 +1,4 @@
-// Bad input through the real CLI (INTERFACES.md, "Exit status"): every malformed scene, bad OBJ
+// Bad input through the real CLI (docs/cli.md, "Exit status"): every malformed scene, bad OBJ
 // and bad flag must end the run with exit status 2 and exactly one line on stderr that names
 // the file, the place (line:column or JSON pointer) and the problem, and must leave nothing
 // behind: no EXR, no PNG, no temporary file.

@@ -1,4 +1,4 @@
-// The scene loader on valid input (INTERFACES.md, docs/scene-format.md): every field of a
+// The scene loader on valid input (docs/scene-format.md): every field of a
 // complete scene lands in the Scene model with the right value, defaults are the documented
 // ones, transforms apply first to last, meshes load relative to the scene file and are shared.
 #include "core/math/Camera.h"
@@ -548,7 +548,7 @@ TEST_F(SceneLoaderTest, LoadSceneAndLoadSceneFromTextAgree) {
 }
 
 TEST_F(SceneLoaderTest, CameraIsUsable) {
-    // The loaded camera builds the INTERFACES.md camera: the centre ray of an odd-sized image
+    // The loaded camera builds the camera of docs/scene-format.md: the centre ray of an odd-sized image
     // points from eye to look_at.
     const Scene scene = loadSceneFromText(minimal("[]", R"("image": {"width": 3, "height": 3},)"),
                                           dir() / "s.json");

@@ -1,4 +1,4 @@
-// The one image every method writes: linear RGBA plus the AOVs of INTERFACES.md. Stored as
+// The one image every method writes: linear RGBA plus the AOVs of docs/cli.md. Stored as
 // separate planes so a method that only resolves visibility (object id and depth) touches
 // only those, and the EXR writer hands each plane to OpenEXR as one slice.
 #pragma once

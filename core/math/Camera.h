@@ -1,4 +1,4 @@
-// The pinhole camera of INTERFACES.md. Every method, ray traced or rasterised, sees the scene
+// The pinhole camera of docs/scene-format.md. Every method, ray traced or rasterised, sees the scene
 // through this one class, so their images line up pixel for pixel.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Reads sightline-scene/1 files (INTERFACES.md, docs/scene-format.md) strictly: any problem is
+// Reads sightline-scene/1 files (docs/scene-format.md) strictly: any problem is
 // an InputError naming the file, the place and what is wrong; nothing is half-loaded.
 #pragma once
 

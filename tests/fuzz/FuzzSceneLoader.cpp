@@ -7,7 +7,7 @@
 // mesh path too; seeds in tests/fuzz/corpus/ refer to them.
 //
 // With SIGHTLINE_FUZZ_CHECK_MESSAGES=1 in the environment the target also checks the contract
-// of the messages (INTERFACES.md): one line, starting with the scene file's path.
+// of the messages (docs/cli.md): one line, starting with the scene file's path.
 #include "core/scene/SceneError.h"
 #include "core/scene/SceneLoader.h"
 
