@@ -35,7 +35,8 @@ void appendBytes(void* context, void* data, int size) {
 }
 
 // The card's colours are display colours already: they go to the PNG as they are (no sRGB
-// transfer, unlike core/image/PngWriter's linear framebuffers), so a decoded pixel equals the card's.
+// transfer, unlike core/image/PngWriter's linear framebuffers), so a decoded pixel equals the
+// card's.
 std::vector<unsigned char> encodePng(const Bitmap& image) {
     std::vector<unsigned char> rgb;
     rgb.reserve(image.values().size() * 3);

@@ -11,9 +11,9 @@
 //
 // Every algorithm clips to the image [0, width) x [0, height) and decides every tie exactly:
 // vertices are snapped to a 1/256-pixel grid (kFillSubpixels) and all crossings are computed in
-// integer arithmetic, so all of them give identical pixel sets (docs/raster-fills.md: "all fills agree
-// exactly"). Vertex coordinates must be finite with |v| <= kFillCoordinateLimit; a contour needs
-// at least 3 vertices. Violations throw std::invalid_argument.
+// integer arithmetic, so all of them give identical pixel sets (docs/raster-fills.md: "all fills
+// agree exactly"). Vertex coordinates must be finite with |v| <= kFillCoordinateLimit; a contour
+// needs at least 3 vertices. Violations throw std::invalid_argument.
 #pragma once
 
 #include "raster/Raster.h"

@@ -1,5 +1,5 @@
-// Independent references for the line family's tests (docs/raster-lines.md, #2-#5, #12): exact integer
-// nearest-pixel lines, pixel-set properties (8-connectivity, symmetry) and exact areas of
+// Independent references for the line family's tests (docs/raster-lines.md, #2-#5, #12): exact
+// integer nearest-pixel lines, pixel-set properties (8-connectivity, symmetry) and exact areas of
 // convex polygons in a pixel square. Nothing here calls raster/.
 #pragma once
 

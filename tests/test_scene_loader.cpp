@@ -548,8 +548,8 @@ TEST_F(SceneLoaderTest, LoadSceneAndLoadSceneFromTextAgree) {
 }
 
 TEST_F(SceneLoaderTest, CameraIsUsable) {
-    // The loaded camera builds the camera of docs/scene-format.md: the centre ray of an odd-sized image
-    // points from eye to look_at.
+    // The loaded camera builds the camera of docs/scene-format.md: the centre ray of an odd-sized
+    // image points from eye to look_at.
     const Scene scene = loadSceneFromText(minimal("[]", R"("image": {"width": 3, "height": 3},)"),
                                           dir() / "s.json");
     const Camera camera(scene.camera, scene.width, scene.height);

@@ -1,5 +1,5 @@
-// The pinhole camera of docs/scene-format.md. Every method, ray traced or rasterised, sees the scene
-// through this one class, so their images line up pixel for pixel.
+// The pinhole camera of docs/scene-format.md. Every method, ray traced or rasterised, sees the
+// scene through this one class, so their images line up pixel for pixel.
 #pragma once
 
 #include "core/math/Math.h"
