@@ -12,6 +12,8 @@
 
 #include "core/image/Framebuffer.h"
 #include "core/math/Camera.h"
+#include "core/render/Renderer.h"
+#include "core/scene/SceneLoader.h"
 #include "hsr/ScenePolygons.h"
 
 #include <embree3/rtcore.h>
@@ -22,11 +24,46 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace sightline::test {
+
+// One frame of a polygon method, with what the oracle tests look at.
+struct MethodRun {
+    Framebuffer image;
+    FrameStats stats;
+    double near = 0; // the pipeline's near distance (the oracle skips hits nearer than it)
+};
+
+// Sets up `method` on `scene` and renders one frame through the scene's camera.
+template <typename Method>
+MethodRun renderOneFrame(Method& method, const Scene& scene, int threads = 1, int tile = 16) {
+    RenderSettings settings;
+    settings.threads = threads;
+    settings.tileSize = tile;
+    method.setScene(scene, settings);
+    const Camera camera(scene.camera, scene.width, scene.height);
+    MethodRun run{Framebuffer(scene.width, scene.height), {}};
+    method.renderFrame(camera, run.image, run.stats);
+    run.near = method.pipeline().nearDistance();
+    return run;
+}
+
+// A scene file of the repository at a small image size.
+inline Scene loadSmall(const std::string& relative, int width, int height) {
+    Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/" + relative);
+    scene.width = width;
+    scene.height = height;
+    return scene;
+}
+
+// The distinct objectIds of an image (0, the background, included).
+inline std::set<std::uint32_t> visibleIds(const Framebuffer& image) {
+    return {image.objectIdPlane().begin(), image.objectIdPlane().end()};
+}
 
 struct OracleImage {
     int width = 0, height = 0;

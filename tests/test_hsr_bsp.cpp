@@ -24,35 +24,15 @@
 namespace sightline {
 namespace {
 
-struct BspRun {
-    Framebuffer image;
-    FrameStats stats;
-    double near = 0;
-};
+using BspRun = test::MethodRun;
 
 BspRun renderBsp(const Scene& scene, int threads = 1, int tile = 16) {
     BspRenderer renderer;
-    RenderSettings settings;
-    settings.threads = threads;
-    settings.tileSize = tile;
-    renderer.setScene(scene, settings);
-    const Camera camera(scene.camera, scene.width, scene.height);
-    BspRun run{Framebuffer(scene.width, scene.height), {}};
-    renderer.renderFrame(camera, run.image, run.stats);
-    run.near = renderer.pipeline().nearDistance();
-    return run;
+    return test::renderOneFrame(renderer, scene, threads, tile);
 }
 
-Scene loadSmall(const std::string& relative, int width, int height) {
-    Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/" + relative);
-    scene.width = width;
-    scene.height = height;
-    return scene;
-}
-
-std::set<std::uint32_t> visibleIds(const Framebuffer& image) {
-    return {image.objectIdPlane().begin(), image.objectIdPlane().end()};
-}
+using test::loadSmall;
+using test::visibleIds;
 
 // As the Z-buffer's oracle test: at least `minIds` distinct ids (background included) and the
 // oracle hitting at least `minHitFraction` of the pixels, so a blank image cannot pass.

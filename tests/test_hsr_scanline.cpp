@@ -228,16 +228,8 @@ Scene sceneFromText(const char* text, const std::string& name) {
     return loadSceneFromText(text, std::string(SIGHTLINE_SOURCE_DIR) + "/tests/" + name);
 }
 
-Scene loadSmall(const std::string& relative, int width, int height) {
-    Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/" + relative);
-    scene.width = width;
-    scene.height = height;
-    return scene;
-}
-
-std::set<std::uint32_t> visibleIds(const Framebuffer& image) {
-    return {image.objectIdPlane().begin(), image.objectIdPlane().end()};
-}
+using test::loadSmall;
+using test::visibleIds;
 
 // Both methods against the oracle; the scene must show `minIds` distinct ids (background
 // included) and the oracle must hit `minHitFraction` of the pixels, so a blank image fails.

@@ -265,35 +265,15 @@ TEST(HsrWarnockWindow, RayThroughAVertexCountsOnce) {
     EXPECT_FALSE(insideByAngles(gridTriangle(bx, by), 0, 0));
 }
 
-struct WarnockRun {
-    Framebuffer image;
-    FrameStats stats;
-    double near = 0;
-};
+using WarnockRun = test::MethodRun;
 
 WarnockRun renderWarnock(const Scene& scene, int threads = 1, int tile = 16) {
     WarnockRenderer renderer;
-    RenderSettings settings;
-    settings.threads = threads;
-    settings.tileSize = tile;
-    renderer.setScene(scene, settings);
-    const Camera camera(scene.camera, scene.width, scene.height);
-    WarnockRun run{Framebuffer(scene.width, scene.height), {}};
-    renderer.renderFrame(camera, run.image, run.stats);
-    run.near = renderer.pipeline().nearDistance();
-    return run;
+    return test::renderOneFrame(renderer, scene, threads, tile);
 }
 
-Scene loadSmall(const std::string& relative, int width, int height) {
-    Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/" + relative);
-    scene.width = width;
-    scene.height = height;
-    return scene;
-}
-
-std::set<std::uint32_t> visibleIds(const Framebuffer& image) {
-    return {image.objectIdPlane().begin(), image.objectIdPlane().end()};
-}
+using test::loadSmall;
+using test::visibleIds;
 
 // The counters must describe a subdivision: every window examined ends in one of the four
 // outcomes or is split into two to four windows.

@@ -16,36 +16,16 @@
 namespace sightline {
 namespace {
 
-struct ZBufferRun {
-    Framebuffer image;
-    FrameStats stats;
-    double near = 0; // the pipeline's near distance
-};
+using ZBufferRun = test::MethodRun;
 
 ZBufferRun renderZBuffer(const Scene& scene, const ZBufferOptions& options = {}, int threads = 1,
                          int tile = 16) {
     ZBufferRenderer renderer(options);
-    RenderSettings settings;
-    settings.threads = threads;
-    settings.tileSize = tile;
-    renderer.setScene(scene, settings);
-    const Camera camera(scene.camera, scene.width, scene.height);
-    ZBufferRun run{Framebuffer(scene.width, scene.height), {}};
-    renderer.renderFrame(camera, run.image, run.stats);
-    run.near = renderer.pipeline().nearDistance();
-    return run;
+    return test::renderOneFrame(renderer, scene, threads, tile);
 }
 
-Scene loadSmall(const std::string& relative, int width, int height) {
-    Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/" + relative);
-    scene.width = width;
-    scene.height = height;
-    return scene;
-}
-
-std::set<std::uint32_t> visibleIds(const Framebuffer& image) {
-    return {image.objectIdPlane().begin(), image.objectIdPlane().end()};
-}
+using test::loadSmall;
+using test::visibleIds;
 
 // The method against the oracle on the same polygons; the scene must show `minIds` distinct
 // ids (background included) on at least `minHitFraction` of the pixels, so a blank or
