@@ -1,7 +1,11 @@
 // The #1 stages for the image-space methods: see PolygonPipeline.h.
 #include "hsr/PolygonPipeline.h"
 
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace sightline {
@@ -47,8 +51,7 @@ void PolygonPipeline::setScene(const Scene& scene, const TessellationPolicy& pol
     // Room for a frame where every triangle passes unclipped, so the first frame does not grow
     // the arrays step by step (clipping can still need more: up to 8 vertices a triangle).
     m_cameraPositions.reserve(m_worldPositions.size());
-    m_clipVertices.reserve(m_triangleIndex.size());
-    m_clipPolygons.reserve(m_triangleIndex.size());
+    m_rasterPositions.reserve(m_worldPositions.size());
     m_projected.reserve(m_triangles.size());
     Box3d around = scene.boundedExtent();
     around.expand(scene.camera.eye);
@@ -87,36 +90,72 @@ bool lexicographicLess(const Vec3d& a, const Vec3d& b) {
 
 } // namespace
 
-void PolygonPipeline::clip(std::uint32_t t) {
-    const Vec3d c[3] = {m_cameraPositions[m_triangleIndex[3 * t]],
-                        m_cameraPositions[m_triangleIndex[3 * t + 1]],
-                        m_cameraPositions[m_triangleIndex[3 * t + 2]]};
-    // Outcodes first: most triangles are wholly inside or wholly outside one plane.
-    bool inside = true;
-    for (int k = 0; k < 5; ++k) {
-        int in = 0;
-        for (const Vec3d& p : c) {
-            in += planeDistance(k, p, m_near, m_sideX, m_sideY) >= 0 ? 1 : 0;
+template <class Body>
+void PolygonPipeline::parallelFor(std::size_t count, const Body& body) {
+    if (!m_arena) {
+        for (std::size_t i = 0; i < count; ++i) {
+            body(i);
         }
-        if (in == 0) {
-            return;
-        }
-        inside = inside && in == 3;
+        return;
     }
-    std::vector<Vec3d>& polygon = m_scratchA;
-    polygon.assign(c, c + 3);
-    if (!inside) {
-        // Sutherland–Hodgman (#18) against each plane in turn.
-        std::vector<Vec3d>& next = m_scratchB;
-        for (int k = 0; k < 5 && !polygon.empty(); ++k) {
-            next.clear();
-            for (std::size_t i = 0; i < polygon.size(); ++i) {
+    m_arena->execute(
+        [&] { tbb::parallel_for(std::size_t(0), count, [&](std::size_t i) { body(i); }); });
+}
+
+void PolygonPipeline::clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t end) const {
+    chunk.vertices.clear();
+    chunk.polygons.clear();
+    chunk.triangles = 0;
+    for (std::uint32_t t = begin; t < end; ++t) {
+        const Vec3d c[3] = {m_cameraPositions[m_triangleIndex[3 * t]],
+                            m_cameraPositions[m_triangleIndex[3 * t + 1]],
+                            m_cameraPositions[m_triangleIndex[3 * t + 2]]};
+        // Outcodes first: most triangles are wholly inside or wholly outside one plane.
+        bool inside = true, outside = false;
+        for (int k = 0; k < 5 && !outside; ++k) {
+            int in = 0;
+            for (const Vec3d& p : c) {
+                in += planeDistance(k, p, m_near, m_sideX, m_sideY) >= 0 ? 1 : 0;
+            }
+            outside = in == 0;
+            inside = inside && in == 3;
+        }
+        if (outside) {
+            continue;
+        }
+        // The plane n·P = d of the whole source triangle, in camera space; with
+        // P = z·(x', y', 1) it gives 1/z = (n.x·x' + n.y·y' + n.z) / d, affine in (x, y).
+        const Vec3d n = glm::cross(c[1] - c[0], c[2] - c[0]);
+        const double d = glm::dot(n, c[0]);
+        if (!(std::abs(d) > 0) || !std::isfinite(d)) {
+            continue; // the plane passes through the eye: edge-on, no area on screen
+        }
+        InverseDepthPlane plane;
+        plane.a = n.x * m_film.kx / d;
+        plane.b = n.y * m_film.ky / d;
+        plane.c = (n.x * m_film.ox + n.y * m_film.oy + n.z) / d;
+        if (inside) {
+            // No clipping: the triangle's own vertices, already projected in "transform".
+            chunk.polygons.push_back({plane, t, kUnclipped, 3});
+            chunk.triangles += 1;
+            continue;
+        }
+        // Sutherland–Hodgman (#18) against each plane in turn; each plane adds at most one
+        // vertex, so 3 + 5 is room enough (no heap).
+        std::array<Vec3d, 8> bufferA, bufferB;
+        Vec3d* polygon = bufferA.data();
+        Vec3d* next = bufferB.data();
+        std::size_t size = 3;
+        std::copy(c, c + 3, polygon);
+        for (int k = 0; k < 5 && size > 0; ++k) {
+            std::size_t out = 0;
+            for (std::size_t i = 0; i < size; ++i) {
                 const Vec3d& p = polygon[i];
-                const Vec3d& q = polygon[(i + 1) % polygon.size()];
+                const Vec3d& q = polygon[(i + 1) % size];
                 const double dp = planeDistance(k, p, m_near, m_sideX, m_sideY);
                 const double dq = planeDistance(k, q, m_near, m_sideX, m_sideY);
                 if (dp >= 0) {
-                    next.push_back(p);
+                    next[out++] = p;
                 }
                 if ((dp >= 0) != (dq >= 0)) {
                     // From the endpoints in a fixed order, so the neighbour sharing this edge
@@ -125,20 +164,58 @@ void PolygonPipeline::clip(std::uint32_t t) {
                     const Vec3d& a = pFirst ? p : q;
                     const Vec3d& b = pFirst ? q : p;
                     const double da = pFirst ? dp : dq, db = pFirst ? dq : dp;
-                    next.push_back(a + (da / (da - db)) * (b - a));
+                    next[out++] = a + (da / (da - db)) * (b - a);
                 }
             }
             std::swap(polygon, next);
+            size = out;
         }
-        if (polygon.size() < 3) {
-            return;
+        if (size < 3) {
+            continue;
+        }
+        const auto first = std::uint32_t(chunk.vertices.size());
+        chunk.vertices.insert(chunk.vertices.end(), polygon, polygon + size);
+        chunk.polygons.push_back({plane, t, first, std::uint32_t(size)});
+        chunk.triangles += size - 2;
+    }
+}
+
+void PolygonPipeline::projectChunk(const Chunk& chunk, const Camera& camera) {
+    ProjectedTriangle* out = m_projected.data() + chunk.offset;
+    for (const ClippedPolygon& polygon : chunk.polygons) {
+        const std::uint32_t t = polygon.source;
+        const SceneTriangle& scene = m_triangles[t];
+        const auto emit = [&](const Vec3d& r0, const Vec3d& r1, const Vec3d& r2) {
+            out->raster[0] = r0;
+            out->raster[1] = r1;
+            out->raster[2] = r2;
+            out->invZ = polygon.plane;
+            out->source = t;
+            out->objectId = scene.objectId;
+            out->material = scene.material;
+            ++out;
+        };
+        if (polygon.first == kUnclipped) {
+            emit(m_rasterPositions[m_triangleIndex[3 * t]],
+                 m_rasterPositions[m_triangleIndex[3 * t + 1]],
+                 m_rasterPositions[m_triangleIndex[3 * t + 2]]);
+            continue;
+        }
+        // Fan-triangulated from the first vertex.
+        const Vec3d* v = &chunk.vertices[polygon.first];
+        const Vec3d r0 = camera.cameraToRaster(v[0]);
+        Vec3d previous = camera.cameraToRaster(v[1]);
+        for (std::uint32_t k = 2; k < polygon.count; ++k) {
+            const Vec3d current = camera.cameraToRaster(v[k]);
+            emit(r0, previous, current);
+            previous = current;
         }
     }
-    const auto first = std::uint32_t(m_clipVertices.size());
-    m_clipVertices.insert(m_clipVertices.end(), polygon.begin(), polygon.end());
-    m_clipPolygons.push_back(t);
-    m_clipPolygons.push_back(first);
-    m_clipPolygons.push_back(std::uint32_t(polygon.size()));
+}
+
+void PolygonPipeline::setThreads(int threads) {
+    const int n = threads > 0 ? threads : tbb::info::default_concurrency();
+    m_arena = n > 1 ? std::make_unique<tbb::task_arena>(n) : nullptr;
 }
 
 void PolygonPipeline::run(const Camera& camera, FrameStats& stats) {
@@ -151,67 +228,52 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats) {
     stats.addCount("polygons in", triangleCount);
     {
         StageTimer timer(stats, "transform");
-        m_cameraPositions.resize(m_worldPositions.size());
-        for (std::size_t i = 0; i < m_worldPositions.size(); ++i) {
-            m_cameraPositions[i] = camera.toCamera(Vec3d(m_worldPositions[i]));
-        }
+        const std::size_t vertices = m_worldPositions.size();
+        m_cameraPositions.resize(vertices);
+        m_rasterPositions.resize(vertices);
+        constexpr std::size_t kChunkVertices = 8192;
+        parallelFor((vertices + kChunkVertices - 1) / kChunkVertices, [&](std::size_t c) {
+            const std::size_t end = std::min(vertices, (c + 1) * kChunkVertices);
+            for (std::size_t i = c * kChunkVertices; i < end; ++i) {
+                const Vec3d p = camera.toCamera(Vec3d(m_worldPositions[i]));
+                m_cameraPositions[i] = p;
+                // Used only by triangles wholly in front of the near plane.
+                m_rasterPositions[i] = p.z > 0 ? camera.cameraToRaster(p) : Vec3d(0);
+            }
+        });
     }
+    const std::size_t chunks = (triangleCount + kChunkTriangles - 1) / kChunkTriangles;
     {
         StageTimer timer(stats, "clip");
-        m_clipVertices.clear();
-        m_clipPolygons.clear();
-        for (std::uint32_t t = 0; t < triangleCount; ++t) {
-            clip(t);
-        }
+        m_chunks.resize(chunks);
+        parallelFor(chunks, [&](std::size_t c) {
+            const auto begin = std::uint32_t(c * kChunkTriangles);
+            clipChunk(m_chunks[c], begin, std::min(triangleCount, begin + kChunkTriangles));
+        });
     }
     {
         StageTimer timer(stats, "project");
-        m_projected.clear();
-        for (std::size_t p = 0; p < m_clipPolygons.size(); p += 3) {
-            const std::uint32_t t = m_clipPolygons[p];
-            // The plane n·P = d of the whole source triangle, in camera space; with
-            // P = z·(x', y', 1) it gives 1/z = (n.x·x' + n.y·y' + n.z) / d, affine in (x, y).
-            const Vec3d& c0 = m_cameraPositions[m_triangleIndex[3 * t]];
-            const Vec3d& c1 = m_cameraPositions[m_triangleIndex[3 * t + 1]];
-            const Vec3d& c2 = m_cameraPositions[m_triangleIndex[3 * t + 2]];
-            const Vec3d n = glm::cross(c1 - c0, c2 - c0);
-            const double d = glm::dot(n, c0);
-            if (!(std::abs(d) > 0) || !std::isfinite(d)) {
-                continue; // the plane passes through the eye: edge-on, no area on screen
-            }
-            InverseDepthPlane plane;
-            plane.a = n.x * m_film.kx / d;
-            plane.b = n.y * m_film.ky / d;
-            plane.c = (n.x * m_film.ox + n.y * m_film.oy + n.z) / d;
-
-            const Vec3d* v = &m_clipVertices[m_clipPolygons[p + 1]];
-            const std::uint32_t count = m_clipPolygons[p + 2];
-            const Vec3d r0 = camera.cameraToRaster(v[0]);
-            Vec3d previous = camera.cameraToRaster(v[1]);
-            for (std::uint32_t k = 2; k < count; ++k) {
-                const Vec3d current = camera.cameraToRaster(v[k]);
-                ProjectedTriangle out;
-                out.raster[0] = r0;
-                out.raster[1] = previous;
-                out.raster[2] = current;
-                out.invZ = plane;
-                out.source = t;
-                out.objectId = m_triangles[t].objectId;
-                out.material = m_triangles[t].material;
-                m_projected.push_back(out);
-                previous = current;
-            }
+        // Each chunk's place in the output: a prefix sum of the counts, so the order is the
+        // serial one whatever the threads.
+        std::size_t total = 0;
+        for (Chunk& chunk : m_chunks) {
+            chunk.offset = total;
+            total += chunk.triangles;
         }
+        m_projected.resize(total);
+        parallelFor(chunks, [&](std::size_t c) { projectChunk(m_chunks[c], camera); });
     }
     stats.addCount("polygons after clip", m_projected.size());
 }
 
 std::uint64_t PolygonPipeline::frameBytes() const {
-    return m_cameraPositions.capacity() * sizeof(Vec3d) +
-           m_clipVertices.capacity() * sizeof(Vec3d) +
-           m_clipPolygons.capacity() * sizeof(std::uint32_t) +
-           m_projected.capacity() * sizeof(ProjectedTriangle) +
-           (m_scratchA.capacity() + m_scratchB.capacity()) * sizeof(Vec3d);
+    std::uint64_t chunks = m_chunks.capacity() * sizeof(Chunk);
+    for (const Chunk& chunk : m_chunks) {
+        chunks += chunk.vertices.capacity() * sizeof(Vec3d) +
+                  chunk.polygons.capacity() * sizeof(ClippedPolygon);
+    }
+    return (m_cameraPositions.capacity() + m_rasterPositions.capacity()) * sizeof(Vec3d) + chunks +
+           m_projected.capacity() * sizeof(ProjectedTriangle);
 }
 
 } // namespace sightline

@@ -26,13 +26,23 @@
 // Counters: "polygons in" (scene triangles), "polygons after clip" (projected triangles).
 // All arrays are kept between frames: after the first frame, run() allocates only when a
 // frame needs more room than any before it.
+//
+// With setThreads(n > 1) the three stages run in parallel over fixed chunks of triangles (and
+// of vertices for the transform): each chunk clips into its own arrays and counts its output
+// triangles; a prefix sum of those counts gives each chunk its place in triangles(), so the
+// output is the serial one, in the same order, for any thread count. A vertex's raster position
+// is computed once in "transform" (one division per vertex, not per triangle corner) and used
+// for every unclipped corner: the same cameraToRaster of the same point, so the same bits.
 #pragma once
 
 #include "core/math/Camera.h"
 #include "core/render/Renderer.h"
 #include "hsr/ScenePolygons.h"
 
+#include <tbb/task_arena.h>
+
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace sightline {
@@ -80,6 +90,8 @@ class PolygonPipeline {
 public:
     // Tessellates the scene with `policy` (the same polygons export-mesh writes).
     void setScene(const Scene& scene, const TessellationPolicy& policy);
+    // Threads for run()'s stages (≤ 0: every hardware thread); 1 (the default) runs inline.
+    void setThreads(int threads);
 
     // The three stages for one frame; the result stays valid until the next run/setScene.
     void run(const Camera& camera, FrameStats& stats);
@@ -92,7 +104,28 @@ public:
     std::uint64_t frameBytes() const;
 
 private:
-    void clip(std::uint32_t t);
+    // One clipped polygon of a chunk: `first` into the chunk's vertices, or kUnclipped when the
+    // triangle is wholly inside and its own three vertices are used.
+    struct ClippedPolygon {
+        InverseDepthPlane plane; // of the whole source triangle
+        std::uint32_t source, first, count;
+    };
+    static constexpr std::uint32_t kUnclipped = ~std::uint32_t(0);
+    struct Chunk {
+        std::vector<Vec3d> vertices;
+        std::vector<ClippedPolygon> polygons;
+        std::size_t triangles = 0; // projected triangles this chunk emits
+        std::size_t offset = 0;    // where they start in m_projected
+    };
+    // Chunks of this many triangles: the unit of parallel work (the output does not depend on
+    // it).
+    static constexpr std::uint32_t kChunkTriangles = 4096;
+
+    void clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t end) const;
+    void projectChunk(const Chunk& chunk, const Camera& camera);
+    // body(i) for i in [0, count), in parallel on the arena when there is one.
+    template <class Body>
+    void parallelFor(std::size_t count, const Body& body);
 
     std::vector<Vec3f> m_worldPositions;        // all vertices of all objects
     std::vector<std::uint32_t> m_triangleIndex; // 3 per triangle, into m_worldPositions
@@ -101,10 +134,10 @@ private:
 
     // Per frame, reused.
     std::vector<Vec3d> m_cameraPositions;
-    std::vector<Vec3d> m_clipVertices;         // clipped polygons (camera space), concatenated
-    std::vector<std::uint32_t> m_clipPolygons; // per polygon: source triangle, first, count
+    std::vector<Vec3d> m_rasterPositions; // cameraToRaster of each; used only where z > near
+    std::vector<Chunk> m_chunks;
     std::vector<ProjectedTriangle> m_projected;
-    std::vector<Vec3d> m_scratchA, m_scratchB;
+    std::unique_ptr<tbb::task_arena> m_arena; // null: run inline
     FilmMapping m_film;
     int m_width = 1, m_height = 1;
     double m_sideX = 1, m_sideY = 1; // guard-band planes |x| <= sideX·z, |y| <= sideY·z

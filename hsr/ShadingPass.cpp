@@ -23,12 +23,14 @@ void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
         m_shadowMap.setScene(scene, policy, m_options.shadowResolution);
     }
     m_tiles = std::make_unique<TileScheduler>(settings.threads, settings.tileSize);
+    m_vertexTiles = std::make_unique<TileScheduler>(settings.threads, 1024);
 }
 
 std::uint64_t ShadingPass::bytes() const {
     return m_frames.capacity() * sizeof(BarycentricFrame) +
            m_vertexColors.capacity() * sizeof(Vec3f) + m_transparentTriangle.capacity() +
-           m_transparency.bytes() + (m_options.shadows ? m_shadowMap.bytes() : 0);
+           m_shown.capacity() + m_transparency.bytes() +
+           (m_options.shadows ? m_shadowMap.bytes() : 0);
 }
 
 void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
@@ -91,10 +93,41 @@ Vec3f ShadingPass::illuminate(const ShadingMaterial& m, const Vec3d& p, const Fa
     return rgb;
 }
 
+void ShadingPass::markShown(const PolygonPipeline& pipeline, const VisibilityBuffer& visible) {
+    // The scene triangles some pixel shows (the nearest surface or a transparent piece in front
+    // of it): only their vertex colours are ever read. Several pixels may mark the same
+    // triangle: the same value, atomically.
+    m_shown.assign(pipeline.sceneTriangles().size(), 0);
+    const std::vector<ProjectedTriangle>& projected = pipeline.triangles();
+    const auto mark = [&](std::uint32_t t) {
+        std::atomic_ref<std::uint8_t>(m_shown[projected[t].source])
+            .store(1, std::memory_order_relaxed);
+    };
+    const auto body = [&](const Tile& tile) {
+        for (int y = tile.y0; y < tile.y1; ++y) {
+            std::uint32_t last = VisibilityBuffer::kNone;
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                const std::uint32_t t = visible.triangle(x, y);
+                if (t != VisibilityBuffer::kNone && t != last) {
+                    mark(t);
+                }
+                last = t;
+                if (m_anyTransparent) {
+                    for (const TransparentFragment& piece : m_transparency.at(x, y)) {
+                        mark(piece.triangle);
+                    }
+                }
+            }
+        }
+    };
+    m_tiles->run(visible.width(), visible.height(), std::cref(body));
+}
+
 void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& eye,
                                 FrameStats& stats) {
     // #38: the model at each vertex of each triangle, with that vertex's normal, seen from the
-    // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel).
+    // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel),
+    // and only for the triangles some pixel shows (markShown): in a dense scene most are hidden.
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
     m_vertexColors.resize(3 * triangles.size());
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
@@ -103,6 +136,9 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& ey
     const auto body = [&](const Tile& tile) {
         std::uint64_t tileLookups = 0, tileBlocked = 0;
         for (int t = tile.x0; t < tile.x1; ++t) {
+            if (m_shown[std::size_t(t)] == 0) {
+                continue;
+            }
             const SceneTriangle& tri = triangles[std::size_t(t)];
             const ShadingMaterial& m = m_shading.materials()[std::size_t(tri.material)];
             for (int k = 0; k < 3; ++k) {
@@ -116,10 +152,64 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& ey
         lookups += tileLookups;
         blocked += tileBlocked;
     };
-    m_tiles->run(count, 1, std::cref(body));
+    // Tiles of 1024 triangles: the tile scheduler's own (pixel) tile size is too fine a grain
+    // for a list of triangles most of which are skipped.
+    m_vertexTiles->run(count, 1, std::cref(body));
     if (m_options.shadows) {
         stats.addCount("shadow lookups", lookups);
         stats.addCount("shadow lookups blocked", blocked);
+    }
+}
+
+void ShadingPass::shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipeline,
+                                   const VisibilityBuffer& visible, Framebuffer& target) const {
+    // #38 without transparent pieces: per pixel only the barycentric mix of the three vertex
+    // colours and the interpolated normal (the N channel). The arithmetic is shade()'s
+    // `surface` for Gouraud, term by term, so the image is the same; what is hoisted is the
+    // per-triangle look-up, done once per run of pixels showing the same triangle.
+    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    const std::vector<ProjectedTriangle>& projected = pipeline.triangles();
+    const FilmMapping& film = pipeline.film();
+    const Vec3f forward(film.forward);
+    const Vec3f background = m_shading.background();
+    const std::uint32_t* ids = visible.trianglePlane().data();
+    const float* depths = visible.depthPlane().data();
+    const auto width = std::size_t(visible.width());
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const std::size_t row = std::size_t(y) * width;
+        std::uint32_t current = VisibilityBuffer::kNone;
+        const SceneTriangle* tri = nullptr;
+        const BarycentricFrame* f = nullptr;
+        const Vec3f* c = nullptr;
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const std::uint32_t t = ids[row + std::size_t(x)];
+            if (t == VisibilityBuffer::kNone) {
+                target.setMiss(x, y, background);
+                continue;
+            }
+            if (t != current) {
+                current = t;
+                const std::uint32_t s = projected[t].source;
+                tri = &triangles[s];
+                f = &m_frames[s];
+                c = &m_vertexColors[3 * std::size_t(s)];
+            }
+            const float z = depths[row + std::size_t(x)];
+            const Vec3d p = film.worldPoint(x + 0.5, y + 0.5, double(z));
+            const Vec3f dir = normalizedOr(Vec3f(p - film.eye), forward);
+            const double b1 = glm::dot(f->g1, p - f->origin);
+            const double b2 = glm::dot(f->g2, p - f->origin);
+            const float w[3] = {float(1.0 - b1 - b2), float(b1), float(b2)};
+            const Vec3f interpolated =
+                w[0] * tri->normal[0] + w[1] * tri->normal[1] + w[2] * tri->normal[2];
+            const FacedNormals n = faceNormals(tri->faceNormal, interpolated, dir);
+            const Vec3f rgb = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+            if (tri->objectId == 0) {
+                target.setMiss(x, y, background);
+            } else {
+                target.setHit(x, y, rgb, z, n.normal, tri->objectId);
+            }
+        }
     }
 }
 
@@ -140,6 +230,7 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
     }
     const FilmMapping& film = pipeline.film();
     if (m_options.mode == ShadingMode::Gouraud) {
+        markShown(pipeline, visible);
         shadeVertices(pipeline, film.eye, stats);
     }
     target.resize(visible.width(), visible.height());
@@ -173,7 +264,12 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
         return w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
     };
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
+    const bool gouraudOnly = m_options.mode == ShadingMode::Gouraud && !m_anyTransparent;
     const auto pixels = [&](const Tile& tile) {
+        if (gouraudOnly) {
+            shadeGouraudTile(tile, pipeline, visible, target);
+            return;
+        }
         std::uint64_t tileLookups = 0, tileBlocked = 0;
         for (int y = tile.y0; y < tile.y1; ++y) {
             for (int x = tile.x0; x < tile.x1; ++x) {

@@ -7,7 +7,8 @@
 //  - flat (#37 with the face normal): the model at each pixel's world point, n the polygon's
 //    face normal;
 //  - gouraud (#38): the model at the three vertices of each triangle with their vertex normals,
-//    once per frame, and the three colours interpolated over the triangle;
+//    once per frame (for the triangles some pixel shows), and the three colours interpolated
+//    over the triangle;
 //  - phong (#39): the vertex normals interpolated at each pixel, the model there.
 // Interpolation uses the barycentrics of the pixel's world point in the scene triangle — the
 // ones a ray hit at that point has, so perspective-correct (for a triangle facing the eye they
@@ -83,6 +84,9 @@ private:
     // #37 at world point p with unit normals facing the eye; `view` points to the eye.
     Vec3f illuminate(const ShadingMaterial& m, const Vec3d& p, const FacedNormals& n,
                      const Vec3f& view, std::uint64_t& lookups, std::uint64_t& blocked) const;
+    void shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipeline,
+                          const VisibilityBuffer& visible, Framebuffer& target) const;
+    void markShown(const PolygonPipeline& pipeline, const VisibilityBuffer& visible);
     void shadeVertices(const PolygonPipeline& pipeline, const Vec3d& eye, FrameStats& stats);
     void prepareScene(const PolygonPipeline& pipeline);
     // #42's transparency coefficient of a surface with this unit shading normal.
@@ -95,10 +99,12 @@ private:
     std::vector<Vec3f> m_vertexColors;               // gouraud: 3 per scene triangle, per frame
     std::vector<std::uint8_t> m_transparentMaterial; // per scene material
     std::vector<std::uint8_t> m_transparentTriangle; // per scene triangle
+    std::vector<std::uint8_t> m_shown; // gouraud: per scene triangle, whether a pixel shows it
     bool m_anyTransparent = false;
     TransparencyBuffer m_transparency;
     std::optional<std::array<double, 4>> m_section;
     std::unique_ptr<TileScheduler> m_tiles;
+    std::unique_ptr<TileScheduler> m_vertexTiles; // over scene triangles, for shadeVertices
 };
 
 } // namespace sightline

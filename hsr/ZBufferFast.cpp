@@ -22,6 +22,7 @@ ZBufferFastRenderer::ZBufferFastRenderer(ZBufferFastOptions options) : m_options
 
 void ZBufferFastRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_pipeline.setScene(scene, m_options.tessellation);
+    m_pipeline.setThreads(settings.threads); // the same triangles, in the same order, for any
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
     m_threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
     m_arena = std::make_unique<tbb::task_arena>(m_threads);
