@@ -53,6 +53,7 @@ void PolygonPipeline::setScene(const Scene& scene, const TessellationPolicy& pol
     m_cameraPositions.reserve(m_worldPositions.size());
     m_rasterPositions.reserve(m_worldPositions.size());
     m_projected.reserve(m_triangles.size());
+    m_sources.reserve(m_triangles.size());
     Box3d around = scene.boundedExtent();
     around.expand(scene.camera.eye);
     const double size = glm::length(around.extent());
@@ -182,6 +183,7 @@ void PolygonPipeline::clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t
 
 void PolygonPipeline::projectChunk(const Chunk& chunk, const Camera& camera) {
     ProjectedTriangle* out = m_projected.data() + chunk.offset;
+    std::uint32_t* source = m_sources.data() + chunk.offset;
     for (const ClippedPolygon& polygon : chunk.polygons) {
         const std::uint32_t t = polygon.source;
         const SceneTriangle& scene = m_triangles[t];
@@ -194,6 +196,7 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, const Camera& camera) {
             out->objectId = scene.objectId;
             out->material = scene.material;
             ++out;
+            *source++ = t;
         };
         if (polygon.first == kUnclipped) {
             emit(m_rasterPositions[m_triangleIndex[3 * t]],
@@ -261,6 +264,7 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats) {
             total += chunk.triangles;
         }
         m_projected.resize(total);
+        m_sources.resize(total);
         parallelFor(chunks, [&](std::size_t c) { projectChunk(m_chunks[c], camera); });
     }
     stats.addCount("polygons after clip", m_projected.size());

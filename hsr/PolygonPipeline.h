@@ -99,6 +99,8 @@ public:
     const std::vector<SceneTriangle>& sceneTriangles() const { return m_triangles; }
     const FilmMapping& film() const { return m_film; }
     const std::vector<ProjectedTriangle>& triangles() const { return m_projected; }
+    // triangles()[i].source for every i, packed: what a per-pixel look-up needs.
+    const std::vector<std::uint32_t>& sources() const { return m_sources; }
     double nearDistance() const { return m_near; }
     // The bytes the per-frame arrays hold (for FrameStats::peakBytes).
     std::uint64_t frameBytes() const;
@@ -137,6 +139,7 @@ private:
     std::vector<Vec3d> m_rasterPositions; // cameraToRaster of each; used only where z > near
     std::vector<Chunk> m_chunks;
     std::vector<ProjectedTriangle> m_projected;
+    std::vector<std::uint32_t> m_sources;
     std::unique_ptr<tbb::task_arena> m_arena; // null: run inline
     FilmMapping m_film;
     int m_width = 1, m_height = 1;

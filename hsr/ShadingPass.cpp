@@ -8,12 +8,13 @@
 
 namespace sightline {
 
+constexpr int kMinShadingTile = 64;
+
 void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
                            const ShadingOptions& options, const TessellationPolicy& policy) {
     m_options = options;
     m_shading = SceneShading(scene);
     m_frames.clear();
-    m_vertexColors.clear();
     m_transparentTriangle.clear();
     m_transparentMaterial.clear();
     for (const ShadingMaterial& m : m_shading.materials()) {
@@ -22,13 +23,15 @@ void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
     if (m_options.shadows) {
         m_shadowMap.setScene(scene, policy, m_options.shadowResolution);
     }
-    m_tiles = std::make_unique<TileScheduler>(settings.threads, settings.tileSize);
+    // Tiles of at least 64 pixels a side: a pixel's shading is independent of the tiling, and
+    // smaller tiles cost more in scheduling and partial cache lines than they balance.
+    m_tiles = std::make_unique<TileScheduler>(settings.threads,
+                                              std::max(settings.tileSize, kMinShadingTile));
     m_vertexTiles = std::make_unique<TileScheduler>(settings.threads, 1024);
 }
 
 std::uint64_t ShadingPass::bytes() const {
-    return m_frames.capacity() * sizeof(BarycentricFrame) +
-           m_vertexColors.capacity() * sizeof(Vec3f) + m_transparentTriangle.capacity() +
+    return m_frames.capacity() * sizeof(BarycentricFrame) + m_transparentTriangle.capacity() +
            m_shown.capacity() + m_transparency.bytes() +
            (m_options.shadows ? m_shadowMap.bytes() : 0);
 }
@@ -47,7 +50,16 @@ void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
         const Vec3d n = glm::cross(e1, e2);
         const double n2 = glm::dot(n, n);
         const double inv = n2 > 0 ? 1.0 / n2 : 0.0;
-        m_frames[t] = {v0, glm::cross(e2, n) * inv, glm::cross(n, e1) * inv};
+        BarycentricFrame& f = m_frames[t];
+        f.origin = v0;
+        f.g1 = glm::cross(e2, n) * inv;
+        f.g2 = glm::cross(n, e1) * inv;
+        for (int k = 0; k < 3; ++k) {
+            f.color[k] = Vec3f(0);
+            f.normal[k] = triangles[t].normal[k];
+        }
+        f.faceNormal = triangles[t].faceNormal;
+        f.objectId = triangles[t].objectId;
         m_transparentTriangle[t] = m_transparentMaterial[std::size_t(triangles[t].material)];
         m_anyTransparent = m_anyTransparent || m_transparentTriangle[t] != 0;
     }
@@ -98,10 +110,9 @@ void ShadingPass::markShown(const PolygonPipeline& pipeline, const VisibilityBuf
     // of it): only their vertex colours are ever read. Several pixels may mark the same
     // triangle: the same value, atomically.
     m_shown.assign(pipeline.sceneTriangles().size(), 0);
-    const std::vector<ProjectedTriangle>& projected = pipeline.triangles();
+    const std::uint32_t* sources = pipeline.sources().data();
     const auto mark = [&](std::uint32_t t) {
-        std::atomic_ref<std::uint8_t>(m_shown[projected[t].source])
-            .store(1, std::memory_order_relaxed);
+        std::atomic_ref<std::uint8_t>(m_shown[sources[t]]).store(1, std::memory_order_relaxed);
     };
     const auto body = [&](const Tile& tile) {
         for (int y = tile.y0; y < tile.y1; ++y) {
@@ -129,7 +140,6 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& ey
     // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel),
     // and only for the triangles some pixel shows (markShown): in a dense scene most are hidden.
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
-    m_vertexColors.resize(3 * triangles.size());
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
     const int count = int(triangles.size());
     // std::cref: a std::function holding a reference_wrapper does not allocate.
@@ -145,7 +155,7 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& ey
                 const Vec3d p(tri.position[k]);
                 const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
                 const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
-                m_vertexColors[3 * std::size_t(t) + std::size_t(k)] =
+                m_frames[std::size_t(t)].color[k] =
                     illuminate(m, p, n, -dir, tileLookups, tileBlocked);
             }
         }
@@ -167,8 +177,7 @@ void ShadingPass::shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipe
     // colours and the interpolated normal (the N channel). The arithmetic is shade()'s
     // `surface` for Gouraud, term by term, so the image is the same; what is hoisted is the
     // per-triangle look-up, done once per run of pixels showing the same triangle.
-    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
-    const std::vector<ProjectedTriangle>& projected = pipeline.triangles();
+    const std::uint32_t* sources = pipeline.sources().data();
     const FilmMapping& film = pipeline.film();
     const Vec3f forward(film.forward);
     const Vec3f background = m_shading.background();
@@ -178,9 +187,7 @@ void ShadingPass::shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipe
     for (int y = tile.y0; y < tile.y1; ++y) {
         const std::size_t row = std::size_t(y) * width;
         std::uint32_t current = VisibilityBuffer::kNone;
-        const SceneTriangle* tri = nullptr;
         const BarycentricFrame* f = nullptr;
-        const Vec3f* c = nullptr;
         for (int x = tile.x0; x < tile.x1; ++x) {
             const std::uint32_t t = ids[row + std::size_t(x)];
             if (t == VisibilityBuffer::kNone) {
@@ -189,10 +196,7 @@ void ShadingPass::shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipe
             }
             if (t != current) {
                 current = t;
-                const std::uint32_t s = projected[t].source;
-                tri = &triangles[s];
-                f = &m_frames[s];
-                c = &m_vertexColors[3 * std::size_t(s)];
+                f = &m_frames[sources[t]];
             }
             const float z = depths[row + std::size_t(x)];
             const Vec3d p = film.worldPoint(x + 0.5, y + 0.5, double(z));
@@ -201,13 +205,13 @@ void ShadingPass::shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipe
             const double b2 = glm::dot(f->g2, p - f->origin);
             const float w[3] = {float(1.0 - b1 - b2), float(b1), float(b2)};
             const Vec3f interpolated =
-                w[0] * tri->normal[0] + w[1] * tri->normal[1] + w[2] * tri->normal[2];
-            const FacedNormals n = faceNormals(tri->faceNormal, interpolated, dir);
-            const Vec3f rgb = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
-            if (tri->objectId == 0) {
+                w[0] * f->normal[0] + w[1] * f->normal[1] + w[2] * f->normal[2];
+            const FacedNormals n = faceNormals(f->faceNormal, interpolated, dir);
+            const Vec3f rgb = w[0] * f->color[0] + w[1] * f->color[1] + w[2] * f->color[2];
+            if (f->objectId == 0) {
                 target.setMiss(x, y, background);
             } else {
-                target.setHit(x, y, rgb, z, n.normal, tri->objectId);
+                target.setHit(x, y, rgb, z, n.normal, f->objectId);
             }
         }
     }
@@ -260,7 +264,7 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
         if (m_options.mode == ShadingMode::Phong) {
             return illuminate(m, p, n, -dir, tileLookups, tileBlocked);
         }
-        const Vec3f* c = &m_vertexColors[3 * std::size_t(s)];
+        const Vec3f* c = f.color;
         return w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
     };
     std::atomic<std::uint64_t> lookups{0}, blocked{0};

@@ -77,9 +77,14 @@ public:
     std::uint64_t bytes() const;
 
 private:
-    // Barycentrics of a world point p in scene triangle t: b1 = g1·(p − v0), b2 = g2·(p − v0).
+    // Barycentrics of a world point p in scene triangle t: b1 = g1·(p − v0), b2 = g2·(p − v0);
+    // with what the Gouraud pixel loop reads of the triangle, so a pixel touches one record.
     struct BarycentricFrame {
         Vec3d origin{0}, g1{0}, g2{0};
+        Vec3f color[3];         // gouraud: the vertex colours, per frame (shown triangles only)
+        Vec3f normal[3];        // = the SceneTriangle's
+        Vec3f faceNormal{0};    // = the SceneTriangle's
+        std::uint32_t objectId; // = the SceneTriangle's
     };
     // #37 at world point p with unit normals facing the eye; `view` points to the eye.
     Vec3f illuminate(const ShadingMaterial& m, const Vec3d& p, const FacedNormals& n,
@@ -96,7 +101,6 @@ private:
     SceneShading m_shading;
     ShadowMap m_shadowMap;
     std::vector<BarycentricFrame> m_frames;          // per scene triangle, built at the first frame
-    std::vector<Vec3f> m_vertexColors;               // gouraud: 3 per scene triangle, per frame
     std::vector<std::uint8_t> m_transparentMaterial; // per scene material
     std::vector<std::uint8_t> m_transparentTriangle; // per scene triangle
     std::vector<std::uint8_t> m_shown; // gouraud: per scene triangle, whether a pixel shows it
