@@ -51,7 +51,6 @@ void PolygonPipeline::setScene(const Scene& scene, const TessellationPolicy& pol
     // Room for a frame where every triangle passes unclipped, so the first frame does not grow
     // the arrays step by step (clipping can still need more: up to 8 vertices a triangle).
     m_cameraPositions.reserve(m_worldPositions.size());
-    m_rasterPositions.reserve(m_worldPositions.size());
     m_projected.reserve(m_triangles.size());
     m_sources.reserve(m_triangles.size());
     Box3d around = scene.boundedExtent();
@@ -136,7 +135,7 @@ void PolygonPipeline::clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t
         plane.b = n.y * m_film.ky / d;
         plane.c = (n.x * m_film.ox + n.y * m_film.oy + n.z) / d;
         if (inside) {
-            // No clipping: the triangle's own vertices, already projected in "transform".
+            // No clipping: the triangle's own three vertices, no copy.
             chunk.polygons.push_back({plane, t, kUnclipped, 3});
             chunk.triangles += 1;
             continue;
@@ -199,9 +198,9 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, const Camera& camera) {
             *source++ = t;
         };
         if (polygon.first == kUnclipped) {
-            emit(m_rasterPositions[m_triangleIndex[3 * t]],
-                 m_rasterPositions[m_triangleIndex[3 * t + 1]],
-                 m_rasterPositions[m_triangleIndex[3 * t + 2]]);
+            emit(camera.cameraToRaster(m_cameraPositions[m_triangleIndex[3 * t]]),
+                 camera.cameraToRaster(m_cameraPositions[m_triangleIndex[3 * t + 1]]),
+                 camera.cameraToRaster(m_cameraPositions[m_triangleIndex[3 * t + 2]]));
             continue;
         }
         // Fan-triangulated from the first vertex.
@@ -233,15 +232,11 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats) {
         StageTimer timer(stats, "transform");
         const std::size_t vertices = m_worldPositions.size();
         m_cameraPositions.resize(vertices);
-        m_rasterPositions.resize(vertices);
         constexpr std::size_t kChunkVertices = 8192;
         parallelFor((vertices + kChunkVertices - 1) / kChunkVertices, [&](std::size_t c) {
             const std::size_t end = std::min(vertices, (c + 1) * kChunkVertices);
             for (std::size_t i = c * kChunkVertices; i < end; ++i) {
-                const Vec3d p = camera.toCamera(Vec3d(m_worldPositions[i]));
-                m_cameraPositions[i] = p;
-                // Used only by triangles wholly in front of the near plane.
-                m_rasterPositions[i] = p.z > 0 ? camera.cameraToRaster(p) : Vec3d(0);
+                m_cameraPositions[i] = camera.toCamera(Vec3d(m_worldPositions[i]));
             }
         });
     }
@@ -276,7 +271,7 @@ std::uint64_t PolygonPipeline::frameBytes() const {
         chunks += chunk.vertices.capacity() * sizeof(Vec3d) +
                   chunk.polygons.capacity() * sizeof(ClippedPolygon);
     }
-    return (m_cameraPositions.capacity() + m_rasterPositions.capacity()) * sizeof(Vec3d) + chunks +
+    return m_cameraPositions.capacity() * sizeof(Vec3d) + chunks +
            m_projected.capacity() * sizeof(ProjectedTriangle);
 }
 

@@ -30,9 +30,10 @@
 // With setThreads(n > 1) the three stages run in parallel over fixed chunks of triangles (and
 // of vertices for the transform): each chunk clips into its own arrays and counts its output
 // triangles; a prefix sum of those counts gives each chunk its place in triangles(), so the
-// output is the serial one, in the same order, for any thread count. A vertex's raster position
-// is computed once in "transform" (one division per vertex, not per triangle corner) and used
-// for every unclipped corner: the same cameraToRaster of the same point, so the same bits.
+// output is the serial one, in the same order, for any thread count. A triangle wholly inside
+// is projected from its own camera-space vertices, not copied first. (Projecting each vertex
+// once in "transform" instead was measured slower on the 1M-triangle soup, whose triangles
+// share no vertices: the extra array costs more memory traffic than the divisions it saves.)
 #pragma once
 
 #include "core/math/Camera.h"
@@ -136,7 +137,6 @@ private:
 
     // Per frame, reused.
     std::vector<Vec3d> m_cameraPositions;
-    std::vector<Vec3d> m_rasterPositions; // cameraToRaster of each; used only where z > near
     std::vector<Chunk> m_chunks;
     std::vector<ProjectedTriangle> m_projected;
     std::vector<std::uint32_t> m_sources;
