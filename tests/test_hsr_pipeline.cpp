@@ -200,5 +200,60 @@ TEST(HsrPipeline, PerFrameArraysDoNotGrowAfterTheFirstFrame) {
     EXPECT_GT(bytes, 0u);
 }
 
+// The parallel stages (setThreads) against the serial pipeline: for any thread count the same
+// projected triangles, bit for bit and in the scene's order (sources never decrease), on a
+// scene of many chunks, seen whole and from close up (where side and near planes clip).
+TEST(HsrPipeline, ParallelStagesGiveTheSerialTrianglesInOrder) {
+    const Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
+    int cases = 0;
+    for (const double closeness : {1.0, 0.08}) {
+        SCOPED_TRACE(closeness);
+        CameraDesc desc = scene.camera;
+        desc.eye = desc.lookAt + closeness * (desc.eye - desc.lookAt);
+        const Camera camera(desc, 320, 240);
+        PolygonPipeline serial;
+        serial.setScene(scene, {});
+        FrameStats stats;
+        serial.run(camera, stats);
+        const std::vector<ProjectedTriangle>& expected = serial.triangles();
+        ASSERT_GT(serial.sceneTriangles().size(), 20000u); // several chunks
+        ASSERT_GT(expected.size(), 1000u);
+        std::size_t pieces = 0; // fan triangles beyond the first of a clipped source
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+            ASSERT_EQ(serial.sources()[i], expected[i].source);
+            if (i > 0) {
+                ASSERT_LE(expected[i - 1].source, expected[i].source);
+                pieces += expected[i - 1].source == expected[i].source ? 1 : 0;
+            }
+        }
+        if (closeness < 1.0) {
+            EXPECT_GT(pieces, 0u);                                      // some were clipped
+            EXPECT_LT(expected.size(), serial.sceneTriangles().size()); // some culled
+        }
+        for (const int threads : {2, 3, 0}) {
+            PolygonPipeline parallel;
+            parallel.setScene(scene, {});
+            parallel.setThreads(threads);
+            FrameStats parallelStats;
+            parallel.run(camera, parallelStats);
+            const std::vector<ProjectedTriangle>& got = parallel.triangles();
+            ASSERT_EQ(got.size(), expected.size()) << threads;
+            for (std::size_t i = 0; i < got.size(); ++i) {
+                ASSERT_EQ(got[i].source, expected[i].source) << i;
+                ASSERT_EQ(parallel.sources()[i], expected[i].source) << i;
+                for (int k = 0; k < 3; ++k) {
+                    ASSERT_EQ(got[i].raster[k], expected[i].raster[k]) << i;
+                }
+                ASSERT_EQ(got[i].invZ.a, expected[i].invZ.a);
+                ASSERT_EQ(got[i].invZ.b, expected[i].invZ.b);
+                ASSERT_EQ(got[i].invZ.c, expected[i].invZ.c);
+                ASSERT_EQ(got[i].objectId, expected[i].objectId);
+            }
+            ++cases;
+        }
+    }
+    EXPECT_EQ(cases, 6);
+}
+
 } // namespace
 } // namespace sightline
