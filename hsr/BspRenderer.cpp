@@ -13,6 +13,7 @@ void BspRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     source.setScene(scene, m_options.tessellation);
     m_tree.build(source.sceneTriangles());
     m_pipeline.setTriangles(scene, m_tree.fragments());
+    m_pipeline.setThreads(settings.threads); // the same triangles, in order, for any count
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
     m_order.reserve(m_tree.nodes().size());
     m_stack.reserve(2 * std::size_t(m_tree.depth()) + 2);

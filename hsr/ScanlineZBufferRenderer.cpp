@@ -15,6 +15,7 @@ ScanlineZBufferRenderer::ScanlineZBufferRenderer(ZBufferOptions options) : m_opt
 
 void ScanlineZBufferRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_pipeline.setScene(scene, m_options.tessellation);
+    m_pipeline.setThreads(settings.threads); // the same triangles, in order, for any count
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
     m_shading.setSection(m_options.section);
 }

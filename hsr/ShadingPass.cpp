@@ -8,12 +8,13 @@
 
 namespace sightline {
 
+constexpr int kMinShadingTile = 64;
+
 void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
                            const ShadingOptions& options, const TessellationPolicy& policy) {
     m_options = options;
     m_shading = SceneShading(scene);
     m_frames.clear();
-    m_vertexColors.clear();
     m_transparentTriangle.clear();
     m_transparentMaterial.clear();
     for (const ShadingMaterial& m : m_shading.materials()) {
@@ -22,13 +23,17 @@ void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
     if (m_options.shadows) {
         m_shadowMap.setScene(scene, policy, m_options.shadowResolution);
     }
-    m_tiles = std::make_unique<TileScheduler>(settings.threads, settings.tileSize);
+    // Tiles of at least 64 pixels a side: a pixel's shading is independent of the tiling, and
+    // smaller tiles cost more in scheduling and partial cache lines than they balance.
+    m_tiles = std::make_unique<TileScheduler>(settings.threads,
+                                              std::max(settings.tileSize, kMinShadingTile));
+    m_vertexTiles = std::make_unique<TileScheduler>(settings.threads, 1024);
 }
 
 std::uint64_t ShadingPass::bytes() const {
-    return m_frames.capacity() * sizeof(BarycentricFrame) +
-           m_vertexColors.capacity() * sizeof(Vec3f) + m_transparentTriangle.capacity() +
-           m_transparency.bytes() + (m_options.shadows ? m_shadowMap.bytes() : 0);
+    return m_frames.capacity() * sizeof(BarycentricFrame) + m_transparentTriangle.capacity() +
+           m_shown.capacity() + m_transparency.bytes() +
+           (m_options.shadows ? m_shadowMap.bytes() : 0);
 }
 
 void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
@@ -45,7 +50,16 @@ void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
         const Vec3d n = glm::cross(e1, e2);
         const double n2 = glm::dot(n, n);
         const double inv = n2 > 0 ? 1.0 / n2 : 0.0;
-        m_frames[t] = {v0, glm::cross(e2, n) * inv, glm::cross(n, e1) * inv};
+        BarycentricFrame& f = m_frames[t];
+        f.origin = v0;
+        f.g1 = glm::cross(e2, n) * inv;
+        f.g2 = glm::cross(n, e1) * inv;
+        for (int k = 0; k < 3; ++k) {
+            f.color[k] = Vec3f(0);
+            f.normal[k] = triangles[t].normal[k];
+        }
+        f.faceNormal = triangles[t].faceNormal;
+        f.objectId = triangles[t].objectId;
         m_transparentTriangle[t] = m_transparentMaterial[std::size_t(triangles[t].material)];
         m_anyTransparent = m_anyTransparent || m_transparentTriangle[t] != 0;
     }
@@ -91,35 +105,115 @@ Vec3f ShadingPass::illuminate(const ShadingMaterial& m, const Vec3d& p, const Fa
     return rgb;
 }
 
+void ShadingPass::markShown(const PolygonPipeline& pipeline, const VisibilityBuffer& visible) {
+    // The scene triangles some pixel shows (the nearest surface or a transparent piece in front
+    // of it): only their vertex colours are ever read. Several pixels may mark the same
+    // triangle: the same value, atomically.
+    m_shown.assign(pipeline.sceneTriangles().size(), 0);
+    const std::uint32_t* sources = pipeline.sources().data();
+    const auto mark = [&](std::uint32_t t) {
+        std::atomic_ref<std::uint8_t>(m_shown[sources[t]]).store(1, std::memory_order_relaxed);
+    };
+    const auto body = [&](const Tile& tile) {
+        for (int y = tile.y0; y < tile.y1; ++y) {
+            std::uint32_t last = VisibilityBuffer::kNone;
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                const std::uint32_t t = visible.triangle(x, y);
+                if (t != VisibilityBuffer::kNone && t != last) {
+                    mark(t);
+                }
+                last = t;
+                if (m_anyTransparent) {
+                    for (const TransparentFragment& piece : m_transparency.at(x, y)) {
+                        mark(piece.triangle);
+                    }
+                }
+            }
+        }
+    };
+    m_tiles->run(visible.width(), visible.height(), std::cref(body));
+}
+
 void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& eye,
                                 FrameStats& stats) {
     // #38: the model at each vertex of each triangle, with that vertex's normal, seen from the
-    // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel).
+    // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel),
+    // and only for the triangles some pixel shows (markShown): in a dense scene most are hidden.
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
-    m_vertexColors.resize(3 * triangles.size());
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
     const int count = int(triangles.size());
     // std::cref: a std::function holding a reference_wrapper does not allocate.
     const auto body = [&](const Tile& tile) {
         std::uint64_t tileLookups = 0, tileBlocked = 0;
         for (int t = tile.x0; t < tile.x1; ++t) {
+            if (m_shown[std::size_t(t)] == 0) {
+                continue;
+            }
             const SceneTriangle& tri = triangles[std::size_t(t)];
             const ShadingMaterial& m = m_shading.materials()[std::size_t(tri.material)];
             for (int k = 0; k < 3; ++k) {
                 const Vec3d p(tri.position[k]);
                 const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
                 const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
-                m_vertexColors[3 * std::size_t(t) + std::size_t(k)] =
+                m_frames[std::size_t(t)].color[k] =
                     illuminate(m, p, n, -dir, tileLookups, tileBlocked);
             }
         }
         lookups += tileLookups;
         blocked += tileBlocked;
     };
-    m_tiles->run(count, 1, std::cref(body));
+    // Tiles of 1024 triangles: the tile scheduler's own (pixel) tile size is too fine a grain
+    // for a list of triangles most of which are skipped.
+    m_vertexTiles->run(count, 1, std::cref(body));
     if (m_options.shadows) {
         stats.addCount("shadow lookups", lookups);
         stats.addCount("shadow lookups blocked", blocked);
+    }
+}
+
+void ShadingPass::shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipeline,
+                                   const VisibilityBuffer& visible, Framebuffer& target) const {
+    // #38 without transparent pieces: per pixel only the barycentric mix of the three vertex
+    // colours and the interpolated normal (the N channel). The arithmetic is shade()'s
+    // `surface` for Gouraud, term by term, so the image is the same; what is hoisted is the
+    // per-triangle look-up, done once per run of pixels showing the same triangle.
+    const std::uint32_t* sources = pipeline.sources().data();
+    const FilmMapping& film = pipeline.film();
+    const Vec3f forward(film.forward);
+    const Vec3f background = m_shading.background();
+    const std::uint32_t* ids = visible.trianglePlane().data();
+    const float* depths = visible.depthPlane().data();
+    const auto width = std::size_t(visible.width());
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const std::size_t row = std::size_t(y) * width;
+        std::uint32_t current = VisibilityBuffer::kNone;
+        const BarycentricFrame* f = nullptr;
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const std::uint32_t t = ids[row + std::size_t(x)];
+            if (t == VisibilityBuffer::kNone) {
+                target.setMiss(x, y, background);
+                continue;
+            }
+            if (t != current) {
+                current = t;
+                f = &m_frames[sources[t]];
+            }
+            const float z = depths[row + std::size_t(x)];
+            const Vec3d p = film.worldPoint(x + 0.5, y + 0.5, double(z));
+            const Vec3f dir = normalizedOr(Vec3f(p - film.eye), forward);
+            const double b1 = glm::dot(f->g1, p - f->origin);
+            const double b2 = glm::dot(f->g2, p - f->origin);
+            const float w[3] = {float(1.0 - b1 - b2), float(b1), float(b2)};
+            const Vec3f interpolated =
+                w[0] * f->normal[0] + w[1] * f->normal[1] + w[2] * f->normal[2];
+            const FacedNormals n = faceNormals(f->faceNormal, interpolated, dir);
+            const Vec3f rgb = w[0] * f->color[0] + w[1] * f->color[1] + w[2] * f->color[2];
+            if (f->objectId == 0) {
+                target.setMiss(x, y, background);
+            } else {
+                target.setHit(x, y, rgb, z, n.normal, f->objectId);
+            }
+        }
     }
 }
 
@@ -140,6 +234,7 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
     }
     const FilmMapping& film = pipeline.film();
     if (m_options.mode == ShadingMode::Gouraud) {
+        markShown(pipeline, visible);
         shadeVertices(pipeline, film.eye, stats);
     }
     target.resize(visible.width(), visible.height());
@@ -169,11 +264,16 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
         if (m_options.mode == ShadingMode::Phong) {
             return illuminate(m, p, n, -dir, tileLookups, tileBlocked);
         }
-        const Vec3f* c = &m_vertexColors[3 * std::size_t(s)];
+        const Vec3f* c = f.color;
         return w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
     };
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
+    const bool gouraudOnly = m_options.mode == ShadingMode::Gouraud && !m_anyTransparent;
     const auto pixels = [&](const Tile& tile) {
+        if (gouraudOnly) {
+            shadeGouraudTile(tile, pipeline, visible, target);
+            return;
+        }
         std::uint64_t tileLookups = 0, tileBlocked = 0;
         for (int y = tile.y0; y < tile.y1; ++y) {
             for (int x = tile.x0; x < tile.x1; ++x) {

@@ -7,7 +7,8 @@
 //  - flat (#37 with the face normal): the model at each pixel's world point, n the polygon's
 //    face normal;
 //  - gouraud (#38): the model at the three vertices of each triangle with their vertex normals,
-//    once per frame, and the three colours interpolated over the triangle;
+//    once per frame (for the triangles some pixel shows), and the three colours interpolated
+//    over the triangle;
 //  - phong (#39): the vertex normals interpolated at each pixel, the model there.
 // Interpolation uses the barycentrics of the pixel's world point in the scene triangle — the
 // ones a ray hit at that point has, so perspective-correct (for a triangle facing the eye they
@@ -76,13 +77,21 @@ public:
     std::uint64_t bytes() const;
 
 private:
-    // Barycentrics of a world point p in scene triangle t: b1 = g1·(p − v0), b2 = g2·(p − v0).
+    // Barycentrics of a world point p in scene triangle t: b1 = g1·(p − v0), b2 = g2·(p − v0);
+    // with what the Gouraud pixel loop reads of the triangle, so a pixel touches one record.
     struct BarycentricFrame {
         Vec3d origin{0}, g1{0}, g2{0};
+        Vec3f color[3];         // gouraud: the vertex colours, per frame (shown triangles only)
+        Vec3f normal[3];        // = the SceneTriangle's
+        Vec3f faceNormal{0};    // = the SceneTriangle's
+        std::uint32_t objectId; // = the SceneTriangle's
     };
     // #37 at world point p with unit normals facing the eye; `view` points to the eye.
     Vec3f illuminate(const ShadingMaterial& m, const Vec3d& p, const FacedNormals& n,
                      const Vec3f& view, std::uint64_t& lookups, std::uint64_t& blocked) const;
+    void shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipeline,
+                          const VisibilityBuffer& visible, Framebuffer& target) const;
+    void markShown(const PolygonPipeline& pipeline, const VisibilityBuffer& visible);
     void shadeVertices(const PolygonPipeline& pipeline, const Vec3d& eye, FrameStats& stats);
     void prepareScene(const PolygonPipeline& pipeline);
     // #42's transparency coefficient of a surface with this unit shading normal.
@@ -92,13 +101,14 @@ private:
     SceneShading m_shading;
     ShadowMap m_shadowMap;
     std::vector<BarycentricFrame> m_frames;          // per scene triangle, built at the first frame
-    std::vector<Vec3f> m_vertexColors;               // gouraud: 3 per scene triangle, per frame
     std::vector<std::uint8_t> m_transparentMaterial; // per scene material
     std::vector<std::uint8_t> m_transparentTriangle; // per scene triangle
+    std::vector<std::uint8_t> m_shown; // gouraud: per scene triangle, whether a pixel shows it
     bool m_anyTransparent = false;
     TransparencyBuffer m_transparency;
     std::optional<std::array<double, 4>> m_section;
     std::unique_ptr<TileScheduler> m_tiles;
+    std::unique_ptr<TileScheduler> m_vertexTiles; // over scene triangles, for shadeVertices
 };
 
 } // namespace sightline

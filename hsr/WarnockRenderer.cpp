@@ -10,6 +10,7 @@ WarnockRenderer::WarnockRenderer(WarnockOptions options) : m_options(options) {}
 
 void WarnockRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_pipeline.setScene(scene, m_options.tessellation);
+    m_pipeline.setThreads(settings.threads); // the same triangles, in order, for any count
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
 }
 

@@ -24,6 +24,7 @@ ZBufferRenderer::ZBufferRenderer(ZBufferOptions options) : m_options(options) {
 
 void ZBufferRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_pipeline.setScene(scene, m_options.tessellation);
+    m_pipeline.setThreads(settings.threads); // the same triangles, in order, for any count
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
     m_shading.setSection(m_options.section);
 }
