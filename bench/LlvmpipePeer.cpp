@@ -12,6 +12,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -239,11 +241,15 @@ struct UploadedScene {
     }
 };
 
-void setVertexPointers(const PackedVertex* base) {
+// `base`: the address of the packed vertices, or 0 when the pointers are byte offsets into the
+// bound vertex buffer (no member access through a null pointer: that is undefined).
+void setVertexPointers(std::uintptr_t base) {
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_NORMAL_ARRAY);
-    glVertexPointer(3, GL_FLOAT, sizeof(PackedVertex), base->position);
-    glNormalPointer(GL_FLOAT, sizeof(PackedVertex), base->normal);
+    glVertexPointer(3, GL_FLOAT, sizeof(PackedVertex),
+                    reinterpret_cast<const void*>(base + offsetof(PackedVertex, position)));
+    glNormalPointer(GL_FLOAT, sizeof(PackedVertex),
+                    reinterpret_cast<const void*>(base + offsetof(PackedVertex, normal)));
 }
 
 } // namespace
@@ -393,7 +399,7 @@ LlvmpipeResult runLlvmpipe(const Scene& scene, int width, int height, int thread
     const std::uint32_t* indices = packed.indices.data();
     switch (options.upload) {
     case LlvmpipeUpload::ClientArrays:
-        setVertexPointers(packed.vertices.data());
+        setVertexPointers(reinterpret_cast<std::uintptr_t>(packed.vertices.data()));
         break;
     case LlvmpipeUpload::VertexBuffer:
         glGenBuffers(2, uploaded.buffers);
@@ -404,11 +410,11 @@ LlvmpipeResult runLlvmpipe(const Scene& scene, int width, int height, int thread
         glBufferData(GL_ELEMENT_ARRAY_BUFFER,
                      GLsizeiptr(packed.indices.size() * sizeof(std::uint32_t)),
                      packed.indices.data(), GL_STATIC_DRAW);
-        setVertexPointers(nullptr); // offsets into the bound buffer
+        setVertexPointers(0); // offsets into the bound buffer
         indices = nullptr;
         break;
     case LlvmpipeUpload::DisplayList:
-        setVertexPointers(packed.vertices.data());
+        setVertexPointers(reinterpret_cast<std::uintptr_t>(packed.vertices.data()));
         uploaded.list = glGenLists(1);
         glNewList(uploaded.list, GL_COMPILE);
         drawObjects(scene, packed, indices);

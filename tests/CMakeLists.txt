@@ -11,4 +11,10 @@ target_compile_definitions(sightline_tests PRIVATE
   SIGHTLINE_EXE="$<TARGET_FILE:sightline>"
   SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sightline_tests sightline)
-gtest_discover_tests(sightline_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+if(SIGHTLINE_SANITIZE)
+  # Mesa (the llvmpipe peer) keeps allocations for the life of the process: not our leaks.
+  gtest_discover_tests(sightline_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+else()
+  gtest_discover_tests(sightline_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endif()
