@@ -2,6 +2,7 @@
 #include "hsr/ZBufferRenderer.h"
 
 #include "hsr/Coverage.h"
+#include "hsr/ScanlineSection.h"
 
 #include <chrono>
 #include <cmath>
@@ -10,16 +11,8 @@
 namespace sightline {
 
 ZBufferRenderer::ZBufferRenderer(ZBufferOptions options) : m_options(options) {
-    if (m_options.section) {
-        const auto& s = *m_options.section;
-        const double length = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-        if (!(length > 0) || !std::isfinite(length) || !std::isfinite(s[3])) {
-            throw std::invalid_argument("section plane: (a, b, c) must be finite and not zero");
-        }
-        // Unit normal, so the plane test below is a distance.
-        m_options.section =
-            std::array<double, 4>{s[0] / length, s[1] / length, s[2] / length, s[3] / length};
-    }
+    // Unit normal, so the plane test below is a distance.
+    m_options.section = ScanlineSection::normalised(m_options.section);
 }
 
 void ZBufferRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
