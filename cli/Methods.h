@@ -43,10 +43,15 @@ std::string parseZBufferPath(const std::string& text);
 void parsePolygonFlags(const std::string& section, const std::string& chordError,
                        MethodOptions& options);
 
+// What a method gives beside its image (Renderer::vectors): nothing, world-space lines
+// (`--lines` and `--svg`) or exact visible polygons (`--svg`).
+enum class VectorOutput { None, Lines, Polygons };
+
 struct MethodInfo {
     const char* name;
     const char* description;
     std::function<std::unique_ptr<Renderer>(const MethodOptions&)> create;
+    VectorOutput vectors = VectorOutput::None;
 };
 
 const std::vector<MethodInfo>& methods();

@@ -5,6 +5,7 @@
 #include "cli/ShadingFlags.h"
 #include "core/image/ExrWriter.h"
 #include "core/image/PngWriter.h"
+#include "core/image/VectorWriters.h"
 #include "core/scene/AnimationPlayer.h"
 #include "core/scene/SceneError.h"
 #include "core/scene/SceneLoader.h"
@@ -33,6 +34,8 @@ struct RenderOptions {
     std::string aovs = "all";
     bool floatColor = false;
     std::string png;
+    std::string lines; // line methods: the segments as JSON
+    std::string svg;   // methods with vectors: lines or visible polygons as SVG
     bool stats = false;
     std::string frames;     // "A-B" or "A": render frames of the animation
     std::string section;    // polygon methods: "a,b,c,d"
@@ -137,6 +140,15 @@ int runRender(const RenderOptions& o) {
     parsePolygonFlags(o.section, o.chordError, methodOptions);
     parseShadingFlags(o.shading, methodOptions);
     methodOptions.zbufferPath = parseZBufferPath(o.zbufferPath);
+    if (!o.lines.empty() && method->vectors != VectorOutput::Lines) {
+        throw InputError("--lines: method '" + o.method +
+                         "' draws no lines (the line methods: roberts, floating-horizon)");
+    }
+    if (!o.svg.empty() && method->vectors == VectorOutput::None) {
+        throw InputError("--svg: method '" + o.method +
+                         "' has no vector output (--svg: roberts, floating-horizon, "
+                         "weiler-atherton)");
+    }
     const ExrOptions exrOptions{o.floatColor, [&] {
                                     try {
                                         return AovSelection::parse(o.aovs);
@@ -179,6 +191,12 @@ int runRender(const RenderOptions& o) {
     if (!o.png.empty()) {
         checkWritable("--png", nameOf("--png", o.png, first));
     }
+    if (!o.lines.empty()) {
+        checkWritable("--lines", nameOf("--lines", o.lines, first));
+    }
+    if (!o.svg.empty()) {
+        checkWritable("--svg", nameOf("--svg", o.svg, first));
+    }
 
     RenderSettings settings;
     settings.threads = o.threads;
@@ -211,6 +229,15 @@ int runRender(const RenderOptions& o) {
         if (!pngFile.empty()) {
             writePng(pngFile, image);
         }
+        const VectorFrame* vectors = renderer->vectors();
+        const std::string linesFile = o.lines.empty() ? "" : nameOf("--lines", o.lines, frame);
+        const std::string svgFile = o.svg.empty() ? "" : nameOf("--svg", o.svg, frame);
+        if (vectors && !linesFile.empty()) {
+            writeLinesJson(linesFile, *vectors);
+        }
+        if (vectors && !svgFile.empty()) {
+            writeSvg(svgFile, *vectors, camera, player.current());
+        }
         if (animated) {
             std::printf("frame %d (t = %.4f s): %.2f ms (render %.2f ms)", frame,
                         player.timeOfFrame(frame), totalMs, stats.wallMs);
@@ -221,8 +248,12 @@ int runRender(const RenderOptions& o) {
         if (!exrFile.empty()) {
             std::printf(" -> %s", exrFile.c_str());
         }
-        if (!pngFile.empty()) {
-            std::printf("%s%s", exrFile.empty() ? " -> " : ", ", pngFile.c_str());
+        const char* sep = exrFile.empty() ? " -> " : ", ";
+        for (const std::string* extra : {&pngFile, &linesFile, &svgFile}) {
+            if (!extra->empty()) {
+                std::printf("%s%s", sep, extra->c_str());
+                sep = ", ";
+            }
         }
         std::printf("\n");
         if (o.stats) {
@@ -271,6 +302,12 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--aov", o->aovs, "channels to write: rgba,rgb,z,n,id or all");
     cmd->add_flag("--float", o->floatColor, "write R, G, B, A as 32-bit float instead of half");
     cmd->add_option("--png", o->png, "also write an sRGB PNG preview");
+    cmd->add_option("--lines", o->lines,
+                    "line methods (roberts, floating-horizon): also write the segments, visible "
+                    "and hidden, as JSON");
+    cmd->add_option("--svg", o->svg,
+                    "methods with vectors: also write the visible lines (roberts, "
+                    "floating-horizon) or the exact visible polygons (weiler-atherton) as SVG");
     cmd->add_flag("--stats", o->stats,
                   "print frame time, rays by type and Mrays/s, then the method's stages, "
                   "counters and peak bytes");

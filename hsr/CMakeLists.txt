@@ -1,7 +1,7 @@
 file(GLOB HSR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(HSR_SOURCES)
   add_library(sightline_hsr STATIC ${HSR_SOURCES})
-  target_link_libraries(sightline_hsr PUBLIC sightline::core PRIVATE sightline_warnings)
+  target_link_libraries(sightline_hsr PUBLIC sightline::core sightline::raster PRIVATE sightline_warnings)
 else()
   # No algorithms have landed here yet: an interface target keeps the layout and the links.
   add_library(sightline_hsr INTERFACE)

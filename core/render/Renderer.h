@@ -6,6 +6,7 @@
 
 #include "core/image/Framebuffer.h"
 #include "core/math/Camera.h"
+#include "core/render/VectorFrame.h"
 #include "core/scene/Scene.h"
 
 #include <array>
@@ -126,6 +127,9 @@ public:
     virtual void setScene(const Scene& scene, const RenderSettings& settings) = 0;
     // One frame into `target` (already sized to the camera's image).
     virtual void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) = 0;
+    // The last frame's vectors (core/render/VectorFrame.h), for the methods whose natural output
+    // is lines or exact polygons; nullptr for the others. Valid until the next renderFrame.
+    virtual const VectorFrame* vectors() const { return nullptr; }
 };
 
 } // namespace sightline
