@@ -1,6 +1,7 @@
 // The vector outputs every line method and Weiler–Atherton share: the `--lines` JSON, the SVG,
 // the near-plane cut and the one-pixel line image. Oracles: the camera's own projection of the
 // endpoints, hand-placed segments whose pixels and depths are known in closed form.
+#include "CliRunner.h"
 #include "TempDirTest.h"
 #include "core/image/VectorWriters.h"
 #include "hsr/LineImage.h"
@@ -179,6 +180,25 @@ TEST(LineImage, DepthIsPerspectiveCorrectAndTheNearerLineWins) {
     // Object 2 sits at film x = (1 − 0.1/1.5)·32 = 29.87: pixel 29, over object 1 on row 32.
     EXPECT_EQ(image.objectId(29, 32), 2u);
     EXPECT_FLOAT_EQ(image.depth(29, 32), 1.5f);
+}
+
+// `--lines` needs a line method and `--svg` a method with vectors: anything else is a bad flag,
+// refused before the frame is drawn, so no file of any kind appears.
+TEST_F(VectorFiles, VectorFlagsOnAMethodWithoutVectorsExitTwoAndWriteNothing) {
+    const std::string scene = std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/whitted.json";
+    const std::string exr = (dir() / "out.exr").string();
+    int cases = 0;
+    for (const char* method : {"raytrace", "zbuffer", "warnock"}) {
+        test::expectBadInput({"render", scene, "--method", method, "--width", "32", "--height",
+                              "24", "-o", exr, "--lines", (dir() / "l.json").string()},
+                             "--lines", dir());
+        test::expectBadInput({"render", scene, "--method", method, "--width", "32", "--height",
+                              "24", "-o", exr, "--svg", (dir() / "v.svg").string()},
+                             "--svg", dir());
+        cases += 2;
+    }
+    EXPECT_EQ(cases, 6);
+    EXPECT_EQ(listing(), (std::set<std::string>{"stderr.txt", "stdout.txt"}));
 }
 
 } // namespace
