@@ -2,6 +2,7 @@
 
 #include "core/scene/SceneError.h"
 #include "hsr/BspRenderer.h"
+#include "hsr/RobertsRenderer.h"
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
 #include "hsr/WarnockRenderer.h"
@@ -80,6 +81,11 @@ const std::vector<MethodInfo>& methods() {
              const ZBufferOptions z = polygonOptions(o);
              return std::make_unique<BspRenderer>(BspOptions{z.tessellation, z.shading});
          }},
+        {"roberts",
+         "#26-#28, #35 Roberts hidden lines of convex bodies (box and polyhedron only): body "
+         "matrices, back faces, edges hidden by other bodies, penetration lines (--lines, --svg)",
+         [](const MethodOptions&) { return std::make_unique<RobertsRenderer>(); },
+         VectorOutput::Lines},
     };
     return list;
 }
