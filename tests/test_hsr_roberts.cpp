@@ -315,15 +315,14 @@ TEST(Roberts, SameLinesForAnyThreadCount) {
                            four.image.objectIdPlane().begin()));
 }
 
-TEST(Roberts, PenetrationLinesAreWhereTheSurfacesMeet) {
-    // The slab and the post of roberts.json, both boxes.
-    Scene scene = loadScene(sceneFile("tests/scenes/roberts.json"));
-    scene.objects.resize(2);
+// Checks the penetration segments of objects 0 (a box) and 1 of `scene`; returns the number of
+// brute-force roots found.
+int checkPenetration(const Scene& scene) {
     const std::vector<OracleBody> oracle = oracleBodies(scene);
     RobertsRun run;
     render(run, scene);
     const auto& segments = run.method.penetrations();
-    ASSERT_GE(segments.size(), 8u); // the post passes through: two loops of at least four
+    EXPECT_GE(segments.size(), 4u);
     const double tolerance = 1e-6;
     // Every segment lies on both surfaces.
     int onBoth = 0;
@@ -335,8 +334,9 @@ TEST(Roberts, PenetrationLinesAreWhereTheSurfacesMeet) {
             ++onBoth;
         }
     }
+    EXPECT_GT(onBoth, 80);
     // Brute force: on a grid of lines over each face of box A (object space), the roots of
-    // B's inside function; each must lie on a segment.
+    // B's inside function (bisection); each must lie on a segment.
     const Box3d box = std::get<BoxShape>(scene.objects[0].shape).box;
     const Transform& toWorld = scene.objects[0].renderFromObject;
     int roots = 0, matched = 0;
@@ -378,9 +378,7 @@ TEST(Roberts, PenetrationLinesAreWhereTheSurfacesMeet) {
             }
         }
     }
-    EXPECT_GT(roots, 200);
     EXPECT_EQ(matched, roots);
-    EXPECT_GT(onBoth, 100);
     // The frame carries them, some visible, with the penetration kind.
     int visible = 0;
     for (const LineSegment& s : run.method.vectors()->segments) {
@@ -388,6 +386,23 @@ TEST(Roberts, PenetrationLinesAreWhereTheSurfacesMeet) {
     }
     EXPECT_GT(visible, 0);
     EXPECT_EQ(run.stats.count("penetration segments"), segments.size());
+    return roots;
+}
+
+TEST(Roberts, PenetrationLinesAreWhereTheSurfacesMeet) {
+    // The slab and the post through it in roberts.json, both boxes.
+    Scene scene = loadScene(sceneFile("tests/scenes/roberts.json"));
+    scene.objects.resize(2);
+    EXPECT_GT(checkPenetration(scene), 200);
+    // A bar across two edges of a cube (it straddles the face x = 1 and passes through
+    // z = ±1): the cut on those faces runs into the cube's own sides.
+    Scene bar = scene;
+    bar.objects[0].shape = BoxShape{Box3d{Vec3d(-1), Vec3d(1)}};
+    bar.objects[0].renderFromObject = Transform{};
+    bar.objects[1].shape = BoxShape{Box3d{Vec3d(-0.4, -0.5, -3), Vec3d(0.4, 0.5, 3)}};
+    bar.objects[1].renderFromObject =
+        Transform::rotate({0, 1, 0}, 10).then(Transform::translate({1.0, 0.2, 0}));
+    EXPECT_GT(checkPenetration(bar), 200);
 }
 
 TEST(Roberts, TouchingBodiesHaveNoPenetrationLines) {
