@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -220,6 +221,7 @@ void RobertsRenderer::testPenetrations(std::size_t begin, std::size_t end, const
 }
 
 void RobertsRenderer::renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) {
+    const auto start = std::chrono::steady_clock::now();
     m_frame.clear(camera.width(), camera.height());
     std::uint64_t faces = 0, backFaces = 0, edges = 0;
     {
@@ -288,6 +290,8 @@ void RobertsRenderer::renderFrame(const Camera& camera, Framebuffer& target, Fra
     stats.addCount("visible segments", visible);
     stats.peakBytes = m_frame.segments.capacity() * sizeof(LineSegment) +
                       m_w.capacity() * sizeof(double) + m_views.capacity() * sizeof(View);
+    stats.wallMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 } // namespace sightline
