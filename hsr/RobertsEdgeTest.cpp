@@ -17,8 +17,9 @@ struct Constraint {
 
 // The most planes a body of the scene format can have, plus the four bounds.
 constexpr std::size_t kMaxConstraints = 128 + 4;
-// The far bound on α. α is homogeneous: α = A is the point 1/(1 + A) of the way from the eye
-// back to the segment, so this only cuts off what lies within 1e-9 of the eye.
+// The far bound on α, needed only when the eye lies on no plane's outer side (on a face
+// plane, or inside the body). α is homogeneous: α = A is the point 1/(1 + A) of the way from the
+// eye back to the segment, so this only cuts off what lies within 1e-9 of the eye.
 constexpr double kAlphaMax = 1e9;
 
 } // namespace
@@ -30,6 +31,7 @@ HiddenInterval hiddenBySegment(std::span<const Vec4d> matrix, std::span<const do
     const Vec4d d(p2 - p1, 0.0);
     std::array<Constraint, kMaxConstraints> h;
     std::size_t n = 0;
+    bool bounded = false; // some h_j falls as α grows, so α is bounded on 0 ≤ t ≤ 1
     for (std::size_t j = 0; j < matrix.size() && n + 4 < kMaxConstraints; ++j) {
         const double p = glm::dot(s, matrix[j]) - margin;
         const double q = glm::dot(d, matrix[j]);
@@ -41,12 +43,15 @@ HiddenInterval hiddenBySegment(std::span<const Vec4d> matrix, std::span<const do
             return {};
         }
         h[n++] = {q, wj, p};
+        bounded = bounded || wj < 0;
     }
     ++counts.solved;
-    h[n++] = {1, 0, 0};          // t ≥ 0
-    h[n++] = {-1, 0, 1};         // t ≤ 1
-    h[n++] = {0, 1, 0};          // α ≥ 0
-    h[n++] = {0, -1, kAlphaMax}; // α ≤ A
+    h[n++] = {1, 0, 0};  // t ≥ 0
+    h[n++] = {-1, 0, 1}; // t ≤ 1
+    h[n++] = {0, 1, 0};  // α ≥ 0
+    if (!bounded) {
+        h[n++] = {0, -1, kAlphaMax}; // α ≤ A: only where no plane bounds α already
+    }
     double tMin = std::numeric_limits<double>::infinity();
     double tMax = -tMin;
     for (std::size_t k = 0; k < n; ++k) {
