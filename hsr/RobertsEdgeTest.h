@@ -7,9 +7,9 @@
 //     h_j(t, α) = p_j + t·q_j + α·w_j,  p = [P1 1]·V,  q = [P2 − P1 0]·V,  w = g·V,
 // and the segment is hidden for the t where some α ≥ 0 makes every h_j > 0. The set of such
 // (t, α) is a convex polygon; the hidden interval is its extent in t, found as in the notes:
-// the pairwise intersections of the constraint lines h_j = 0, t = 0, t = 1, α = 0 (and one
-// far bound α = A, so the polygon stays bounded when the eye lies on a face plane), each kept
-// when it satisfies all the other constraints; t_min and t_max over those points.
+// the pairwise intersections of the constraint lines h_j = 0, t = 0, t = 1, α = 0 (and a
+// far bound α = A where no face bounds α: the eye on a face plane or inside the body), each
+// kept when it satisfies all the other constraints; t_min and t_max over those points.
 //
 // "Inside" means deeper than `margin` (h_j > margin·(1 + α), still linear): bodies that touch
 // along a face, and a segment lying on a body's face, do not hide each other.
