@@ -18,13 +18,15 @@ const char* sweepGeneratorName(SweepGenerator g) {
         return "triangles";
     case SweepGenerator::Polyhedra:
         return "polyhedra";
+    case SweepGenerator::Heightfield:
+        return "heightfield";
     }
     return "?";
 }
 
 std::optional<SweepGenerator> parseSweepGenerator(const std::string& name) {
-    for (SweepGenerator g :
-         {SweepGenerator::Spheres, SweepGenerator::Triangles, SweepGenerator::Polyhedra}) {
+    for (SweepGenerator g : {SweepGenerator::Spheres, SweepGenerator::Triangles,
+                             SweepGenerator::Polyhedra, SweepGenerator::Heightfield}) {
         if (name == sweepGeneratorName(g)) {
             return g;
         }
@@ -77,9 +79,41 @@ Transform randomRotation(std::mt19937& rng) {
     return glm::length(axis) > 1e-12 ? Transform::rotate(axis, angle * 180 / kPi) : Transform{};
 }
 
+// The heightfield sweep's grid side bounds: a million samples at most
+// (core/geometry/Heightfield.h).
+constexpr long long kMaxHeightfieldGridSide = 1000;
+
+// One N × N grid of a smooth function over [−1, 1]², hills and a ripple across them, seen from
+// the front and above so that the near hills hide parts of the far ones (#25's test case).
+Scene heightfieldScene(long long n, int width, int height) {
+    if (n < 2 || n > kMaxHeightfieldGridSide) {
+        throw InputError("gen:heightfield:" + std::to_string(n) + ": the grid side must be 2 to " +
+                         std::to_string(kMaxHeightfieldGridSide));
+    }
+    Scene s;
+    s.width = width;
+    s.height = height;
+    s.camera.eye = {0.2, 1.1, -2.6};
+    s.camera.lookAt = {0, 0, 0.1};
+    s.camera.fovY = 45;
+    s.background = {0.05, 0.05, 0.1};
+    s.maxDepth = 0;
+    s.lights.push_back({Vec3d(-3, 5, -6), Vec3d(1)});
+    s.materials.push_back(Material{});
+    SceneObject o;
+    o.shape = makeHeightfield("0.3*sin(3*x)*cos(2.5*z) + 0.08*sin(6*x + 5*z)", {-1, 1}, {-1, 1},
+                              int(n), int(n));
+    o.name = "heightfield";
+    s.objects.push_back(std::move(o));
+    return s;
+}
+
 } // namespace
 
 Scene generateSweepScene(SweepGenerator g, long long n, int width, int height, std::uint32_t seed) {
+    if (g == SweepGenerator::Heightfield) {
+        return heightfieldScene(n, width, height);
+    }
     Scene s;
     s.width = width;
     s.height = height;
@@ -139,9 +173,11 @@ std::optional<GeneratedSceneName> parseGeneratedSceneName(const std::string& arg
     }
     const std::string rest = argument.substr(prefix.size());
     const std::size_t colon = rest.find(':');
-    const std::string expected = "expected gen:KIND:N with KIND spheres, triangles or polyhedra "
-                                 "and 1 <= N <= " +
-                                 std::to_string(kMaxSweepObjects);
+    const std::string expected =
+        "expected gen:KIND:N with KIND spheres, triangles or polyhedra "
+        "and 1 <= N <= " +
+        std::to_string(kMaxSweepObjects) +
+        ", or heightfield and 2 <= N <= " + std::to_string(kMaxHeightfieldGridSide);
     const std::string kind = rest.substr(0, colon);
     const auto g = parseSweepGenerator(kind);
     if (!g) {
@@ -157,11 +193,18 @@ std::optional<GeneratedSceneName> parseGeneratedSceneName(const std::string& arg
         throw InputError("scene '" + argument + "': '" + count + "' is not an object count (" +
                          expected + ")");
     }
+    if (*g == SweepGenerator::Heightfield && (n < 2 || n > kMaxHeightfieldGridSide)) {
+        throw InputError("scene '" + argument + "': '" + count + "' is not a grid side (" +
+                         expected + ")");
+    }
     return GeneratedSceneName{*g, n};
 }
 
 Scene generateNamedScene(const GeneratedSceneName& name, int width, int height) {
     Scene s = generateSweepScene(name.generator, name.objects, width, height);
+    if (name.generator == SweepGenerator::Heightfield) {
+        return s;
+    }
     // At distance D the frame's half-height is D·tan(fovY/2) and its half-width that × aspect;
     // both within the cube's half-edge 1 at its mid-plane z = 0 when D = 1 / (tan · max(a, 1)).
     const double aspect = double(width) / double(height);

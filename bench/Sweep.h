@@ -13,9 +13,10 @@
 
 namespace sightline {
 
-enum class SweepGenerator { Spheres, Triangles, Polyhedra };
+enum class SweepGenerator { Spheres, Triangles, Polyhedra, Heightfield };
 
-const char* sweepGeneratorName(SweepGenerator g); // "spheres", "triangles", "polyhedra"
+// "spheres", "triangles", "polyhedra", "heightfield"
+const char* sweepGeneratorName(SweepGenerator g);
 std::optional<SweepGenerator> parseSweepGenerator(const std::string& name);
 
 struct SweepRange {
@@ -34,12 +35,16 @@ std::vector<long long> sweepCounts(const SweepRange& range, int perDecade);
 // cube they fill stays the same for every N (a sphere's radius ∝ N^(−1/3)), seen by a camera at
 // (0, 0, −4.5) looking at the origin, lit by one point light, with no reflection or refraction.
 // Triangles form one mesh object of N triangles. The same (g, n, seed) gives the same scene.
+// Heightfield is not random: one N × N grid (2 <= N <= 1000, the sample cap; InputError
+// otherwise) of a smooth function over [−1, 1]², seen obliquely from the front and above, for
+// floating-horizon (#25) and every other method alike.
 Scene generateSweepScene(SweepGenerator g, long long n, int width, int height,
                          std::uint32_t seed = 1974);
 
 // A scene argument of `sightline bench` that names a generated scene instead of a file:
 // "gen:KIND:N" with KIND spheres, triangles or polyhedra and 1 <= N <= kMaxSweepObjects, so a
-// workload of a performance target is one command (gen:triangles:1000000 is the random soup).
+// workload of a performance target is one command (gen:triangles:1000000 is the random soup);
+// or KIND heightfield, N the grid side (gen:heightfield:200 is a 200 × 200 grid).
 struct GeneratedSceneName {
     SweepGenerator generator = SweepGenerator::Triangles;
     long long objects = 0;
@@ -52,7 +57,8 @@ std::optional<GeneratedSceneName> parseGeneratedSceneName(const std::string& arg
 // The sweep's scene of `name` (generateSweepScene, same objects and seed) with the camera moved
 // along its axis to the distance at which the cube's mid-plane z = 0 just covers the frame of
 // aspect width/height: every pixel's ray then crosses at least half the cube, so the objects
-// fill the whole view and overlap in depth (docs/bench-harness.md, "Generated scenes").
+// fill the whole view and overlap in depth (docs/bench-harness.md, "Generated scenes"). A
+// heightfield keeps generateSweepScene's camera.
 Scene generateNamedScene(const GeneratedSceneName& name, int width, int height);
 
 // Least squares on (log N, log t): log t = log c + k·log N. Needs at least two distinct N and

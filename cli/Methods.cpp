@@ -2,6 +2,7 @@
 
 #include "core/scene/SceneError.h"
 #include "hsr/BspRenderer.h"
+#include "hsr/FloatingHorizonRenderer.h"
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
 #include "hsr/WarnockRenderer.h"
@@ -80,6 +81,11 @@ const std::vector<MethodInfo>& methods() {
              const ZBufferOptions z = polygonOptions(o);
              return std::make_unique<BspRenderer>(BspOptions{z.tessellation, z.shading});
          }},
+        {"floating-horizon",
+         "#25 floating horizon: a heightfield's curves z = const front to back against the upper "
+         "and lower horizons, with side edges (heightfield only; --lines, --svg)",
+         [](const MethodOptions&) { return std::make_unique<FloatingHorizonRenderer>(); },
+         VectorOutput::Lines},
     };
     return list;
 }
