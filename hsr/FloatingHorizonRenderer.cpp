@@ -110,8 +110,7 @@ void FloatingHorizonRenderer::project(const Camera& camera) {
     }
 }
 
-void FloatingHorizonRenderer::processPiece(const Piece& piece, const Camera& camera,
-                                           FrameStats& stats) {
+void FloatingHorizonRenderer::processPiece(const Piece& piece, const Camera& camera) {
     Vec3d a = m_points[piece.from], b = m_points[piece.to];
     Vec3d fa = m_film[piece.from], fb = m_film[piece.to];
     if (!(fa.z > m_near) || !(fb.z > m_near)) {
@@ -129,23 +128,18 @@ void FloatingHorizonRenderer::processPiece(const Piece& piece, const Camera& cam
     m_crossings += std::uint64_t(m_horizons.split(filmA, filmB, m_runs));
     m_stepFilm.push_back(filmA);
     m_stepFilm.push_back(filmB);
-    std::uint64_t visible = 0, hidden = 0;
     for (const HorizonRun& run : m_runs) {
         const double t0 = worldParameter(run.s0, fa.z, fb.z);
         const double t1 = worldParameter(run.s1, fa.z, fb.z);
         m_vectors.segments.push_back(
             {m_objectId, piece.kind, run.visible, a + t0 * (b - a), a + t1 * (b - a)});
-        (run.visible ? visible : hidden) += 1;
+        (run.visible ? m_visibleSegments : m_hiddenSegments) += 1;
     }
-    stats.addCount("visible segments", visible);
-    stats.addCount("hidden segments", hidden);
 }
 
-void FloatingHorizonRenderer::sweep(const Camera& camera, FrameStats& stats) {
+void FloatingHorizonRenderer::sweep(const Camera& camera) {
     m_horizons.reset(camera.width());
     m_vectors.clear(camera.width(), camera.height());
-    stats.addCount("visible segments", 0);
-    stats.addCount("hidden segments", 0);
     const auto index = [&](int i, int j) {
         return std::uint32_t(std::size_t(j) * std::size_t(m_nx) + std::size_t(i));
     };
@@ -167,7 +161,7 @@ void FloatingHorizonRenderer::sweep(const Camera& camera, FrameStats& stats) {
             m_step.push_back({index(m_nx - 1, n), index(m_nx - 1, j), LineKind::Edge});
         }
         for (const Piece& piece : m_step) {
-            processPiece(piece, camera, stats);
+            processPiece(piece, camera);
         }
         // ж) the horizons take the whole step at once: a curve z = const seen from outside its
         // plane cannot hide itself, and its side edges lie behind it.
@@ -186,6 +180,8 @@ void FloatingHorizonRenderer::renderFrame(const Camera& camera, Framebuffer& tar
     reach.expand(camera.eye());
     m_near = std::max(1e-5 * glm::length(reach.max - reach.min), 1e-12);
     m_crossings = 0;
+    m_visibleSegments = 0;
+    m_hiddenSegments = 0;
     {
         StageTimer timer(stats, "project");
         orderCurves(camera);
@@ -193,7 +189,7 @@ void FloatingHorizonRenderer::renderFrame(const Camera& camera, Framebuffer& tar
     }
     {
         StageTimer timer(stats, "horizon");
-        sweep(camera, stats);
+        sweep(camera);
     }
     std::size_t written = 0;
     {
@@ -203,6 +199,8 @@ void FloatingHorizonRenderer::renderFrame(const Camera& camera, Framebuffer& tar
     stats.addCount("curves", std::uint64_t(m_nz));
     stats.addCount("curve samples", std::uint64_t(m_points.size()));
     stats.addCount("crossings", m_crossings);
+    stats.addCount("visible segments", m_visibleSegments);
+    stats.addCount("hidden segments", m_hiddenSegments);
     stats.addCount("horizon columns", std::uint64_t(m_horizons.columns()));
     stats.addCount("pixels written", written);
     const std::uint64_t own = m_points.capacity() * sizeof(Vec3d) +

@@ -67,8 +67,8 @@ private:
     void project(const Camera& camera);
     // Decides one piece against the horizons; appends its segments; keeps its film ends for
     // the horizon update of the step.
-    void processPiece(const Piece& piece, const Camera& camera, FrameStats& stats);
-    void sweep(const Camera& camera, FrameStats& stats);
+    void processPiece(const Piece& piece, const Camera& camera);
+    void sweep(const Camera& camera);
 
     const Scene* m_scene = nullptr;
     std::uint32_t m_objectId = 0;
@@ -88,7 +88,9 @@ private:
     std::vector<HorizonRun> m_runs;
     HorizonArrays m_horizons;
     VectorFrame m_vectors;
-    std::uint64_t m_crossings = 0;
+    std::uint64_t m_crossings = 0; // this frame's counters
+    std::uint64_t m_visibleSegments = 0;
+    std::uint64_t m_hiddenSegments = 0;
 };
 
 } // namespace sightline
