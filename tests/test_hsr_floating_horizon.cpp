@@ -483,6 +483,9 @@ TEST(FloatingHorizon, GeneratedHeightfieldIsAnNByNGrid) {
         compareWithRayCast(generateNamedScene({SweepGenerator::Heightfield, 40}, 160, 120));
     EXPECT_GT(v.points, 1000);
     EXPECT_GE(v.agreement(), 0.95) << v.agree << " of " << v.points;
+    std::printf("[ floating-horizon ] gen:heightfield:40: %d of %d points agree (%.2f%%), %d "
+                "hidden\n",
+                v.agree, v.points, 100 * v.agreement(), v.hiddenByOracle);
 }
 
 } // namespace
