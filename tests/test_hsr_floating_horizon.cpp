@@ -180,6 +180,7 @@ struct Verdicts {
     int agree = 0;
     int uncovered = 0; // a point over the film no segment of the method holds
     int hiddenByOracle = 0;
+    int calledVisible = 0;       // disagreements: the method says visible, the ray cast hidden
     std::uint64_t crossings = 0; // the method's counter
     double agreement() const { return points ? double(agree) / points : 0; }
 };
@@ -276,6 +277,7 @@ Verdicts compareWithRayCast(const Scene& scene) {
                     continue;
                 }
                 v.agree += run->visible == !hidden ? 1 : 0;
+                v.calledVisible += run->visible && hidden ? 1 : 0;
             }
         }
     }
@@ -297,8 +299,9 @@ void expectAgreement(const Scene& scene, const char* what, double minHidden = 0.
     ::testing::Test::RecordProperty(std::string("agreement_") + what,
                                     std::to_string(v.agreement()));
     std::printf("[ floating-horizon ] %s: %d of %d points agree with the ray cast (%.2f%%), "
-                "%d hidden\n",
-                what, v.agree, v.points, 100 * v.agreement(), v.hiddenByOracle);
+                "%d hidden; of the %d others the method calls %d visible\n",
+                what, v.agree, v.points, 100 * v.agreement(), v.hiddenByOracle, v.points - v.agree,
+                v.calledVisible);
 }
 
 Scene horizonScene() {
