@@ -209,9 +209,12 @@ void HorizonArrays::include(const Vec2d& a, const Vec2d& b) {
         }
         return;
     }
-    const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
-    const int c0 = std::max(int(std::ceil(std::max(x0 - 0.5, -1.0))), 0);
-    const int c1 = std::min(int(std::floor(std::min(x1 - 0.5, double(width)))), width - 1);
+    // The centres in [x0, x1], the bounds clamped first (a point at the near plane can lie far
+    // off the film, beyond int range).
+    const double x0 = std::clamp(std::min(a.x, b.x) - 0.5, -1.0, double(width));
+    const double x1 = std::clamp(std::max(a.x, b.x) - 0.5, -1.0, double(width));
+    const int c0 = std::max(int(std::ceil(x0)), 0);
+    const int c1 = std::min(int(std::floor(x1)), width - 1);
     const double dy = b.y - a.y;
     for (int c = c0; c <= c1; ++c) {
         const double s = std::clamp((c + 0.5 - a.x) / dx, 0.0, 1.0);

@@ -171,6 +171,19 @@ TEST(HorizonArrays, IncludeRaisesAndLowersAtTheColumnCentres) {
     h.include({7.5, 1}, {7.5, 8}); // vertical on a centre: both ends
     EXPECT_DOUBLE_EQ(h.lower(7), 1);
     EXPECT_DOUBLE_EQ(h.upper(7), 8);
+    // A piece from far off the film on both sides (a point next to the near plane projects far
+    // out): every column gets it, and it is decided over the whole film.
+    HorizonArrays wide;
+    wide.reset(10);
+    wide.include({-1e15, 1}, {1e15, 1});
+    for (int c = 0; c < 10; ++c) {
+        ASSERT_TRUE(wide.defined(c)) << c;
+        EXPECT_DOUBLE_EQ(wide.upper(c), 1);
+    }
+    std::vector<HorizonRun> runs;
+    wide.split({-1e15, 0}, {1e15, 2}, runs);
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_TRUE(runs[0].visible);
 }
 
 // ---- The method against ray casting ----
