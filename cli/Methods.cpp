@@ -2,6 +2,7 @@
 
 #include "core/scene/SceneError.h"
 #include "hsr/BspRenderer.h"
+#include "hsr/FloatingHorizonRenderer.h"
 #include "hsr/RobertsRenderer.h"
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
@@ -85,6 +86,11 @@ const std::vector<MethodInfo>& methods() {
          "#26-#28, #35 Roberts hidden lines of convex bodies (box and polyhedron only): body "
          "matrices, back faces, edges hidden by other bodies, penetration lines (--lines, --svg)",
          [](const MethodOptions&) { return std::make_unique<RobertsRenderer>(); },
+         VectorOutput::Lines},
+        {"floating-horizon",
+         "#25 floating horizon: a heightfield's curves z = const front to back against the upper "
+         "and lower horizons, with side edges (heightfield only; --lines, --svg)",
+         [](const MethodOptions&) { return std::make_unique<FloatingHorizonRenderer>(); },
          VectorOutput::Lines},
     };
     return list;
