@@ -31,7 +31,8 @@ void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
 }
 
 std::uint64_t ShadingPass::bytes() const {
-    return m_frames.capacity() * sizeof(BarycentricFrame) + m_transparentTriangle.capacity() +
+    return m_frames.capacity() * sizeof(BarycentricFrame) +
+           m_gouraud.capacity() * sizeof(GouraudTriangle) + m_transparentTriangle.capacity() +
            m_shown.capacity() + m_transparency.bytes() +
            (m_options.shadows ? m_shadowMap.bytes() : 0);
 }
@@ -134,12 +135,14 @@ void ShadingPass::markShown(const PolygonPipeline& pipeline, const VisibilityBuf
     m_tiles->run(visible.width(), visible.height(), std::cref(body));
 }
 
-void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& eye,
-                                FrameStats& stats) {
+void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& stats) {
     // #38: the model at each vertex of each triangle, with that vertex's normal, seen from the
     // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel),
     // and only for the triangles some pixel shows (markShown): in a dense scene most are hidden.
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    const FilmMapping& film = pipeline.film();
+    const Vec3d& eye = film.eye;
+    m_gouraud.resize(triangles.size());
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
     const int count = int(triangles.size());
     // std::cref: a std::function holding a reference_wrapper does not allocate.
@@ -158,6 +161,9 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& ey
                 m_frames[std::size_t(t)].color[k] =
                     illuminate(m, p, n, -dir, tileLookups, tileBlocked);
             }
+            const BarycentricFrame& f = m_frames[std::size_t(t)];
+            m_gouraud[std::size_t(t)] =
+                gouraudTriangle(tri, f.origin, f.g1, f.g2, f.color, film, pipeline.nearDistance());
         }
         lookups += tileLookups;
         blocked += tileBlocked;
@@ -171,47 +177,45 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, const Vec3d& ey
     }
 }
 
+void ShadingPass::shadeGouraudPixel(int x, int y, const BarycentricFrame& f, float z,
+                                    const FilmMapping& film, Framebuffer& target) const {
+    // The general form of #38 at one pixel, from its world point: for the records the row loop
+    // cannot take (GouraudTriangle::kExact).
+    const Vec3d p = film.worldPoint(x + 0.5, y + 0.5, double(z));
+    const Vec3f dir = normalizedOr(Vec3f(p - film.eye), Vec3f(film.forward));
+    const double b1 = glm::dot(f.g1, p - f.origin);
+    const double b2 = glm::dot(f.g2, p - f.origin);
+    const float w[3] = {float(1.0 - b1 - b2), float(b1), float(b2)};
+    const Vec3f interpolated = w[0] * f.normal[0] + w[1] * f.normal[1] + w[2] * f.normal[2];
+    const FacedNormals n = faceNormals(f.faceNormal, interpolated, dir);
+    const Vec3f rgb = w[0] * f.color[0] + w[1] * f.color[1] + w[2] * f.color[2];
+    if (f.objectId == 0) {
+        target.setMiss(x, y, m_shading.background());
+    } else {
+        target.setHit(x, y, rgb, z, n.normal, f.objectId);
+    }
+}
+
 void ShadingPass::shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipeline,
                                    const VisibilityBuffer& visible, Framebuffer& target) const {
-    // #38 without transparent pieces: per pixel only the barycentric mix of the three vertex
-    // colours and the interpolated normal (the N channel). The arithmetic is shade()'s
-    // `surface` for Gouraud, term by term, so the image is the same; what is hoisted is the
-    // per-triangle look-up, done once per run of pixels showing the same triangle.
+    // #38 without transparent pieces: per pixel only the mix of the three vertex colours with
+    // the barycentrics of the frame's per-triangle records (hsr/GouraudPixels.h) and the
+    // interpolated normal (the N channel), row by row.
     const std::uint32_t* sources = pipeline.sources().data();
-    const FilmMapping& film = pipeline.film();
-    const Vec3f forward(film.forward);
-    const Vec3f background = m_shading.background();
     const std::uint32_t* ids = visible.trianglePlane().data();
     const float* depths = visible.depthPlane().data();
-    const auto width = std::size_t(visible.width());
+    const Vec3f background = m_shading.background();
     for (int y = tile.y0; y < tile.y1; ++y) {
-        const std::size_t row = std::size_t(y) * width;
-        std::uint32_t current = VisibilityBuffer::kNone;
-        const BarycentricFrame* f = nullptr;
-        for (int x = tile.x0; x < tile.x1; ++x) {
-            const std::uint32_t t = ids[row + std::size_t(x)];
-            if (t == VisibilityBuffer::kNone) {
-                target.setMiss(x, y, background);
-                continue;
-            }
-            if (t != current) {
-                current = t;
-                f = &m_frames[sources[t]];
-            }
-            const float z = depths[row + std::size_t(x)];
-            const Vec3d p = film.worldPoint(x + 0.5, y + 0.5, double(z));
-            const Vec3f dir = normalizedOr(Vec3f(p - film.eye), forward);
-            const double b1 = glm::dot(f->g1, p - f->origin);
-            const double b2 = glm::dot(f->g2, p - f->origin);
-            const float w[3] = {float(1.0 - b1 - b2), float(b1), float(b2)};
-            const Vec3f interpolated =
-                w[0] * f->normal[0] + w[1] * f->normal[1] + w[2] * f->normal[2];
-            const FacedNormals n = faceNormals(f->faceNormal, interpolated, dir);
-            const Vec3f rgb = w[0] * f->color[0] + w[1] * f->color[1] + w[2] * f->color[2];
-            if (f->objectId == 0) {
-                target.setMiss(x, y, background);
-            } else {
-                target.setHit(x, y, rgb, z, n.normal, f->objectId);
+        const std::size_t row = visible.index(0, y);
+        int x = tile.x0;
+        while (x < tile.x1) {
+            x = shadeGouraudRow(y, x, tile.x1, ids + row, depths + row, sources, m_gouraud.data(),
+                                background, target);
+            if (x < tile.x1) {
+                const std::uint32_t s = sources[ids[row + std::size_t(x)]];
+                shadeGouraudPixel(x, y, m_frames[s], depths[row + std::size_t(x)], pipeline.film(),
+                                  target);
+                ++x;
             }
         }
     }
@@ -235,7 +239,7 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
     const FilmMapping& film = pipeline.film();
     if (m_options.mode == ShadingMode::Gouraud) {
         markShown(pipeline, visible);
-        shadeVertices(pipeline, film.eye, stats);
+        shadeVertices(pipeline, stats);
     }
     target.resize(visible.width(), visible.height());
     const std::vector<ProjectedTriangle>& projected = pipeline.triangles();

@@ -42,6 +42,7 @@
 #include "core/render/Renderer.h"
 #include "core/render/TileScheduler.h"
 #include "core/shading/Shading.h"
+#include "hsr/GouraudPixels.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/ShadingOptions.h"
 #include "hsr/ShadowMap.h"
@@ -89,10 +90,13 @@ private:
     // #37 at world point p with unit normals facing the eye; `view` points to the eye.
     Vec3f illuminate(const ShadingMaterial& m, const Vec3d& p, const FacedNormals& n,
                      const Vec3f& view, std::uint64_t& lookups, std::uint64_t& blocked) const;
+    void shadeGouraudPixel(int x, int y, const BarycentricFrame& f, float z,
+                           const FilmMapping& film, Framebuffer& target) const;
     void shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipeline,
                           const VisibilityBuffer& visible, Framebuffer& target) const;
     void markShown(const PolygonPipeline& pipeline, const VisibilityBuffer& visible);
-    void shadeVertices(const PolygonPipeline& pipeline, const Vec3d& eye, FrameStats& stats);
+    // Also the frame's GouraudTriangle of each shown triangle.
+    void shadeVertices(const PolygonPipeline& pipeline, FrameStats& stats);
     void prepareScene(const PolygonPipeline& pipeline);
     // #42's transparency coefficient of a surface with this unit shading normal.
     float transmission(const ShadingMaterial& m, const Vec3f& normal, const Vec3f& forward) const;
@@ -101,6 +105,7 @@ private:
     SceneShading m_shading;
     ShadowMap m_shadowMap;
     std::vector<BarycentricFrame> m_frames;          // per scene triangle, built at the first frame
+    std::vector<GouraudTriangle> m_gouraud;          // gouraud: per scene triangle, per frame
     std::vector<std::uint8_t> m_transparentMaterial; // per scene material
     std::vector<std::uint8_t> m_transparentTriangle; // per scene triangle
     std::vector<std::uint8_t> m_shown; // gouraud: per scene triangle, whether a pixel shows it
