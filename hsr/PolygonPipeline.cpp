@@ -65,9 +65,16 @@ void PolygonPipeline::setTriangles(const Scene& scene, std::vector<SceneTriangle
 }
 
 void PolygonPipeline::prepare(const Scene& scene) {
+    // A vertex used by two triangles or more on average is cheaper transformed once into an
+    // array; a soup's vertex (one triangle each) is cheaper transformed where it is used.
+    m_sharedVertices = 2 * m_worldPositions.size() <= m_triangleIndex.size();
+    m_cameraPositions.clear();
+    m_cameraPositions.shrink_to_fit();
+    if (m_sharedVertices) {
+        m_cameraPositions.reserve(m_worldPositions.size());
+    }
     // Room for a frame where every triangle passes unclipped, so the first frame does not grow
     // the arrays step by step (clipping can still need more: up to 8 vertices a triangle).
-    m_cameraPositions.reserve(m_worldPositions.size());
     m_projected.reserve(m_triangles.size());
     m_sources.reserve(m_triangles.size());
     Box3d around = scene.boundedExtent();
@@ -105,6 +112,25 @@ bool lexicographicLess(const Vec3d& a, const Vec3d& b) {
     return a.z < b.z;
 }
 
+// A world vertex in camera space: the coordinates along right, up and forward from the eye.
+// Not inlined, so every stage that computes a vertex runs the same instructions on it and gets
+// the same bits (an inlined copy could be contracted into fused multiply-adds differently).
+[[gnu::noinline]] Vec3d toCameraSpace(const Vec3f& world, const Vec3d& eye, const Vec3d& right,
+                                      const Vec3d& up, const Vec3d& forward) {
+    const Vec3d v = Vec3d(world) - eye;
+    return {glm::dot(v, right), glm::dot(v, up), glm::dot(v, forward)};
+}
+
+// The plane n·P = d of a camera-space triangle (not inlined, for the same reason).
+[[gnu::noinline]] double planeOf(const Vec3d c[3], Vec3d& n) {
+    n = glm::cross(c[1] - c[0], c[2] - c[0]);
+    return glm::dot(n, c[0]);
+}
+
+bool throughEye(double d) {
+    return !(std::abs(d) > 0) || !std::isfinite(d);
+}
+
 } // namespace
 
 template <class Body>
@@ -119,15 +145,28 @@ void PolygonPipeline::parallelFor(std::size_t count, const Body& body) {
         [&] { tbb::parallel_for(std::size_t(0), count, [&](std::size_t i) { body(i); }); });
 }
 
-void PolygonPipeline::clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t end) const {
+void PolygonPipeline::corners(std::uint32_t t, Vec3d c[3]) const {
+    const std::uint32_t* index = &m_triangleIndex[3 * std::size_t(t)];
+    if (m_sharedVertices) {
+        for (int k = 0; k < 3; ++k) {
+            c[k] = m_cameraPositions[index[k]];
+        }
+        return;
+    }
+    for (int k = 0; k < 3; ++k) {
+        c[k] = toCameraSpace(m_worldPositions[index[k]], m_eye, m_right, m_up, m_forward);
+    }
+}
+
+void PolygonPipeline::classifyChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t end) const {
+    chunk.kept.clear();
+    chunk.pending.clear();
     chunk.vertices.clear();
-    chunk.polygons.clear();
     chunk.triangles = 0;
     for (std::uint32_t t = begin; t < end; ++t) {
-        const Vec3d c[3] = {m_cameraPositions[m_triangleIndex[3 * t]],
-                            m_cameraPositions[m_triangleIndex[3 * t + 1]],
-                            m_cameraPositions[m_triangleIndex[3 * t + 2]]};
-        // Outcodes first: most triangles are wholly inside or wholly outside one plane.
+        Vec3d c[3];
+        corners(t, c);
+        // Outcodes: most triangles are wholly inside or wholly outside one plane.
         bool inside = true, outside = false;
         for (int k = 0; k < 5 && !outside; ++k) {
             int in = 0;
@@ -140,23 +179,25 @@ void PolygonPipeline::clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t
         if (outside) {
             continue;
         }
-        // The plane n·P = d of the whole source triangle, in camera space; with
-        // P = z·(x', y', 1) it gives 1/z = (n.x·x' + n.y·y' + n.z) / d, affine in (x, y).
-        const Vec3d n = glm::cross(c[1] - c[0], c[2] - c[0]);
-        const double d = glm::dot(n, c[0]);
-        if (!(std::abs(d) > 0) || !std::isfinite(d)) {
+        Vec3d n;
+        if (throughEye(planeOf(c, n))) {
             continue; // the plane passes through the eye: edge-on, no area on screen
         }
-        InverseDepthPlane plane;
-        plane.a = n.x * m_film.kx / d;
-        plane.b = n.y * m_film.ky / d;
-        plane.c = (n.x * m_film.ox + n.y * m_film.oy + n.z) / d;
         if (inside) {
-            // No clipping: the triangle's own three vertices, no copy.
-            chunk.polygons.push_back({plane, t, kUnclipped, 3});
+            chunk.kept.push_back({t, kUnclipped, 3});
             chunk.triangles += 1;
-            continue;
+        } else {
+            chunk.pending.push_back(std::uint32_t(chunk.kept.size()));
+            chunk.kept.push_back({t, kPending, 0});
         }
+    }
+}
+
+void PolygonPipeline::clipChunk(Chunk& chunk) const {
+    for (const std::uint32_t k : chunk.pending) {
+        KeptTriangle& kept = chunk.kept[k];
+        Vec3d c[3];
+        corners(kept.source, c);
         // Sutherland–Hodgman (#18) against each plane in turn; each plane adds at most one
         // vertex, so 3 + 5 is room enough (no heap).
         std::array<Vec3d, 8> bufferA, bufferB;
@@ -164,13 +205,13 @@ void PolygonPipeline::clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t
         Vec3d* next = bufferB.data();
         std::size_t size = 3;
         std::copy(c, c + 3, polygon);
-        for (int k = 0; k < 5 && size > 0; ++k) {
+        for (int plane = 0; plane < 5 && size > 0; ++plane) {
             std::size_t out = 0;
             for (std::size_t i = 0; i < size; ++i) {
                 const Vec3d& p = polygon[i];
                 const Vec3d& q = polygon[(i + 1) % size];
-                const double dp = planeDistance(k, p, m_near, m_sideX, m_sideY);
-                const double dq = planeDistance(k, q, m_near, m_sideX, m_sideY);
+                const double dp = planeDistance(plane, p, m_near, m_sideX, m_sideY);
+                const double dq = planeDistance(plane, q, m_near, m_sideX, m_sideY);
                 if (dp >= 0) {
                     next[out++] = p;
                 }
@@ -188,44 +229,63 @@ void PolygonPipeline::clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t
             size = out;
         }
         if (size < 3) {
+            kept.count = 0; // nothing left: emits no triangle
             continue;
         }
-        const auto first = std::uint32_t(chunk.vertices.size());
+        kept.first = std::uint32_t(chunk.vertices.size());
+        kept.count = std::uint32_t(size);
         chunk.vertices.insert(chunk.vertices.end(), polygon, polygon + size);
-        chunk.polygons.push_back({plane, t, first, std::uint32_t(size)});
         chunk.triangles += size - 2;
     }
 }
 
-void PolygonPipeline::projectChunk(const Chunk& chunk, const Camera& camera) {
+void PolygonPipeline::projectChunk(const Chunk& chunk) {
     ProjectedTriangle* out = m_projected.data() + chunk.offset;
     std::uint32_t* source = m_sources.data() + chunk.offset;
-    for (const ClippedPolygon& polygon : chunk.polygons) {
-        const std::uint32_t t = polygon.source;
+    const double halfW = 0.5 * m_width, halfH = 0.5 * m_height;
+    // Camera::cameraToRaster with one division: X = x·(W/2)/(z·tan·aspect) + W/2,
+    // Y = H/2 − y·(H/2)/(z·tan).
+    const auto toRaster = [&](const Vec3d& p) {
+        const double inverse = 1.0 / p.z;
+        return Vec3d(halfW + p.x * inverse * m_toRasterX, halfH - p.y * inverse * m_toRasterY, p.z);
+    };
+    for (const KeptTriangle& kept : chunk.kept) {
+        if (kept.count == 0) {
+            continue; // clipped away
+        }
+        const std::uint32_t t = kept.source;
         const SceneTriangle& scene = m_triangles[t];
+        Vec3d c[3];
+        corners(t, c);
+        // The plane n·P = d of the whole source triangle, in camera space; with
+        // P = z·(x', y', 1) it gives 1/z = (n.x·x' + n.y·y' + n.z) / d, affine in (x, y).
+        Vec3d n;
+        const double inverseD = 1.0 / planeOf(c, n); // finite: "transform" dropped d = 0
+        InverseDepthPlane plane;
+        plane.a = n.x * m_film.kx * inverseD;
+        plane.b = n.y * m_film.ky * inverseD;
+        plane.c = (n.x * m_film.ox + n.y * m_film.oy + n.z) * inverseD;
         const auto emit = [&](const Vec3d& r0, const Vec3d& r1, const Vec3d& r2) {
             out->raster[0] = r0;
             out->raster[1] = r1;
             out->raster[2] = r2;
-            out->invZ = polygon.plane;
+            out->invZ = plane;
             out->source = t;
             out->objectId = scene.objectId;
             out->material = scene.material;
             ++out;
             *source++ = t;
         };
-        if (polygon.first == kUnclipped) {
-            emit(camera.cameraToRaster(m_cameraPositions[m_triangleIndex[3 * t]]),
-                 camera.cameraToRaster(m_cameraPositions[m_triangleIndex[3 * t + 1]]),
-                 camera.cameraToRaster(m_cameraPositions[m_triangleIndex[3 * t + 2]]));
+        if (kept.first == kUnclipped) {
+            emit(toRaster(c[0]), toRaster(c[1]), toRaster(c[2]));
             continue;
         }
         // Fan-triangulated from the first vertex.
-        const Vec3d* v = &chunk.vertices[polygon.first];
-        const Vec3d r0 = camera.cameraToRaster(v[0]);
-        Vec3d previous = camera.cameraToRaster(v[1]);
-        for (std::uint32_t k = 2; k < polygon.count; ++k) {
-            const Vec3d current = camera.cameraToRaster(v[k]);
+        const Vec3d* v = &chunk.vertices[kept.first];
+        const Vec3d r0 = toRaster(v[0]);
+        Vec3d previous = toRaster(v[1]);
+        for (std::uint32_t k = 2; k < kept.count; ++k) {
+            const Vec3d current = toRaster(v[k]);
             emit(r0, previous, current);
             previous = current;
         }
@@ -237,33 +297,48 @@ void PolygonPipeline::setThreads(int threads) {
     m_arena = n > 1 ? std::make_unique<tbb::task_arena>(n) : nullptr;
 }
 
-void PolygonPipeline::run(const Camera& camera, FrameStats& stats) {
+void PolygonPipeline::run(const Camera& camera, FrameStats& stats, ChunkSink* sink) {
     m_film = FilmMapping(camera);
     m_width = camera.width();
     m_height = camera.height();
     m_sideX = -m_film.ox * (1.0 + 2.0 / m_width); // raster x in [−1, W + 1]
     m_sideY = m_film.oy * (1.0 + 2.0 / m_height); // raster y in [−1, H + 1]
+    m_eye = camera.eye();
+    m_right = camera.right();
+    m_up = camera.up();
+    m_forward = camera.forward();
+    // tan(fov/2)·aspect and tan(fov/2) are −ox and oy of the film mapping.
+    m_toRasterX = 0.5 * m_width / -m_film.ox;
+    m_toRasterY = 0.5 * m_height / m_film.oy;
     const auto triangleCount = std::uint32_t(m_triangles.size());
     stats.addCount("polygons in", triangleCount);
-    {
-        StageTimer timer(stats, "transform");
-        const std::size_t vertices = m_worldPositions.size();
-        m_cameraPositions.resize(vertices);
-        constexpr std::size_t kChunkVertices = 8192;
-        parallelFor((vertices + kChunkVertices - 1) / kChunkVertices, [&](std::size_t c) {
-            const std::size_t end = std::min(vertices, (c + 1) * kChunkVertices);
-            for (std::size_t i = c * kChunkVertices; i < end; ++i) {
-                m_cameraPositions[i] = camera.toCamera(Vec3d(m_worldPositions[i]));
-            }
-        });
-    }
     const std::size_t chunks = (triangleCount + kChunkTriangles - 1) / kChunkTriangles;
     {
-        StageTimer timer(stats, "clip");
+        StageTimer timer(stats, "transform");
+        if (m_sharedVertices) {
+            const std::size_t vertices = m_worldPositions.size();
+            m_cameraPositions.resize(vertices);
+            constexpr std::size_t kChunkVertices = 8192;
+            parallelFor((vertices + kChunkVertices - 1) / kChunkVertices, [&](std::size_t c) {
+                const std::size_t end = std::min(vertices, (c + 1) * kChunkVertices);
+                for (std::size_t i = c * kChunkVertices; i < end; ++i) {
+                    m_cameraPositions[i] =
+                        toCameraSpace(m_worldPositions[i], m_eye, m_right, m_up, m_forward);
+                }
+            });
+        }
         m_chunks.resize(chunks);
         parallelFor(chunks, [&](std::size_t c) {
             const auto begin = std::uint32_t(c * kChunkTriangles);
-            clipChunk(m_chunks[c], begin, std::min(triangleCount, begin + kChunkTriangles));
+            classifyChunk(m_chunks[c], begin, std::min(triangleCount, begin + kChunkTriangles));
+        });
+    }
+    {
+        StageTimer timer(stats, "clip");
+        parallelFor(chunks, [&](std::size_t c) {
+            if (!m_chunks[c].pending.empty()) {
+                clipChunk(m_chunks[c]);
+            }
         });
     }
     {
@@ -277,7 +352,17 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats) {
         }
         m_projected.resize(total);
         m_sources.resize(total);
-        parallelFor(chunks, [&](std::size_t c) { projectChunk(m_chunks[c], camera); });
+        if (sink) {
+            sink->startFrame(chunks);
+        }
+        parallelFor(chunks, [&](std::size_t c) {
+            const Chunk& chunk = m_chunks[c];
+            projectChunk(chunk);
+            if (sink) {
+                sink->chunk(c, m_projected.data(), std::uint32_t(chunk.offset),
+                            std::uint32_t(chunk.offset + chunk.triangles));
+            }
+        });
     }
     stats.addCount("polygons after clip", m_projected.size());
 }
@@ -286,7 +371,8 @@ std::uint64_t PolygonPipeline::frameBytes() const {
     std::uint64_t chunks = m_chunks.capacity() * sizeof(Chunk);
     for (const Chunk& chunk : m_chunks) {
         chunks += chunk.vertices.capacity() * sizeof(Vec3d) +
-                  chunk.polygons.capacity() * sizeof(ClippedPolygon);
+                  chunk.kept.capacity() * sizeof(KeptTriangle) +
+                  chunk.pending.capacity() * sizeof(std::uint32_t);
     }
     return m_cameraPositions.capacity() * sizeof(Vec3d) + chunks +
            m_projected.capacity() * sizeof(ProjectedTriangle);

@@ -5,35 +5,40 @@
 // Per scene (setScene): the polygons, flattened into SceneTriangles (world positions, vertex
 // normals, face normal, objectId, material).
 // Per frame (run), each stage timed into FrameStats:
-//  1. "transform": every world vertex to camera space (Camera::toCamera: x along r, y along u,
-//     z along f, the depth the Z channel stores), once per vertex, in double.
-//  2. "clip": each triangle against the view volume in camera space (Sutherland–Hodgman, #18,
-//     in 3D): the near plane z = near, and the four side planes widened by a one-pixel guard
-//     band (raster x in [−1, W+1], y in [−1, H+1]); no far plane (Z is +inf where nothing is
-//     hit). near = 1e-5 × the diagonal of the box around the bounded objects and the eye, so an
-//     infinite floor under and behind the eye is cut just in front of it; surfaces nearer than
-//     that to the eye are not drawn. A vertex made on an edge is computed from the edge's
+//  1. "transform": every triangle's corners to camera space (Camera::toCamera's x along r,
+//     y along u, z along f, the depth the Z channel stores), in double, and its trivial
+//     accept/reject against the view volume (below) by outcodes: most triangles are wholly
+//     inside (kept as they are) or wholly outside one plane (dropped); a triangle whose plane
+//     passes through the eye (seen edge-on: no area on screen) is dropped too. Where the
+//     scene's triangles share vertices (meshes) each vertex is transformed once into an array
+//     first; where they share none (a soup) the corners are transformed where they are used,
+//     and again in "project", so no camera-space array is written and read back. Either way a
+//     corner is computed by the same code from the same world vertex: the same bits.
+//  2. "clip": the triangles that straddle a plane of the view volume (Sutherland–Hodgman,
+//     #18, in 3D): the near plane z = near, and the four side planes widened by a one-pixel
+//     guard band (raster x in [−1, W+1], y in [−1, H+1]); no far plane (Z is +inf where nothing
+//     is hit). near = 1e-5 × the diagonal of the box around the bounded objects and the eye, so
+//     an infinite floor under and behind the eye is cut just in front of it; surfaces nearer
+//     than that to the eye are not drawn. A vertex made on an edge is computed from the edge's
 //     endpoints in a fixed order, so two triangles sharing the edge get the same vertex (no
-//     cracks). Triangles wholly inside are passed as they are, wholly outside one plane dropped.
-//  3. "project": perspective projection of the clipped polygon (Camera::cameraToRaster) to
-//     continuous raster coordinates (x right, y down, pixel (i, j) = [i, i+1) × [j, j+1)),
-//     fan-triangulated into ProjectedTriangles; each carries the plane of 1/z over the screen,
-//     1/z = a·x + b·y + c, exact for a planar polygon, so any method gets the exact depth at a
-//     pixel centre (x, y) = (i + 0.5, j + 0.5) as z = 1 / (a·x + b·y + c). Triangles whose
-//     plane passes through the eye (seen edge-on: no area on screen) are dropped.
+//     cracks).
+//  3. "project": perspective projection (as Camera::cameraToRaster, with one division per
+//     vertex) to continuous raster coordinates (x right, y down, pixel (i, j) = [i, i+1) ×
+//     [j, j+1)), the clipped polygons fan-triangulated, written straight into
+//     ProjectedTriangles; each carries the plane of 1/z over the screen, 1/z = a·x + b·y + c,
+//     exact for a planar polygon, so any method gets the exact depth at a pixel centre
+//     (x, y) = (i + 0.5, j + 0.5) as z = 1 / (a·x + b·y + c). A ChunkSink given to run() is
+//     handed each chunk of triangles as soon as it is written, while it is still in cache.
 // The methods then cover pixels by the rule of hsr/Coverage.h (pixel centres, top-left rule).
 //
 // Counters: "polygons in" (scene triangles), "polygons after clip" (projected triangles).
 // All arrays are kept between frames: after the first frame, run() allocates only when a
 // frame needs more room than any before it.
 //
-// With setThreads(n > 1) the three stages run in parallel over fixed chunks of triangles (and
-// of vertices for the transform): each chunk clips into its own arrays and counts its output
-// triangles; a prefix sum of those counts gives each chunk its place in triangles(), so the
-// output is the serial one, in the same order, for any thread count. A triangle wholly inside
-// is projected from its own camera-space vertices, not copied first. (Projecting each vertex
-// once in "transform" instead was measured slower on the 1M-triangle soup, whose triangles
-// share no vertices: the extra array costs more memory traffic than the divisions it saves.)
+// With setThreads(n > 1) the stages run in parallel over fixed chunks of triangles (and of
+// vertices for the per-vertex transform): each chunk lists its kept triangles in order and
+// counts its output triangles; a prefix sum of those counts gives each chunk its place in
+// triangles(), so the output is the serial one, in the same order, for any thread count.
 #pragma once
 
 #include "core/math/Camera.h"
@@ -87,6 +92,20 @@ struct ProjectedTriangle {
     int material;           // = sceneTriangles()[source].material
 };
 
+// Receives the projected triangles chunk by chunk, each as soon as it is written (while it is
+// still in cache), e.g. to bin them for a tiled rasteriser. chunk() runs on the thread that
+// wrote the chunk, chunks in any order and concurrently: an implementation keeps per-chunk
+// results apart and reads them in chunk order for a result that does not depend on threads.
+class ChunkSink {
+public:
+    virtual ~ChunkSink() = default;
+    // Before any chunk(), on the thread that called run(): the frame's chunk count.
+    virtual void startFrame(std::size_t chunks) = 0;
+    // Chunk `index` (0-based, in output order) is triangles()[begin, end).
+    virtual void chunk(std::size_t index, const ProjectedTriangle* triangles, std::uint32_t begin,
+                       std::uint32_t end) = 0;
+};
+
 class PolygonPipeline {
 public:
     // Tessellates the scene with `policy` (the same polygons export-mesh writes).
@@ -100,7 +119,8 @@ public:
     void setThreads(int threads);
 
     // The three stages for one frame; the result stays valid until the next run/setScene.
-    void run(const Camera& camera, FrameStats& stats);
+    // `sink`, when given, receives every chunk of triangles() inside "project".
+    void run(const Camera& camera, FrameStats& stats, ChunkSink* sink = nullptr);
 
     const std::vector<SceneTriangle>& sceneTriangles() const { return m_triangles; }
     const FilmMapping& film() const { return m_film; }
@@ -114,25 +134,30 @@ public:
 private:
     void prepare(const Scene& scene); // array reservations and the near distance
 
-    // One clipped polygon of a chunk: `first` into the chunk's vertices, or kUnclipped when the
-    // triangle is wholly inside and its own three vertices are used.
-    struct ClippedPolygon {
-        InverseDepthPlane plane; // of the whole source triangle
+    // One kept triangle of a chunk, in scene order: `first` into the chunk's clipped vertices
+    // (`count` of them), kUnclipped when the triangle is wholly inside and its own three
+    // corners are projected, kPending between "transform" and "clip".
+    struct KeptTriangle {
         std::uint32_t source, first, count;
     };
     static constexpr std::uint32_t kUnclipped = ~std::uint32_t(0);
+    static constexpr std::uint32_t kPending = ~std::uint32_t(0) - 1;
     struct Chunk {
-        std::vector<Vec3d> vertices;
-        std::vector<ClippedPolygon> polygons;
-        std::size_t triangles = 0; // projected triangles this chunk emits
-        std::size_t offset = 0;    // where they start in m_projected
+        std::vector<KeptTriangle> kept;
+        std::vector<std::uint32_t> pending; // indices into kept of the straddling triangles
+        std::vector<Vec3d> vertices;        // of the clipped polygons
+        std::size_t triangles = 0;          // projected triangles this chunk emits
+        std::size_t offset = 0;             // where they start in m_projected
     };
     // Chunks of this many triangles: the unit of parallel work (the output does not depend on
     // it).
     static constexpr std::uint32_t kChunkTriangles = 4096;
 
-    void clipChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t end) const;
-    void projectChunk(const Chunk& chunk, const Camera& camera);
+    // Triangle t's corners in camera space: the same bits in every stage.
+    void corners(std::uint32_t t, Vec3d c[3]) const;
+    void classifyChunk(Chunk& chunk, std::uint32_t begin, std::uint32_t end) const;
+    void clipChunk(Chunk& chunk) const;
+    void projectChunk(const Chunk& chunk);
     // body(i) for i in [0, count), in parallel on the arena when there is one.
     template <class Body>
     void parallelFor(std::size_t count, const Body& body);
@@ -140,10 +165,11 @@ private:
     std::vector<Vec3f> m_worldPositions;        // all vertices of all objects
     std::vector<std::uint32_t> m_triangleIndex; // 3 per triangle, into m_worldPositions
     std::vector<SceneTriangle> m_triangles;
+    bool m_sharedVertices = false; // transform per vertex into m_cameraPositions first
     double m_near = 1e-5;
 
     // Per frame, reused.
-    std::vector<Vec3d> m_cameraPositions;
+    std::vector<Vec3d> m_cameraPositions; // only with m_sharedVertices
     std::vector<Chunk> m_chunks;
     std::vector<ProjectedTriangle> m_projected;
     std::vector<std::uint32_t> m_sources;
@@ -151,6 +177,9 @@ private:
     FilmMapping m_film;
     int m_width = 1, m_height = 1;
     double m_sideX = 1, m_sideY = 1; // guard-band planes |x| <= sideX·z, |y| <= sideY·z
+    // The camera for this frame: x' = x·m_toRasterX / z + m_width / 2, likewise y.
+    Vec3d m_eye{0}, m_right{1, 0, 0}, m_up{0, 1, 0}, m_forward{0, 0, 1};
+    double m_toRasterX = 1, m_toRasterY = 1;
 };
 
 } // namespace sightline

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace sightline {
@@ -249,6 +251,86 @@ TEST(HsrPipeline, ParallelStagesGiveTheSerialTrianglesInOrder) {
                 ASSERT_EQ(got[i].invZ.c, expected[i].invZ.c);
                 ASSERT_EQ(got[i].objectId, expected[i].objectId);
             }
+            ++cases;
+        }
+    }
+    EXPECT_EQ(cases, 6);
+}
+
+void expectSameTriangles(const PolygonPipeline& expected, const PolygonPipeline& got,
+                         const std::string& what) {
+    ASSERT_EQ(got.triangles().size(), expected.triangles().size()) << what;
+    for (std::size_t i = 0; i < got.triangles().size(); ++i) {
+        const ProjectedTriangle& e = expected.triangles()[i];
+        const ProjectedTriangle& g = got.triangles()[i];
+        ASSERT_EQ(g.source, e.source) << what << " " << i;
+        ASSERT_EQ(got.sources()[i], e.source) << what << " " << i;
+        for (int k = 0; k < 3; ++k) {
+            ASSERT_EQ(g.raster[k], e.raster[k]) << what << " " << i;
+        }
+        ASSERT_EQ(g.invZ.a, e.invZ.a) << what << " " << i;
+        ASSERT_EQ(g.invZ.b, e.invZ.b) << what << " " << i;
+        ASSERT_EQ(g.invZ.c, e.invZ.c) << what << " " << i;
+        ASSERT_EQ(g.objectId, e.objectId) << what << " " << i;
+        ASSERT_EQ(g.material, e.material) << what << " " << i;
+    }
+}
+
+// Records the chunks a pipeline hands its sink: each must be written when handed over.
+class RecordingSink : public ChunkSink {
+public:
+    void startFrame(std::size_t chunks) override {
+        ranges.assign(chunks, {~0u, ~0u});
+        copies.assign(chunks, {});
+    }
+    void chunk(std::size_t index, const ProjectedTriangle* triangles, std::uint32_t begin,
+               std::uint32_t end) override {
+        ranges[index] = {begin, end};
+        copies[index].assign(triangles + begin, triangles + end);
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+    std::vector<std::vector<ProjectedTriangle>> copies;
+};
+
+// A mesh's triangles (vertices shared: transformed once per vertex) and the same triangles as a
+// soup (setTriangles: three vertices of their own each, transformed where they are used) give
+// the same projected triangles bit for bit, serially and in parallel, seen whole and from close
+// up (clipped); and a ChunkSink is handed every triangle once, in order, already written.
+TEST(HsrPipeline, SoupAndMeshPathsGiveTheSameTrianglesAndTheSinkSeesThemAll) {
+    const Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
+    int cases = 0;
+    for (const double closeness : {1.0, 0.08}) {
+        SCOPED_TRACE(closeness);
+        CameraDesc desc = scene.camera;
+        desc.eye = desc.lookAt + closeness * (desc.eye - desc.lookAt);
+        const Camera camera(desc, 320, 240);
+        PolygonPipeline mesh;
+        mesh.setScene(scene, {});
+        FrameStats stats;
+        mesh.run(camera, stats);
+        ASSERT_GT(mesh.triangles().size(), 1000u);
+        for (const int threads : {1, 2, 3}) {
+            PolygonPipeline soup;
+            soup.setTriangles(scene, mesh.sceneTriangles());
+            soup.setThreads(threads);
+            RecordingSink sink;
+            FrameStats soupStats;
+            soup.run(camera, soupStats, &sink);
+            expectSameTriangles(mesh, soup, "soup, threads " + std::to_string(threads));
+            ASSERT_GT(sink.ranges.size(), 5u); // several chunks
+            std::uint32_t next = 0;
+            for (std::size_t c = 0; c < sink.ranges.size(); ++c) {
+                ASSERT_EQ(sink.ranges[c].first, next) << c;
+                ASSERT_LE(sink.ranges[c].first, sink.ranges[c].second) << c;
+                next = sink.ranges[c].second;
+                for (std::size_t i = 0; i < sink.copies[c].size(); ++i) {
+                    ASSERT_EQ(sink.copies[c][i].source,
+                              soup.triangles()[sink.ranges[c].first + i].source);
+                    ASSERT_EQ(sink.copies[c][i].raster[1],
+                              soup.triangles()[sink.ranges[c].first + i].raster[1]);
+                }
+            }
+            EXPECT_EQ(next, soup.triangles().size());
             ++cases;
         }
     }
