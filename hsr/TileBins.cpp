@@ -3,6 +3,8 @@
 
 #include "hsr/Coverage.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -45,56 +47,55 @@ bool snapTriangle(const ProjectedTriangle& t, int width, int height, SnappedTria
     return out.x0 < out.x1 && out.y0 < out.y1;
 }
 
-void TileBins::configure(int width, int height, int tileSize, const ShadingPass* shading) {
+void TileBins::configure(int width, int height, int tileSize, int chunks) {
     m_width = width;
     m_height = height;
     m_tileSize = std::max(8, tileSize);
     m_tilesX = (width + m_tileSize - 1) / m_tileSize;
     m_tilesY = (height + m_tileSize - 1) / m_tileSize;
-    m_shading = shading;
-}
-
-void TileBins::startFrame(std::size_t chunks) {
-    m_chunks = int(chunks);
+    m_chunks = std::max(1, chunks);
     // Bins are kept (with their capacity) while the layout stays the same.
-    const std::size_t bins = chunks * std::size_t(tileCount());
-    if (m_bins.size() < bins) {
-        m_bins.resize(bins);
-    }
-    m_chunkTriangles.assign(chunks, 0);
+    m_bins.resize(std::size_t(m_chunks) * std::size_t(tileCount()));
+    m_chunkTriangles.resize(std::size_t(m_chunks));
 }
 
-void TileBins::chunk(std::size_t index, const ProjectedTriangle* triangles, std::uint32_t begin,
-                     std::uint32_t end) {
+void TileBins::bin(const std::vector<ProjectedTriangle>& triangles, tbb::task_arena& arena,
+                   const ShadingPass* shading) {
+    const auto count = std::uint32_t(triangles.size());
     const int tiles = tileCount();
-    const auto chunks = std::size_t(m_chunks);
-    std::vector<BinnedTriangle>* bins = &m_bins[index]; // tile i's bin is bins[i · chunks]
-    for (int i = 0; i < tiles; ++i) {
-        bins[std::size_t(i) * chunks].clear();
-    }
-    std::uint64_t binned = 0;
-    for (std::uint32_t t = begin; t < end; ++t) {
-        SnappedTriangle s;
-        if ((m_shading && m_shading->transparent(triangles[t].material)) ||
-            !snapTriangle(triangles[t], m_width, m_height, s)) {
-            continue;
-        }
-        ++binned;
-        const int tx0 = s.x0 / m_tileSize, tx1 = (s.x1 - 1) / m_tileSize;
-        const int ty0 = s.y0 / m_tileSize, ty1 = (s.y1 - 1) / m_tileSize;
-        for (int ty = ty0; ty <= ty1; ++ty) {
-            for (int tx = tx0; tx <= tx1; ++tx) {
-                bins[std::size_t(ty * m_tilesX + tx) * chunks].push_back({s, triangles[t].invZ, t});
+    arena.execute([&] {
+        tbb::parallel_for(0, m_chunks, [&](int c) {
+            std::vector<BinnedTriangle>* bins = &m_bins[std::size_t(c) * std::size_t(tiles)];
+            for (int i = 0; i < tiles; ++i) {
+                bins[i].clear();
             }
-        }
-    }
-    m_chunkTriangles[index] = binned;
+            const auto first = std::uint32_t(std::uint64_t(count) * std::uint64_t(c) / m_chunks);
+            const auto last = std::uint32_t(std::uint64_t(count) * std::uint64_t(c + 1) / m_chunks);
+            std::uint64_t binned = 0;
+            for (std::uint32_t t = first; t < last; ++t) {
+                SnappedTriangle s;
+                if ((shading && shading->transparent(triangles[t].material)) ||
+                    !snapTriangle(triangles[t], m_width, m_height, s)) {
+                    continue;
+                }
+                ++binned;
+                const int tx0 = s.x0 / m_tileSize, tx1 = (s.x1 - 1) / m_tileSize;
+                const int ty0 = s.y0 / m_tileSize, ty1 = (s.y1 - 1) / m_tileSize;
+                for (int ty = ty0; ty <= ty1; ++ty) {
+                    for (int tx = tx0; tx <= tx1; ++tx) {
+                        bins[ty * m_tilesX + tx].push_back({s, triangles[t].invZ, t});
+                    }
+                }
+            }
+            m_chunkTriangles[std::size_t(c)] = binned;
+        });
+    });
 }
 
 std::uint64_t TileBins::entries() const {
     std::uint64_t n = 0;
-    for (std::size_t i = 0; i < std::size_t(m_chunks) * std::size_t(tileCount()); ++i) {
-        n += m_bins[i].size();
+    for (const auto& b : m_bins) {
+        n += b.size();
     }
     return n;
 }

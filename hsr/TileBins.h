@@ -5,11 +5,10 @@
 //
 // Per triangle (once per frame) the vertices are snapped to the 1/256-pixel grid of
 // hsr/Coverage.h and the candidate pixel box is computed exactly as setupCoverage does; a
-// triangle is put in the bin of every tile its box meets. TileBins is the pipeline's ChunkSink
-// (hsr/PolygonPipeline.h): each chunk of projected triangles is binned by the thread that
-// projected it, right after, while its triangles are still in cache, into that chunk's own
-// bins; a tile reads its chunks' bins in chunk order, so every bin list, and so the order seen
-// at a pixel, is the scene's drawing order whatever the threads.
+// triangle is put in the bin of every tile its box meets. The triangles are split into
+// `chunks` consecutive ranges binned in parallel, each into its own bins; a tile reads its
+// chunks' bins in chunk order, so every bin list, and so the order seen at a pixel, is the
+// scene's drawing order whatever the chunk count.
 //
 // All storage is kept between frames: after warm-up a frame allocates nothing unless it has
 // more triangles (or more in one bin) than any frame before.
@@ -17,6 +16,8 @@
 
 #include "hsr/PolygonPipeline.h"
 #include "hsr/ShadingPass.h"
+
+#include <tbb/task_arena.h>
 
 #include <cstdint>
 #include <vector>
@@ -47,15 +48,14 @@ struct BinnedTriangle {
     std::uint32_t index; // into PolygonPipeline::triangles()
 };
 
-class TileBins : public ChunkSink {
+class TileBins {
 public:
-    // tileSize ≥ 8. Polygons the shading pass composites itself (transparent ones, #42) are
-    // left out when `shading` is given.
-    void configure(int width, int height, int tileSize, const ShadingPass* shading = nullptr);
-    // ChunkSink: bins chunk `index` of the frame's projected triangles.
-    void startFrame(std::size_t chunks) override;
-    void chunk(std::size_t index, const ProjectedTriangle* triangles, std::uint32_t begin,
-               std::uint32_t end) override;
+    // tileSize ≥ 8; chunks ≥ 1.
+    void configure(int width, int height, int tileSize, int chunks);
+    // Snaps and bins every triangle, the chunks in parallel on `arena`.
+    // Polygons the shading pass composites itself (transparent ones, #42) are left out.
+    void bin(const std::vector<ProjectedTriangle>& triangles, tbb::task_arena& arena,
+             const ShadingPass* shading = nullptr);
 
     int tileSize() const { return m_tileSize; }
     int tilesX() const { return m_tilesX; }
@@ -64,16 +64,16 @@ public:
     // Calls f(b) for every triangle b binned in `tile`, in increasing b.index.
     template <typename F>
     void forEach(int tile, F&& f) const {
-        const std::vector<BinnedTriangle>* bins = &m_bins[std::size_t(tile) * m_chunks];
         for (int c = 0; c < m_chunks; ++c) {
-            for (const BinnedTriangle& b : bins[c]) {
+            for (const BinnedTriangle& b :
+                 m_bins[std::size_t(c) * std::size_t(tileCount()) + tile]) {
                 f(b);
             }
         }
     }
     bool empty(int tile) const {
         for (int c = 0; c < m_chunks; ++c) {
-            if (!m_bins[std::size_t(tile) * m_chunks + std::size_t(c)].empty()) {
+            if (!m_bins[std::size_t(c) * std::size_t(tileCount()) + tile].empty()) {
                 return false;
             }
         }
@@ -88,11 +88,9 @@ private:
     int m_width = 0, m_height = 0;
     int m_tileSize = 64;
     int m_tilesX = 0, m_tilesY = 0;
-    int m_chunks = 0;
-    const ShadingPass* m_shading = nullptr;
-    // [tile][chunk]: a tile's bins side by side, read in one sweep.
-    std::vector<std::vector<BinnedTriangle>> m_bins;
-    std::vector<std::uint64_t> m_chunkTriangles; // binned triangles per chunk
+    int m_chunks = 1;
+    std::vector<std::vector<BinnedTriangle>> m_bins; // [chunk][tile]
+    std::vector<std::uint64_t> m_chunkTriangles;     // binned triangles per chunk
 };
 
 } // namespace sightline

@@ -31,6 +31,11 @@ void ZBufferFastRenderer::setScene(const Scene& scene, const RenderSettings& set
 void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
     const std::vector<ProjectedTriangle>& triangles = m_pipeline.triangles();
     m_visible.resize(width, height);
+    {
+        StageTimer timer(stats, "binning");
+        m_bins.configure(width, height, m_options.binTileSize, m_threads);
+        m_bins.bin(triangles, *m_arena, &m_shading);
+    }
     StageTimer timer(stats, "visibility");
     m_drawn.assign(triangles.size(), 0);
     const int tiles = m_bins.tileCount();
@@ -104,9 +109,7 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
 void ZBufferFastRenderer::renderFrame(const Camera& camera, Framebuffer& target,
                                       FrameStats& stats) {
     const auto start = std::chrono::steady_clock::now();
-    // The triangles are binned inside the pipeline's "project", chunk by chunk.
-    m_bins.configure(camera.width(), camera.height(), m_options.binTileSize, &m_shading);
-    m_pipeline.run(camera, stats, &m_bins);
+    m_pipeline.run(camera, stats);
     rasterise(camera.width(), camera.height(), stats);
     m_shading.shade(camera, m_pipeline, m_visible, target, stats);
     stats.peakBytes = std::max<std::uint64_t>(

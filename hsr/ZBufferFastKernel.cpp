@@ -39,12 +39,6 @@ Edges edgesOf(const SnappedTriangle& s) {
     return e;
 }
 
-// A pixel at 1/z = w cannot be nearer than the held depth when w·held < kSurelyBehind: then
-// 1/w > held·(1 + 2^-20) (the product's own rounding is 2^-53), beyond the float after held
-// (floats are at most 2^-23 apart, relative), so float(1/w) > held and the strict test fails.
-// Such pixels are rejected without the division; the others are decided exactly as before.
-constexpr double kSurelyBehind = 1.0 - 0x1p-20;
-
 // The candidate box clipped to the tile; false when they do not meet.
 bool clipToTile(const SnappedTriangle& s, const TileTarget& tile, int& x0, int& y0, int& x1,
                 int& y1) {
@@ -85,9 +79,6 @@ bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ,
             if (!(w > 0)) {
                 continue; // inside only through the snapping, at the eye
             }
-            if (w * double(depth[i]) < kSurelyBehind) {
-                continue; // behind what the pixel holds (an infinite depth never is)
-            }
             const float z = float(1.0 / w);
             if (!(z < depth[i])) {
                 continue;
@@ -114,7 +105,6 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
     const __m512d laneGrid = _mm512_mul_pd(lane, _mm512_set1_pd(kGrid));
     const __m512d zero = _mm512_setzero_pd();
     const __m512d one = _mm512_set1_pd(1.0);
-    const __m512d surelyBehind = _mm512_set1_pd(kSurelyBehind);
     __m512d ea[3];
     double inverseA[3] = {0, 0, 0};
     const bool narrow = x1 - x0 <= 8;
@@ -178,16 +168,9 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
             // 1/z = a·x + b·y + c at the centres, as the notes path evaluates it.
             const __m512d x = _mm512_add_pd(_mm512_set1_pd(i + 0.5), lane);
             const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, x, by), planeC);
-            __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, zero, _CMP_GT_OQ);
-            const __m256 held = _mm256_maskz_loadu_ps(front, depth + i);
-            // Lanes surely behind the held depth need no division (kSurelyBehind).
-            front =
-                _mm512_mask_cmp_pd_mask(front, _mm512_mul_pd(w, _mm512_maskz_cvtps_pd(front, held)),
-                                        surelyBehind, _CMP_NLT_UQ);
-            if (front == 0) {
-                continue;
-            }
+            const __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, zero, _CMP_GT_OQ);
             const __m256 z = _mm512_maskz_cvtpd_ps(front, _mm512_div_pd(one, w));
+            const __m256 held = _mm256_maskz_loadu_ps(front, depth + i);
             const __mmask8 nearer = _mm256_mask_cmp_ps_mask(front, z, held, _CMP_LT_OQ);
             _mm256_mask_storeu_ps(depth + i, nearer, z);
             _mm256_mask_storeu_epi32(id + i, nearer, ids);
