@@ -2,6 +2,7 @@
 
 #include "core/scene/SceneError.h"
 #include "hsr/BspRenderer.h"
+#include "hsr/PriorityListRenderer.h"
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
 #include "hsr/WarnockRenderer.h"
@@ -80,6 +81,15 @@ const std::vector<MethodInfo>& methods() {
              const ZBufferOptions z = polygonOptions(o);
              return std::make_unique<BspRenderer>(BspOptions{z.tessellation, z.shading});
          }},
+        {"priority-list",
+         "#33 Newell-Newell-Sancha priority list: z_min sort, tests a-e, swaps, cyclic overlaps "
+         "cut by plane, painted back to front (--shading, --shadows as zbuffer)",
+         [](const MethodOptions& o) {
+             const ZBufferOptions z = polygonOptions(o);
+             return std::make_unique<PriorityListRenderer>(
+                 PriorityListOptions{z.tessellation, z.shading});
+         },
+         VectorOutput::None},
     };
     return list;
 }

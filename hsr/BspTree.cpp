@@ -1,6 +1,8 @@
 // The Fuchs–Kedem–Naylor BSP tree: see BspTree.h.
 #include "hsr/BspTree.h"
 
+#include "hsr/ConvexSplit.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -104,34 +106,26 @@ void emitPiece(const SceneTriangle& source, const PieceVertex* v, int count,
 
 void BspTree::split(const SceneTriangle& t, const BspNode& plane, std::vector<SceneTriangle>& front,
                     std::vector<SceneTriangle>& back) const {
+    const PieceVertex vertices[3] = {
+        {t.position[0], t.normal[0]}, {t.position[1], t.normal[1]}, {t.position[2], t.normal[2]}};
+    const int sides[3] = {side(plane, t.position[0]), side(plane, t.position[1]),
+                          side(plane, t.position[2])};
+    // The edge crosses the plane: from its endpoints in a fixed order, in double.
+    const auto cut = [&](int i, int j) {
+        const bool iFirst = lexicographicLess(Vec3d(t.position[i]), Vec3d(t.position[j]));
+        const int a = iFirst ? i : j, b = iFirst ? j : i;
+        const Vec3d pa(t.position[a]), pb(t.position[b]);
+        const double da = plane.distance(pa), db = plane.distance(pb);
+        const double s = da / (da - db);
+        const Vec3d na(t.normal[a]), nb(t.normal[b]);
+        const Vec3d n = na + s * (nb - na);
+        const double length = glm::length(n);
+        return PieceVertex{Vec3f(pa + s * (pb - pa)),
+                           length > 0 ? Vec3f(n / length) : t.faceNormal};
+    };
     PieceVertex frontPiece[4], backPiece[4];
     int frontCount = 0, backCount = 0;
-    for (int i = 0; i < 3; ++i) {
-        const int j = (i + 1) % 3;
-        const int si = side(plane, t.position[i]), sj = side(plane, t.position[j]);
-        const PieceVertex vi{t.position[i], t.normal[i]};
-        if (si >= 0) {
-            frontPiece[frontCount++] = vi;
-        }
-        if (si <= 0) {
-            backPiece[backCount++] = vi;
-        }
-        if (si * sj < 0) {
-            // The edge crosses the plane: from its endpoints in a fixed order, in double.
-            const bool iFirst = lexicographicLess(Vec3d(t.position[i]), Vec3d(t.position[j]));
-            const int a = iFirst ? i : j, b = iFirst ? j : i;
-            const Vec3d pa(t.position[a]), pb(t.position[b]);
-            const double da = plane.distance(pa), db = plane.distance(pb);
-            const double s = da / (da - db);
-            const Vec3d na(t.normal[a]), nb(t.normal[b]);
-            const Vec3d n = na + s * (nb - na);
-            const double length = glm::length(n);
-            const PieceVertex cut{Vec3f(pa + s * (pb - pa)),
-                                  length > 0 ? Vec3f(n / length) : t.faceNormal};
-            frontPiece[frontCount++] = cut;
-            backPiece[backCount++] = cut;
-        }
-    }
+    splitConvexPolygon(vertices, sides, 3, cut, frontPiece, frontCount, backPiece, backCount);
     emitPiece(t, frontPiece, frontCount, front);
     emitPiece(t, backPiece, backCount, back);
 }

@@ -1,0 +1,198 @@
+// The #33 priority list: see PriorityListRenderer.h.
+#include "hsr/PriorityListRenderer.h"
+
+#include "hsr/Coverage.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace sightline {
+
+void PriorityListRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
+    m_pipeline.setScene(scene, m_options.tessellation);
+    m_pipeline.setThreads(settings.threads); // the same triangles, in order, for any count
+    m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
+    const std::size_t n = m_pipeline.sceneTriangles().size();
+    m_pool.reserve(n);
+    m_list.reserve(n);
+    m_painted.reserve(n);
+}
+
+bool PriorityListRenderer::before(std::uint32_t a, std::uint32_t b) const {
+    const double wa = m_pool[a].wMin, wb = m_pool[b].wMin;
+    return wa < wb || (wa == wb && a < b); // a total order: the same list on every run
+}
+
+void PriorityListRenderer::buildList(int width, int height, FrameStats& stats) {
+    StageTimer timer(stats, "sort");
+    m_pool.clear();
+    m_list.clear();
+    m_painted.clear();
+    const std::vector<ProjectedTriangle>& triangles = m_pipeline.triangles();
+    TriangleCoverage cover;
+    for (std::size_t p = 0; p < triangles.size(); ++p) {
+        const ProjectedTriangle& t = triangles[p];
+        // Transparent polygons are the ShadingPass's (#42: the opaque ones first); a triangle
+        // that covers no pixel centre of the image cannot hide anything.
+        if (m_shading.transparent(t.material) || !setupCoverage(t, width, height, cover)) {
+            continue;
+        }
+        const double x[3] = {t.raster[0].x, t.raster[1].x, t.raster[2].x};
+        const double y[3] = {t.raster[0].y, t.raster[1].y, t.raster[2].y};
+        m_list.push_back(std::uint32_t(m_pool.size()));
+        m_pool.push_back(makeListPolygon(x, y, t.invZ, std::uint32_t(p)));
+    }
+    // #33 step 1: increasing Z_min, the farthest polygon first.
+    std::sort(m_list.begin(), m_list.end(),
+              [this](std::uint32_t a, std::uint32_t b) { return before(a, b); });
+}
+
+void PriorityListRenderer::insertSorted(std::uint32_t polygon) {
+    const auto at =
+        std::upper_bound(m_list.begin() + std::ptrdiff_t(m_sortedFrom), m_list.end(), polygon,
+                         [this](std::uint32_t a, std::uint32_t b) { return before(a, b); });
+    m_list.insert(at, polygon);
+}
+
+void PriorityListRenderer::moveToFront(std::size_t k) {
+    // Q to the head, P and the polygons moved before it one place back: the sorted tail loses
+    // Q and stays sorted.
+    const auto head = m_list.begin() + std::ptrdiff_t(m_head);
+    std::rotate(head, m_list.begin() + std::ptrdiff_t(k), m_list.begin() + std::ptrdiff_t(k + 1));
+    if (k >= m_sortedFrom) {
+        ++m_sortedFrom;
+    }
+    m_pool[m_list[m_head]].moved = true;
+}
+
+void PriorityListRenderer::replaceByPieces(std::size_t k, const ListPolygon* pieces, int count) {
+    m_list.erase(m_list.begin() + std::ptrdiff_t(k));
+    if (k < m_sortedFrom) {
+        --m_sortedFrom; // with no moved polygons the head itself joins the sorted part
+    }
+    for (int i = 0; i < count; ++i) {
+        const auto index = std::uint32_t(m_pool.size());
+        m_pool.push_back(pieces[i]);
+        insertSorted(index);
+    }
+    m_sortedFrom = std::max(m_sortedFrom, m_head + 1);
+}
+
+void PriorityListRenderer::order(FrameStats& stats) {
+    StageTimer timer(stats, "order");
+    const std::uint64_t splitBudget = kSplitsPerPolygon * m_list.size() + kMinSplits;
+    std::uint64_t decided[5] = {}, pairs = 0, swaps = 0, cycles = 0, splits = 0;
+    m_head = 0;
+    m_sortedFrom = 1;
+    while (m_head < m_list.size()) {
+        bool again = false; // the list changed at or after the head: test the new head
+        const ListPolygon* p = &m_pool[m_list[m_head]];
+        for (std::size_t k = m_head + 1; k < m_list.size(); ++k) {
+            const ListPolygon& q = m_pool[m_list[k]];
+            // #33 step 3 is for the Q with Z_max(P) > Z_min(Q) only; the sorted tail has no
+            // more of them after the first that fails it.
+            if (q.wMin >= p->wMax) {
+                if (k >= m_sortedFrom) {
+                    break;
+                }
+                continue;
+            }
+            ++pairs;
+            const int test = firstPassingTest(*p, q);
+            if (test >= 0) {
+                ++decided[test];
+                continue;
+            }
+            // Every test failed: P may hide Q, so Q must be painted first.
+            if (!q.moved) {
+                moveToFront(k);
+                ++swaps;
+                again = true;
+                break;
+            }
+            // Q was moved once already: a cyclic overlap.
+            ++cycles;
+            if (splits == splitBudget) {
+                continue; // the budget is spent: the cycle stays as it is (see the header)
+            }
+            ListPolygon pieces[3];
+            int count = 0;
+            if (splitByPlane(*p, q.plane, pieces, count)) {
+                replaceByPieces(m_head, pieces, count); // the notes' cut: P by Q's plane
+            } else if (splitByPlane(q, p->plane, pieces, count)) {
+                replaceByPieces(k, pieces, count); // P does not cross it: Q by P's plane
+            } else if (splitInHalf(*p, pieces, count)) {
+                replaceByPieces(m_head, pieces, count); // neither crosses: a longer cycle
+            } else {
+                continue; // nothing left to cut (below the coverage grid)
+            }
+            ++splits;
+            again = true;
+            break;
+        }
+        if (!again) {
+            m_painted.push_back(m_list[m_head]);
+            ++m_head;
+            m_sortedFrom = std::max(m_sortedFrom, m_head + 1);
+        }
+    }
+    static const char* const kTestNames[5] = {"tests a", "tests b", "tests c", "tests d",
+                                              "tests e"};
+    for (int t = 0; t < 5; ++t) {
+        stats.addCount(kTestNames[t], decided[t]);
+    }
+    stats.addCount("overlap tests", pairs);
+    stats.addCount("swaps", swaps);
+    stats.addCount("cyclic overlaps", cycles);
+    stats.addCount("splits", splits);
+}
+
+void PriorityListRenderer::paint(int width, int height, FrameStats& stats) {
+    StageTimer timer(stats, "paint");
+    m_visible.resize(width, height);
+    m_visible.clear();
+    TriangleCoverage cover;
+    ProjectedTriangle t{};
+    for (const std::uint32_t index : m_painted) {
+        const ListPolygon& p = m_pool[index];
+        for (int k = 0; k < 3; ++k) {
+            t.raster[k] = Vec3d(p.x[k], p.y[k], 0);
+        }
+        if (!setupCoverage(t, width, height, cover)) {
+            continue;
+        }
+        for (int j = cover.y0; j < cover.y1; ++j) {
+            const double y = j + 0.5;
+            for (int i = cover.x0; i < cover.x1; ++i) {
+                if (!cover.covers(i, j)) {
+                    continue;
+                }
+                const double invZ = p.plane.at(i + 0.5, y);
+                if (!(invZ > 0)) {
+                    continue; // a centre only inside through the vertex snapping, at the eye
+                }
+                // No depth test: whatever is painted later lies nearer (#33).
+                m_visible.set(m_visible.index(i, j), p.triangle, float(1.0 / invZ));
+            }
+        }
+    }
+    stats.addCount("polygons painted", m_painted.size());
+}
+
+void PriorityListRenderer::renderFrame(const Camera& camera, Framebuffer& target,
+                                       FrameStats& stats) {
+    const auto start = std::chrono::steady_clock::now();
+    m_pipeline.run(camera, stats);
+    buildList(camera.width(), camera.height(), stats);
+    order(stats);
+    paint(camera.width(), camera.height(), stats);
+    m_shading.shade(camera, m_pipeline, m_visible, target, stats);
+    const std::uint64_t own = m_pool.capacity() * sizeof(ListPolygon) +
+                              (m_list.capacity() + m_painted.capacity()) * sizeof(std::uint32_t);
+    stats.peakBytes =
+        std::max<std::uint64_t>(stats.peakBytes, m_pipeline.frameBytes() + m_visible.bytes() + own);
+    stats.wallMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+} // namespace sightline
