@@ -14,18 +14,20 @@ void PriorityListRenderer::setScene(const Scene& scene, const RenderSettings& se
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
     const std::size_t n = m_pipeline.sceneTriangles().size();
     m_pool.reserve(n);
+    m_boxes.reserve(n);
     m_list.reserve(n);
     m_painted.reserve(n);
 }
 
 bool PriorityListRenderer::before(std::uint32_t a, std::uint32_t b) const {
-    const double wa = m_pool[a].wMin, wb = m_pool[b].wMin;
+    const double wa = m_boxes[a].wMin, wb = m_boxes[b].wMin;
     return wa < wb || (wa == wb && a < b); // a total order: the same list on every run
 }
 
 void PriorityListRenderer::buildList(int width, int height, FrameStats& stats) {
     StageTimer timer(stats, "sort");
     m_pool.clear();
+    m_boxes.clear();
     m_list.clear();
     m_painted.clear();
     const std::vector<ProjectedTriangle>& triangles = m_pipeline.triangles();
@@ -39,12 +41,18 @@ void PriorityListRenderer::buildList(int width, int height, FrameStats& stats) {
         }
         const double x[3] = {t.raster[0].x, t.raster[1].x, t.raster[2].x};
         const double y[3] = {t.raster[0].y, t.raster[1].y, t.raster[2].y};
-        m_list.push_back(std::uint32_t(m_pool.size()));
-        m_pool.push_back(makeListPolygon(x, y, t.invZ, std::uint32_t(p)));
+        m_list.push_back(addPolygon(makeListPolygon(x, y, t.invZ, std::uint32_t(p))));
     }
     // #33 step 1: increasing Z_min, the farthest polygon first.
     std::sort(m_list.begin(), m_list.end(),
               [this](std::uint32_t a, std::uint32_t b) { return before(a, b); });
+}
+
+std::uint32_t PriorityListRenderer::addPolygon(const ListPolygon& polygon) {
+    const auto index = std::uint32_t(m_pool.size());
+    m_pool.push_back(polygon);
+    m_boxes.push_back(polygon.box);
+    return index;
 }
 
 void PriorityListRenderer::insertSorted(std::uint32_t polygon) {
@@ -71,9 +79,7 @@ void PriorityListRenderer::replaceByPieces(std::size_t k, const ListPolygon* pie
         --m_sortedFrom; // with no moved polygons the head itself joins the sorted part
     }
     for (int i = 0; i < count; ++i) {
-        const auto index = std::uint32_t(m_pool.size());
-        m_pool.push_back(pieces[i]);
-        insertSorted(index);
+        insertSorted(addPolygon(pieces[i]));
     }
     m_sortedFrom = std::max(m_sortedFrom, m_head + 1);
 }
@@ -87,18 +93,30 @@ void PriorityListRenderer::order(FrameStats& stats) {
     while (m_head < m_list.size()) {
         bool again = false; // the list changed at or after the head: test the new head
         const ListPolygon* p = &m_pool[m_list[m_head]];
+        const ListBox pBox = p->box;
         for (std::size_t k = m_head + 1; k < m_list.size(); ++k) {
-            const ListPolygon& q = m_pool[m_list[k]];
+            // The scan reads the boxes first (a compact array): most pairs end there.
+            const ListBox& qBox = m_boxes[m_list[k]];
             // #33 step 3 is for the Q with Z_max(P) > Z_min(Q) only; the sorted tail has no
             // more of them after the first that fails it.
-            if (q.wMin >= p->wMax) {
+            if (qBox.wMin >= pBox.wMax) {
                 if (k >= m_sortedFrom) {
                     break;
                 }
                 continue;
             }
             ++pairs;
-            const int test = firstPassingTest(*p, q);
+            // The tests a–e in the notes' order; the first that passes decides.
+            if (testA(pBox, qBox)) {
+                ++decided[0];
+                continue;
+            }
+            if (testB(pBox, qBox)) {
+                ++decided[1];
+                continue;
+            }
+            const ListPolygon& q = m_pool[m_list[k]];
+            const int test = testC(*p, q) ? 2 : testD(*p, q) ? 3 : testE(*p, q) ? 4 : -1;
             if (test >= 0) {
                 ++decided[test];
                 continue;
@@ -188,6 +206,7 @@ void PriorityListRenderer::renderFrame(const Camera& camera, Framebuffer& target
     paint(camera.width(), camera.height(), stats);
     m_shading.shade(camera, m_pipeline, m_visible, target, stats);
     const std::uint64_t own = m_pool.capacity() * sizeof(ListPolygon) +
+                              m_boxes.capacity() * sizeof(ListBox) +
                               (m_list.capacity() + m_painted.capacity()) * sizeof(std::uint32_t);
     stats.peakBytes =
         std::max<std::uint64_t>(stats.peakBytes, m_pipeline.frameBytes() + m_visible.bytes() + own);

@@ -81,6 +81,7 @@ private:
     // Helpers of order(): the list is m_list; [m_head] the head P; (m_head, m_sortedFrom) the
     // polygons moved to the front after it; [m_sortedFrom, end) sorted by (w_min, index).
     bool before(std::uint32_t a, std::uint32_t b) const;
+    std::uint32_t addPolygon(const ListPolygon& polygon); // appended to the pool: its index
     void insertSorted(std::uint32_t polygon);
     void moveToFront(std::size_t k);
     void replaceByPieces(std::size_t k, const ListPolygon* pieces, int count);
@@ -91,6 +92,7 @@ private:
     ShadingPass m_shading;
     // Per frame, reused.
     std::vector<ListPolygon> m_pool;   // every polygon of the frame, pieces appended
+    std::vector<ListBox> m_boxes;      // m_pool[i].box, packed for the scan
     std::vector<std::uint32_t> m_list; // the priority list (indices into m_pool)
     std::vector<std::uint32_t> m_painted;
     std::size_t m_head = 0, m_sortedFrom = 0;

@@ -68,13 +68,15 @@ ListPolygon makeListPolygon(const double x[3], const double y[3], const InverseD
         p.gx[k] = snapToGrid(x[k]);
         p.gy[k] = snapToGrid(y[k]);
     }
-    p.minX = std::min({p.gx[0], p.gx[1], p.gx[2]});
-    p.maxX = std::max({p.gx[0], p.gx[1], p.gx[2]});
-    p.minY = std::min({p.gy[0], p.gy[1], p.gy[2]});
-    p.maxY = std::max({p.gy[0], p.gy[1], p.gy[2]});
+    // Raster coordinates lie in the pipeline's guard band (|x|, |y| <= 16386): the grid
+    // coordinates fit in 32 bits.
+    p.box.minX = std::int32_t(std::min({p.gx[0], p.gx[1], p.gx[2]}));
+    p.box.maxX = std::int32_t(std::max({p.gx[0], p.gx[1], p.gx[2]}));
+    p.box.minY = std::int32_t(std::min({p.gy[0], p.gy[1], p.gy[2]}));
+    p.box.maxY = std::int32_t(std::max({p.gy[0], p.gy[1], p.gy[2]}));
     const double w0 = vertexW(p, 0), w1 = vertexW(p, 1), w2 = vertexW(p, 2);
-    p.wMin = std::min({w0, w1, w2});
-    p.wMax = std::max({w0, w1, w2});
+    p.box.wMin = std::min({w0, w1, w2});
+    p.box.wMax = std::max({w0, w1, w2});
     return p;
 }
 
@@ -98,11 +100,11 @@ int polygonSide(const InverseDepthPlane& u, const ListPolygon& w) {
     return hi <= 0 ? -1 : 0;
 }
 
-bool testA(const ListPolygon& p, const ListPolygon& q) {
+bool testA(const ListBox& p, const ListBox& q) {
     return p.maxX <= q.minX || q.maxX <= p.minX;
 }
 
-bool testB(const ListPolygon& p, const ListPolygon& q) {
+bool testB(const ListBox& p, const ListBox& q) {
     return p.maxY <= q.minY || q.maxY <= p.minY;
 }
 
@@ -123,10 +125,10 @@ bool testE(const ListPolygon& p, const ListPolygon& q) {
 }
 
 int firstPassingTest(const ListPolygon& p, const ListPolygon& q) {
-    if (testA(p, q)) {
+    if (testA(p.box, q.box)) {
         return 0;
     }
-    if (testB(p, q)) {
+    if (testB(p.box, q.box)) {
         return 1;
     }
     if (testC(p, q)) {
@@ -194,9 +196,11 @@ bool splitByPlane(const ListPolygon& w, const InverseDepthPlane& u, ListPolygon 
 }
 
 bool splitInHalf(const ListPolygon& w, ListPolygon out[3], int& count) {
-    const bool alongX = w.maxX - w.minX >= w.maxY - w.minY;
+    const ListBox& b = w.box;
+    const bool alongX = b.maxX - b.minX >= b.maxY - b.minY;
     const double middle =
-        0.5 * double(alongX ? w.minX + w.maxX : w.minY + w.maxY) / double(kCoverageSubpixels);
+        0.5 * (alongX ? double(b.minX) + double(b.maxX) : double(b.minY) + double(b.maxY)) /
+        double(kCoverageSubpixels);
     double f[3];
     int side[3];
     for (int k = 0; k < 3; ++k) {

@@ -27,16 +27,23 @@
 
 namespace sightline {
 
+// What the scan over the list reads of every polygon, first: the depth extent and the box,
+// 32 bytes, so that the list's boxes stay in cache (the renderer keeps them in an array of
+// their own).
+struct ListBox {
+    double wMin = 0, wMax = 0;                           // depth extent as w: Z_min, Z_max
+    std::int32_t minX = 0, maxX = 0, minY = 0, maxY = 0; // box of the grid points
+};
+
 // One entry of the list: a triangle on the screen (a projected triangle, or a piece of one cut
 // by a plane), with what the tests need precomputed.
 struct ListPolygon {
+    ListBox box;
     double x[3] = {}, y[3] = {};         // raster coordinates
     std::int64_t gx[3] = {}, gy[3] = {}; // the same on the coverage grid (hsr/Coverage.h)
-    std::int64_t minX = 0, maxX = 0, minY = 0, maxY = 0; // box of the grid points
-    InverseDepthPlane plane;    // w = 1/z over the screen (the source triangle's)
-    double wMin = 0, wMax = 0;  // depth extent as w: the notes' Z_min, Z_max
-    std::uint32_t triangle = 0; // PolygonPipeline::triangles() index it belongs to
-    bool moved = false;         // already moved to the front of the list once
+    InverseDepthPlane plane;             // w = 1/z over the screen (the source triangle's)
+    std::uint32_t triangle = 0;          // PolygonPipeline::triangles() index it belongs to
+    bool moved = false;                  // already moved to the front of the list once
 };
 
 // The polygon with these vertices on `plane`; w at each vertex is taken from the plane.
@@ -53,8 +60,8 @@ int vertexSide(const InverseDepthPlane& u, const ListPolygon& w, int k);
 // (when it lies on `u`, +1).
 int polygonSide(const InverseDepthPlane& u, const ListPolygon& w);
 
-bool testA(const ListPolygon& p, const ListPolygon& q); // x extents apart
-bool testB(const ListPolygon& p, const ListPolygon& q); // y extents apart
+bool testA(const ListBox& p, const ListBox& q);         // x extents apart
+bool testB(const ListBox& p, const ListBox& q);         // y extents apart
 bool testC(const ListPolygon& p, const ListPolygon& q); // P beyond Q's plane
 bool testD(const ListPolygon& p, const ListPolygon& q); // Q in front of P's plane
 bool testE(const ListPolygon& p, const ListPolygon& q); // projections apart

@@ -196,7 +196,8 @@ TEST(HsrPriorityListTests, EachTestAgainstBruteForceOnRandomPairs) {
         const bool hides = bruteForceHides(pair.p, pair.q);
         hiding += hides ? 1 : 0;
         overlapping += area > 0 ? 1 : 0;
-        const bool result[5] = {testA(p, q), testB(p, q), testC(p, q), testD(p, q), testE(p, q)};
+        const bool result[5] = {testA(p.box, q.box), testB(p.box, q.box), testC(p, q), testD(p, q),
+                                testE(p, q)};
         for (int t = 0; t < 5; ++t) {
             (result[t] ? passed : failed)[t] += 1;
             // Whatever test passes, P must not hide Q.
@@ -292,7 +293,7 @@ TEST(HsrPriorityListTests, HandMadePairsEachDecidedByItsTest) {
     const Tri p{{{0, 0, 1}, {10, 0, 1}, {0, 10, 1}}},
         q{{{10, 0, 1.5}, {0, 10, 1.5}, {10, 10, 1.5}}};
     EXPECT_TRUE(testE(listPolygon(p), listPolygon(q)));
-    EXPECT_FALSE(testA(listPolygon(p), listPolygon(q)));
+    EXPECT_FALSE(testA(listPolygon(p).box, listPolygon(q).box));
     // A polygon sharing an edge with Q's plane, the rest beyond it: test c passes.
     const Tri r{{{0, 0, 1}, {10, 0, 1}, {5, -8, 0.5}}};
     EXPECT_TRUE(testC(listPolygon(r), listPolygon(p)));
