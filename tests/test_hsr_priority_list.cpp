@@ -411,6 +411,12 @@ TEST(HsrPriorityList, OpenCylinderSeenFromInside) {
 TEST(HsrPriorityList, InfiniteFloorThroughTheNearPlane) {
     Scene scene = loadSmall("tests/scenes/floor_near.json", 160, 120);
     expectListMatchesOracle(scene, 4, 0.4);
+    // No cycle here, but polygons whose Z_min order is not the painting order: swaps alone
+    // put them right (a method that cut instead of swapping would count cycles).
+    const test::MethodRun run = renderList(scene);
+    EXPECT_GE(run.stats.count("swaps"), 1u);
+    EXPECT_EQ(run.stats.count("cyclic overlaps"), 0u);
+    EXPECT_EQ(run.stats.count("splits"), 0u);
     scene.camera.eye.y = scene.camera.lookAt.y = 2e-5; // the floor nearer than `near` cut away
     expectListMatchesOracle(scene, 4, 0.3);
 }
