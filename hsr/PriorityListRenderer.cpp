@@ -3,6 +3,8 @@
 
 #include "hsr/Coverage.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
 
@@ -11,6 +13,8 @@ namespace sightline {
 void PriorityListRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
     m_pipeline.setScene(scene, m_options.tessellation);
     m_pipeline.setThreads(settings.threads); // the same triangles, in order, for any count
+    const int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
+    m_arena = threads > 1 ? std::make_unique<tbb::task_arena>(threads) : nullptr;
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
     const std::size_t n = m_pipeline.sceneTriangles().size();
     m_pool.reserve(n);
@@ -169,29 +173,53 @@ void PriorityListRenderer::paint(int width, int height, FrameStats& stats) {
     StageTimer timer(stats, "paint");
     m_visible.resize(width, height);
     m_visible.clear();
-    TriangleCoverage cover;
+    // Each polygon's coverage set up once, in painting order (an empty candidate range where
+    // it covers nothing).
+    m_covers.resize(m_painted.size());
     ProjectedTriangle t{};
-    for (const std::uint32_t index : m_painted) {
-        const ListPolygon& p = m_pool[index];
+    for (std::size_t n = 0; n < m_painted.size(); ++n) {
+        const ListPolygon& p = m_pool[m_painted[n]];
         for (int k = 0; k < 3; ++k) {
             t.raster[k] = Vec3d(p.x[k], p.y[k], 0);
         }
+        TriangleCoverage& cover = m_covers[n];
         if (!setupCoverage(t, width, height, cover)) {
-            continue;
+            cover.y1 = cover.y0;
         }
-        for (int j = cover.y0; j < cover.y1; ++j) {
-            const double y = j + 0.5;
-            for (int i = cover.x0; i < cover.x1; ++i) {
-                if (!cover.covers(i, j)) {
-                    continue;
-                }
-                const double invZ = p.plane.at(i + 0.5, y);
-                if (!(invZ > 0)) {
-                    continue; // a centre only inside through the vertex snapping, at the eye
-                }
-                // No depth test: whatever is painted later lies nearer (#33).
-                m_visible.set(m_visible.index(i, j), p.triangle, float(1.0 / invZ));
+    }
+    // Bands of rows in parallel, each painting every polygon in the list's order over its own
+    // rows: a pixel ends with the last polygon covering it, whatever the bands and threads.
+    const auto paintBand = [&](std::size_t band) {
+        const int y0 = int(band) * kBandRows, y1 = std::min(height, y0 + kBandRows);
+        for (std::size_t n = 0; n < m_painted.size(); ++n) {
+            const TriangleCoverage& cover = m_covers[n];
+            const int j0 = std::max(y0, cover.y0), j1 = std::min(y1, cover.y1);
+            if (j0 >= j1) {
+                continue;
             }
+            const ListPolygon& p = m_pool[m_painted[n]];
+            for (int j = j0; j < j1; ++j) {
+                const double y = j + 0.5;
+                for (int i = cover.x0; i < cover.x1; ++i) {
+                    if (!cover.covers(i, j)) {
+                        continue;
+                    }
+                    const double invZ = p.plane.at(i + 0.5, y);
+                    if (!(invZ > 0)) {
+                        continue; // a centre only inside through the vertex snapping, at the eye
+                    }
+                    // No depth test: whatever is painted later lies nearer (#33).
+                    m_visible.set(m_visible.index(i, j), p.triangle, float(1.0 / invZ));
+                }
+            }
+        }
+    };
+    const std::size_t bands = std::size_t((height + kBandRows - 1) / kBandRows);
+    if (m_arena) {
+        m_arena->execute([&] { tbb::parallel_for(std::size_t(0), bands, paintBand); });
+    } else {
+        for (std::size_t band = 0; band < bands; ++band) {
+            paintBand(band);
         }
     }
     stats.addCount("polygons painted", m_painted.size());
@@ -207,7 +235,8 @@ void PriorityListRenderer::renderFrame(const Camera& camera, Framebuffer& target
     m_shading.shade(camera, m_pipeline, m_visible, target, stats);
     const std::uint64_t own = m_pool.capacity() * sizeof(ListPolygon) +
                               m_boxes.capacity() * sizeof(ListBox) +
-                              (m_list.capacity() + m_painted.capacity()) * sizeof(std::uint32_t);
+                              (m_list.capacity() + m_painted.capacity()) * sizeof(std::uint32_t) +
+                              m_covers.capacity() * sizeof(TriangleCoverage);
     stats.peakBytes =
         std::max<std::uint64_t>(stats.peakBytes, m_pipeline.frameBytes() + m_visible.bytes() + own);
     stats.wallMs =

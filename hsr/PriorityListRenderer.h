@@ -24,7 +24,9 @@
 //     front (a short stack right after the head) are all tested.
 //  4. "paint": the list in painting order, back to front, into the VisibilityBuffer by the
 //     coverage rule (hsr/Coverage.h) with no depth test (later polygons overwrite), the exact
-//     depth from the 1/z plane; then the shared ShadingPass ("shading").
+//     depth from the 1/z plane; then the shared ShadingPass ("shading"). With threads, bands of
+//     kBandRows rows are painted in parallel, each with the whole list in its order over its own
+//     rows: the same image for any thread count.
 //
 // Termination, on any input: each step paints a polygon, moves an unmarked one (and marks it),
 // or cuts one (into at most 3 unmarked triangles). Cuts are bounded per frame by
@@ -40,12 +42,16 @@
 #pragma once
 
 #include "core/render/Renderer.h"
+#include "hsr/Coverage.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/PriorityListTests.h"
 #include "hsr/ShadingPass.h"
 #include "hsr/VisibilityBuffer.h"
 
+#include <tbb/task_arena.h>
+
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace sightline {
@@ -59,6 +65,7 @@ class PriorityListRenderer : public Renderer {
 public:
     static constexpr std::uint64_t kSplitsPerPolygon = 8;
     static constexpr std::uint64_t kMinSplits = 1024;
+    static constexpr int kBandRows = 16; // rows per unit of parallel painting
 
     explicit PriorityListRenderer(PriorityListOptions options = {}) : m_options(options) {}
 
@@ -95,7 +102,9 @@ private:
     std::vector<ListBox> m_boxes;      // m_pool[i].box, packed for the scan
     std::vector<std::uint32_t> m_list; // the priority list (indices into m_pool)
     std::vector<std::uint32_t> m_painted;
+    std::vector<TriangleCoverage> m_covers; // per painted polygon
     std::size_t m_head = 0, m_sortedFrom = 0;
+    std::unique_ptr<tbb::task_arena> m_arena; // null: paint inline
 };
 
 } // namespace sightline
