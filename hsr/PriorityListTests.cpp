@@ -100,14 +100,6 @@ int polygonSide(const InverseDepthPlane& u, const ListPolygon& w) {
     return hi <= 0 ? -1 : 0;
 }
 
-bool testA(const ListBox& p, const ListBox& q) {
-    return p.maxX <= q.minX || q.maxX <= p.minX;
-}
-
-bool testB(const ListBox& p, const ListBox& q) {
-    return p.maxY <= q.minY || q.maxY <= p.minY;
-}
-
 bool testC(const ListPolygon& p, const ListPolygon& q) {
     return polygonSide(q.plane, p) > 0;
 }

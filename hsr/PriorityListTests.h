@@ -60,8 +60,13 @@ int vertexSide(const InverseDepthPlane& u, const ListPolygon& w, int k);
 // (when it lies on `u`, +1).
 int polygonSide(const InverseDepthPlane& u, const ListPolygon& w);
 
-bool testA(const ListBox& p, const ListBox& q);         // x extents apart
-bool testB(const ListBox& p, const ListBox& q);         // y extents apart
+// a) and b) inline: they decide most pairs, in the renderer's innermost loop.
+inline bool testA(const ListBox& p, const ListBox& q) { // x extents apart
+    return p.maxX <= q.minX || q.maxX <= p.minX;
+}
+inline bool testB(const ListBox& p, const ListBox& q) { // y extents apart
+    return p.maxY <= q.minY || q.maxY <= p.minY;
+}
 bool testC(const ListPolygon& p, const ListPolygon& q); // P beyond Q's plane
 bool testD(const ListPolygon& p, const ListPolygon& q); // Q in front of P's plane
 bool testE(const ListPolygon& p, const ListPolygon& q); // projections apart
