@@ -18,6 +18,7 @@ void PriorityListRenderer::setScene(const Scene& scene, const RenderSettings& se
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
     const std::size_t n = m_pipeline.sceneTriangles().size();
     m_pool.reserve(n);
+    m_sortedPool.reserve(n);
     m_boxes.reserve(n);
     m_list.reserve(n);
     m_painted.reserve(n);
@@ -50,6 +51,17 @@ void PriorityListRenderer::buildList(int width, int height, FrameStats& stats) {
     // #33 step 1: increasing Z_min, the farthest polygon first.
     std::sort(m_list.begin(), m_list.end(),
               [this](std::uint32_t a, std::uint32_t b) { return before(a, b); });
+    // The pool itself put in that order, so the scans read the boxes front to back (the
+    // list's indices ascend but where polygons moved or were cut). Ties keep their order.
+    m_sortedPool.clear();
+    for (const std::uint32_t index : m_list) {
+        m_sortedPool.push_back(m_pool[index]);
+    }
+    m_pool.swap(m_sortedPool);
+    for (std::size_t i = 0; i < m_list.size(); ++i) {
+        m_list[i] = std::uint32_t(i);
+        m_boxes[i] = m_pool[i].box;
+    }
 }
 
 std::uint32_t PriorityListRenderer::addPolygon(const ListPolygon& polygon) {
@@ -233,7 +245,7 @@ void PriorityListRenderer::renderFrame(const Camera& camera, Framebuffer& target
     order(stats);
     paint(camera.width(), camera.height(), stats);
     m_shading.shade(camera, m_pipeline, m_visible, target, stats);
-    const std::uint64_t own = m_pool.capacity() * sizeof(ListPolygon) +
+    const std::uint64_t own = (m_pool.capacity() + m_sortedPool.capacity()) * sizeof(ListPolygon) +
                               m_boxes.capacity() * sizeof(ListBox) +
                               (m_list.capacity() + m_painted.capacity()) * sizeof(std::uint32_t) +
                               m_covers.capacity() * sizeof(TriangleCoverage);

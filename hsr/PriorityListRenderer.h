@@ -98,9 +98,10 @@ private:
     VisibilityBuffer m_visible;
     ShadingPass m_shading;
     // Per frame, reused.
-    std::vector<ListPolygon> m_pool;   // every polygon of the frame, pieces appended
-    std::vector<ListBox> m_boxes;      // m_pool[i].box, packed for the scan
-    std::vector<std::uint32_t> m_list; // the priority list (indices into m_pool)
+    std::vector<ListPolygon> m_pool;       // every polygon of the frame, pieces appended
+    std::vector<ListPolygon> m_sortedPool; // scratch of the sort
+    std::vector<ListBox> m_boxes;          // m_pool[i].box, packed for the scan
+    std::vector<std::uint32_t> m_list;     // the priority list (indices into m_pool)
     std::vector<std::uint32_t> m_painted;
     std::vector<TriangleCoverage> m_covers; // per painted polygon
     std::size_t m_head = 0, m_sortedFrom = 0;
