@@ -1,5 +1,6 @@
 #include "bench/BenchReport.h"
 
+#include "bench/Crossover.h"
 #include "bench/FrameStatistics.h"
 #include "core/image/AtomicFile.h"
 
@@ -7,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 #include <tuple>
 
@@ -133,7 +135,13 @@ nlohmann::json reportResults(const std::vector<BenchRecord>& records, int thread
             r["rays_per_frame"] = double(rays) / double(s.frames);
         }
         if (!c.generator.empty()) {
-            r["sweep"] = {{"generator", c.generator}, {"objects", c.objects}};
+            r["sweep"] = {{"generator", c.generator},
+                          {"objects", c.objects},
+                          {"variable", c.sweepVariable},
+                          {"value", c.sweepValue}};
+            if (c.depthComplexity > 0) {
+                r["sweep"]["depth_complexity"] = c.depthComplexity;
+            }
         }
         if (c.povrayMs >= 0) {
             r["povray_trace_ms"] = c.povrayMs;
@@ -181,47 +189,202 @@ nlohmann::json reportResults(const std::vector<BenchRecord>& records, int thread
     return results;
 }
 
+namespace {
+
+// "k [lo, hi] ±err" for a trusted fit, else why it is not a result.
+std::string fitText(const PowerFit& fit) {
+    char text[96];
+    if (fit.points < 3) {
+        std::snprintf(text, sizeof text, "flagged: %d points (< 3)", fit.points);
+    } else if (!fit.trusted()) {
+        std::snprintf(text, sizeof text, "flagged: r2 %.3f < %.1f", fit.r2, kMinTrustedR2);
+    } else {
+        std::snprintf(text, sizeof text, "%.3f [%.3f, %.3f]", fit.k, fit.kLow, fit.kHigh);
+    }
+    return text;
+}
+
+std::string methodLabel(const std::string& method, const std::string& path) {
+    return path == "-" ? method : method + "/" + path;
+}
+
+} // namespace
+
 nlohmann::json reportSweeps(const std::vector<BenchRecord>& records) {
     struct Series {
         std::vector<long long> counts;
+        std::vector<double> values;
         std::vector<double> medians;
+        std::vector<std::string> sizes;
     };
-    using Key = std::tuple<std::string, std::string, std::string, std::string>;
+    // A pixel sweep's series spans its sizes: the size is not part of its key.
+    using Key = std::tuple<std::string, std::string, std::string, std::string, std::string>;
     std::map<Key, Series> series;
     std::vector<Key> order;
     for (const BenchRecord& c : records) {
-        const Key key = std::make_tuple(c.generator, c.method, c.rtPath, c.size());
+        const std::string size = c.sweepVariable == "pixels" ? "" : c.size();
+        const Key key = std::make_tuple(c.sweepVariable, c.generator, c.method, c.rtPath, size);
         if (!series.count(key)) {
             order.push_back(key);
         }
-        series[key].counts.push_back(c.objects);
-        series[key].medians.push_back(summarize(c.frameMs).medianMs);
+        Series& s = series[key];
+        s.counts.push_back(c.objects);
+        s.values.push_back(c.sweepValue);
+        s.medians.push_back(summarize(c.frameMs).medianMs);
+        s.sizes.push_back(c.size());
     }
     nlohmann::json out = nlohmann::json::array();
-    std::printf("\nsweep: median frame time against N objects; t = c*N^k fitted by least squares "
-                "on log t against log N\n");
-    std::printf("%-10s %-10s %-5s %-10s %7s %10s %6s %12s %12s %12s\n", "scene", "method", "path",
-                "size", "k", "c_ms", "r2", "largest_30Hz", "largest_25Hz", "fit_N_30Hz");
+    std::printf(
+        "\nsweep: median frame time t against x; t = c*x^k fitted by least squares on log t "
+        "against log x, k with its 95%% interval (Student's t on the slope's standard "
+        "error); a fit with r2 < %.1f or under 3 points is flagged, not a result\n",
+        kMinTrustedR2);
+    std::printf("%-9s %-10s %-16s %-10s %-26s %10s %6s %12s %12s %12s\n", "x", "scene", "method",
+                "size", "k [95% interval]", "c_ms", "r2", "largest_30Hz", "largest_25Hz",
+                "fit_x_30Hz");
     for (const Key& key : order) {
         const Series& s = series[key];
-        const std::vector<double> counts(s.counts.begin(), s.counts.end());
-        const PowerFit fit = fitPowerLaw(counts, s.medians);
+        const PowerFit fit = fitPowerLaw(s.values, s.medians);
+        std::vector<long long> xs;
+        for (double v : s.values) {
+            xs.push_back(std::llround(v));
+        }
         const long long n30 = largestWithin(s.counts, s.medians, kBudget30HzMs);
         const long long n25 = largestWithin(s.counts, s.medians, kBudget25HzMs);
-        const double fitN30 = fit.countAt(kBudget30HzMs);
-        const auto& [generator, method, path, size] = key;
-        std::printf("%-10s %-10s %-5s %-10s %7.3f %10.4g %6.3f %12lld %12lld %12.4g\n",
-                    generator.c_str(), method.c_str(), path.c_str(), size.c_str(), fit.k, fit.c,
-                    fit.r2, n30, n25, fitN30);
-        nlohmann::json j = {
-            {"generator", generator},  {"method", method},       {"size", size},
-            {"objects", s.counts},     {"median_ms", s.medians}, {"exponent_k", fit.k},
-            {"coefficient_ms", fit.c}, {"fit_r2", fit.r2},       {"fit_points", fit.points},
-            {"largest_n_30hz", n30},   {"largest_n_25hz", n25},  {"fit_n_30hz", fitN30}};
+        const long long x30 = largestWithin(xs, s.medians, kBudget30HzMs);
+        const long long x25 = largestWithin(xs, s.medians, kBudget25HzMs);
+        // A nearly flat fit reaches the budget beyond any double: 0, as without a fit.
+        const double reach = fit.countAt(kBudget30HzMs);
+        const double fitN30 = std::isfinite(reach) ? reach : 0;
+        const auto& [variable, generator, method, path, size] = key;
+        const std::string shownSize = size.empty() ? s.sizes.front() + ".." + s.sizes.back() : size;
+        std::printf("%-9s %-10s %-16s %-10s %-26s %10.4g %6.3f %12lld %12lld %12.4g\n",
+                    variable.c_str(), generator.c_str(), methodLabel(method, path).c_str(),
+                    shownSize.c_str(), fitText(fit).c_str(), fit.c, fit.r2, x30, x25, fitN30);
+        nlohmann::json j = {{"generator", generator},      {"method", method},
+                            {"size", s.sizes.front()},     {"objects", s.counts},
+                            {"median_ms", s.medians},      {"exponent_k", fit.k},
+                            {"coefficient_ms", fit.c},     {"fit_r2", fit.r2},
+                            {"fit_points", fit.points},    {"largest_n_30hz", n30},
+                            {"largest_n_25hz", n25},       {"fit_n_30hz", fitN30},
+                            {"variable", variable},        {"values", s.values},
+                            {"largest_x_30hz", x30},       {"largest_x_25hz", x25},
+                            {"fit_trusted", fit.trusted()}};
+        if (fit.points >= 3) {
+            j["exponent_stderr"] = fit.kError;
+            j["exponent_ci95"] = {fit.kLow, fit.kHigh};
+        }
+        if (!fit.trusted()) {
+            j["fit_flag"] = fitText(fit).substr(std::string("flagged: ").size());
+        }
+        if (size.empty()) {
+            j["sizes"] = s.sizes;
+        }
         if (path != "-") {
             j["rt_path"] = path;
         }
         out.push_back(j);
+    }
+    return out;
+}
+
+nlohmann::json reportCrossovers(const nlohmann::json& sweeps) {
+    nlohmann::json out = nlohmann::json::array();
+    auto fitOf = [](const nlohmann::json& s) {
+        PowerFit f;
+        f.k = s["exponent_k"].get<double>();
+        f.c = s["coefficient_ms"].get<double>();
+        f.r2 = s["fit_r2"].get<double>();
+        f.points = s["fit_points"].get<int>();
+        return f;
+    };
+    auto label = [](const nlohmann::json& s) {
+        return methodLabel(s["method"].get<std::string>(), s.value("rt_path", std::string("-")));
+    };
+    std::printf("\ncrossovers: where one method overtakes another; fitted: where the fitted "
+                "lines meet (both fits trusted); measured: between neighbouring measured x, "
+                "log t interpolated linearly in log x\n");
+    std::printf("%-9s %-10s %-10s %-16s %-16s %12s %8s %s\n", "x", "scene", "size", "method_a",
+                "method_b", "fitted_x", "in_range", "measured_x");
+    for (std::size_t i = 0; i < sweeps.size(); ++i) {
+        for (std::size_t j = i + 1; j < sweeps.size(); ++j) {
+            const nlohmann::json& a = sweeps[i];
+            const nlohmann::json& b = sweeps[j];
+            if (a["variable"] != b["variable"] || a["generator"] != b["generator"] ||
+                a["size"] != b["size"]) {
+                continue;
+            }
+            // The x both series measured, ascending (a method may have been skipped on some).
+            std::map<double, std::pair<double, double>> common;
+            std::map<double, double> atA;
+            for (std::size_t k = 0; k < a["values"].size(); ++k) {
+                atA[a["values"][k].get<double>()] = a["median_ms"][k].get<double>();
+            }
+            for (std::size_t k = 0; k < b["values"].size(); ++k) {
+                const double x = b["values"][k].get<double>();
+                if (atA.count(x)) {
+                    common[x] = {atA[x], b["median_ms"][k].get<double>()};
+                }
+            }
+            std::vector<double> xs, ta, tb;
+            for (const auto& [x, t] : common) {
+                xs.push_back(x);
+                ta.push_back(t.first);
+                tb.push_back(t.second);
+            }
+            const std::vector<double> measured = measuredCrossovers(xs, ta, tb);
+            const PowerFit fa = fitOf(a), fb = fitOf(b);
+            const std::optional<double> fitted = fittedCrossover(fa, fb);
+            if (!fitted && measured.empty()) {
+                continue;
+            }
+            nlohmann::json c = {{"variable", a["variable"]},
+                                {"generator", a["generator"]},
+                                {"size", a["size"]},
+                                {"methods", {label(a), label(b)}},
+                                {"measured_x", measured}};
+            std::string measuredText;
+            for (double x : measured) {
+                char t[32];
+                std::snprintf(t, sizeof t, "%s%.4g", measuredText.empty() ? "" : ",", x);
+                measuredText += t;
+            }
+            if (!xs.empty()) {
+                c["faster_at_lowest_x"] = ta.front() <= tb.front() ? label(a) : label(b);
+                c["faster_at_highest_x"] = ta.back() <= tb.back() ? label(a) : label(b);
+            }
+            bool inRange = false;
+            if (fitted) {
+                inRange = !xs.empty() && *fitted >= xs.front() && *fitted <= xs.back();
+                c["fitted_x"] = *fitted;
+                c["fitted_in_range"] = inRange;
+                // Below the crossing the larger exponent's line is the lower one.
+                c["fitted_faster_below"] = fa.k > fb.k ? label(a) : label(b);
+            }
+            char fittedText[32] = "-";
+            if (fitted) {
+                std::snprintf(fittedText, sizeof fittedText, "%.4g", *fitted);
+            }
+            std::printf("%-9s %-10s %-10s %-16s %-16s %12s %8s %s\n",
+                        a["variable"].get<std::string>().c_str(),
+                        a["generator"].get<std::string>().c_str(),
+                        a["size"].get<std::string>().c_str(), label(a).c_str(), label(b).c_str(),
+                        fittedText, fitted ? (inRange ? "yes" : "no") : "-",
+                        measured.empty() ? "-" : measuredText.c_str());
+            out.push_back(c);
+        }
+    }
+    return out;
+}
+
+nlohmann::json reportSkipped(const std::vector<BenchSkip>& skipped) {
+    nlohmann::json out = nlohmann::json::array();
+    if (!skipped.empty()) {
+        std::printf("\nskipped (--methods all: the method cannot take the scene)\n");
+    }
+    for (const BenchSkip& s : skipped) {
+        std::printf("  %s on %s: %s\n", s.method.c_str(), s.scene.c_str(), s.reason.c_str());
+        out.push_back({{"method", s.method}, {"scene", s.scene}, {"reason", s.reason}});
     }
     return out;
 }

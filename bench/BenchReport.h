@@ -22,6 +22,9 @@ struct BenchRecord {
     int maxDepth = 0;           // the bounces the tracer was given (recorded with rt_path)
     std::string generator;      // sweep only
     long long objects = 0;      // sweep only
+    std::string sweepVariable;  // sweep only: "objects", "pixels", "depth", "coherence"
+    double sweepValue = 0;      // sweep only: the value of that variable (the fit's x)
+    int depthComplexity = 0;    // layer scenes only: the mean depth complexity by construction
     const char* animation = ""; // animationModeName
     bool rebuildPerFrame = false;
     std::vector<double> frameMs;         // wall time of each timed frame
@@ -52,6 +55,20 @@ nlohmann::json reportResults(const std::vector<BenchRecord>& records, int thread
 // Per (generator, method, path, size) of a sweep: the fit of t ≈ c·N^k and the largest N within
 // the budgets, printed as a table and returned as the JSON's "sweeps".
 nlohmann::json reportSweeps(const std::vector<BenchRecord>& records);
+
+// A method that `--methods all` skipped for a scene, and why (its setScene's message).
+struct BenchSkip {
+    std::string method;
+    std::string scene;
+    std::string reason;
+};
+
+// The skipped methods after the table on stdout, and the JSON's "skipped".
+nlohmann::json reportSkipped(const std::vector<BenchSkip>& skipped);
+
+// Per pair of methods on the same sweep (variable, generator, path, size): where one overtakes
+// the other (bench/Crossover.h), printed as a table and returned as the JSON's "crossovers".
+nlohmann::json reportCrossovers(const nlohmann::json& sweeps);
 
 // One row per timed frame: scene,method,rt_path,size,threads,frame,ms (complete or absent).
 void writeFrameCsv(const std::string& path, const std::vector<BenchRecord>& records, int threads);

@@ -4,6 +4,7 @@
 #include "bench/BenchRunner.h"
 
 #include "bench/BenchReport.h"
+#include "bench/LayerScene.h"
 #include "bench/LlvmpipePeer.h"
 #include "bench/PovRayPeer.h"
 #include "core/image/AtomicFile.h"
@@ -12,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -29,6 +31,10 @@ struct SceneEntry {
     std::shared_ptr<Scene> scene;
     std::string generator; // sweep only
     long long objects = 0; // sweep only
+    std::string variable;  // sweep only: what it varies
+    double value = 0;      // sweep only: the value of `variable`
+    int depthComplexity = 0;
+    std::optional<std::pair<int, int>> size; // a pixel sweep's own size instead of --sizes
 };
 
 // One configuration while it runs; its measurements go to `record`.
@@ -48,14 +54,58 @@ std::vector<SceneEntry> buildScenes(const BenchConfig& o, const BenchScenes& sce
             throw InputError("--sweep generates its scenes: give no scene files with it");
         }
         // Every generated scene is built before the first frame, framed for the first size.
-        for (SweepGenerator g : o.sweep->generators) {
-            for (long long n : sweepCounts(o.sweep->range, o.sweep->stepsPerDecade)) {
-                entries.push_back(
-                    {std::string("sweep:") + sweepGeneratorName(g) + ":" + std::to_string(n),
-                     std::make_shared<Scene>(
-                         generateSweepScene(g, n, o.sizes.front().first, o.sizes.front().second)),
-                     sweepGeneratorName(g), n});
+        const BenchSweep& sw = *o.sweep;
+        const auto [w0, h0] = o.sizes.front();
+        const std::string variable = sweepVariableName(sw.range.variable);
+        const std::vector<long long> values = sweepCounts(sw.range, sw.stepsPerDecade);
+        switch (sw.range.variable) {
+        case SweepVariable::Objects:
+            for (SweepGenerator g : sw.generators) {
+                for (long long n : values) {
+                    entries.push_back(
+                        {std::string("sweep:") + sweepGeneratorName(g) + ":" + std::to_string(n),
+                         std::make_shared<Scene>(generateSweepScene(g, n, w0, h0)),
+                         sweepGeneratorName(g), n, variable, double(n), 0, std::nullopt});
+                }
             }
+            break;
+        case SweepVariable::Pixels:
+            for (SweepGenerator g : sw.generators) {
+                const auto scene =
+                    std::make_shared<Scene>(generateSweepScene(g, sw.fixedObjects, w0, h0));
+                for (const auto& [w, h] : sweepPixelSizes(sw.range, sw.stepsPerDecade, w0, h0)) {
+                    entries.push_back({std::string("sweep:") + sweepGeneratorName(g) + ":" +
+                                           std::to_string(sw.fixedObjects),
+                                       scene, sweepGeneratorName(g), sw.fixedObjects, variable,
+                                       double(w) * double(h), 0, std::make_pair(w, h)});
+                }
+            }
+            break;
+        case SweepVariable::Depth:
+            for (long long d : values) {
+                entries.push_back(
+                    {"sweep:layers:" + std::to_string(sw.fixedObjects) + ":d" + std::to_string(d),
+                     std::make_shared<Scene>(generateLayerScene(sw.fixedObjects, int(d), w0, h0)),
+                     "layers", sw.fixedObjects, variable, double(d), int(d), std::nullopt});
+            }
+            break;
+        case SweepVariable::Coherence: {
+            long long previous = 0;
+            // Larger triangles are fewer: each distinct count once, x its exact mean area.
+            for (long long area : values) {
+                const long long n = layerTrianglesFor(double(area), sw.fixedDepth, w0, h0);
+                if (n == previous) {
+                    continue;
+                }
+                previous = n;
+                entries.push_back(
+                    {"sweep:layers:" + std::to_string(n) + ":d" + std::to_string(sw.fixedDepth),
+                     std::make_shared<Scene>(generateLayerScene(n, sw.fixedDepth, w0, h0)),
+                     "layers", n, variable, double(w0) * double(h0) * sw.fixedDepth / double(n),
+                     sw.fixedDepth, std::nullopt});
+            }
+            break;
+        }
         }
         return entries;
     }
@@ -68,30 +118,52 @@ std::vector<SceneEntry> buildScenes(const BenchConfig& o, const BenchScenes& sce
             entries.push_back({path,
                                std::make_shared<Scene>(generateNamedScene(
                                    *generated, o.sizes.front().first, o.sizes.front().second)),
-                               "", 0});
+                               "", 0, "", 0, 0, std::nullopt});
             continue;
         }
         entries.push_back({path.empty() ? scenes.defaultLabel : path,
-                           std::make_shared<Scene>(scenes.load(path)), "", 0});
+                           std::make_shared<Scene>(scenes.load(path)), "", 0, "", 0, 0,
+                           std::nullopt});
     }
     return entries;
 }
 
+// The methods to run: `--methods all` is every method the caller offers.
+std::vector<std::string> methodNames(const BenchConfig& o, const BenchMethods& methods, bool& all) {
+    all = std::find(o.methods.begin(), o.methods.end(), kAllMethods) != o.methods.end();
+    if (!all) {
+        return o.methods;
+    }
+    if (o.methods.size() != 1 || !methods.names) {
+        throw InputError("--methods: 'all' stands alone (it is every method)");
+    }
+    return methods.names();
+}
+
 // Every renderer, built and given frame 0's scene before the first timed frame: the per-scene
-// set-up of a still scene, or of one where only the camera moves, is part of no frame.
+// set-up of a still scene, or of one where only the camera moves, is part of no frame. With
+// `all`, a method whose setScene refuses a scene (InputError) is skipped for that scene and
+// listed in `skipped`; a method named on its own that refuses a scene is an input error.
 std::vector<Config> buildConfigs(const BenchConfig& o, const BenchMethods& methods,
-                                 const std::vector<SceneEntry>& entries, int threads, bool still) {
+                                 const std::vector<SceneEntry>& entries, int threads, bool still,
+                                 std::vector<BenchSkip>& skipped) {
+    bool all = false;
+    const std::vector<std::string> names = methodNames(o, methods, all);
     std::vector<Config> configs;
     for (const SceneEntry& entry : entries) {
-        for (const std::string& name : o.methods) {
+        for (const std::string& name : names) {
             const std::vector<std::string> paths = methods.rtPaths(name, o.rtPaths);
             if (paths.empty()) {
                 throw InputError("--methods: unknown method '" + name + "' (see --method list)");
             }
+            const std::vector<std::pair<int, int>> sizes =
+                entry.size ? std::vector<std::pair<int, int>>{*entry.size} : o.sizes;
+            const std::size_t first = configs.size();
+            bool skip = false;
             for (const std::string& rtPath : paths) {
                 BenchMethodOptions options;
                 options.rtPath = rtPath == "-" ? "fast" : rtPath;
-                for (const auto& [w, h] : o.sizes) {
+                for (const auto& [w, h] : sizes) {
                     Config c;
                     c.entry = &entry;
                     c.renderer = methods.create(name, options);
@@ -105,7 +177,16 @@ std::vector<Config> buildConfigs(const BenchConfig& o, const BenchMethods& metho
                     c.settings.threads = threads;
                     c.settings.tileSize = o.tile;
                     c.settings.maxDepth = o.maxDepth;
-                    c.player->prepare(0, *c.renderer, c.settings);
+                    try {
+                        c.player->prepare(0, *c.renderer, c.settings);
+                    } catch (const InputError& e) {
+                        if (!all) {
+                            throw;
+                        }
+                        skipped.push_back({name, entry.label, e.what()});
+                        skip = true;
+                        break;
+                    }
 
                     BenchRecord& r = c.record;
                     r.scene = entry.label;
@@ -117,12 +198,22 @@ std::vector<Config> buildConfigs(const BenchConfig& o, const BenchMethods& metho
                     r.maxDepth = o.maxDepth >= 0 ? o.maxDepth : entry.scene->maxDepth;
                     r.generator = entry.generator;
                     r.objects = entry.objects;
+                    r.sweepVariable = entry.variable;
+                    r.sweepValue = entry.value;
+                    r.depthComplexity = entry.depthComplexity;
                     r.animation = animationModeName(c.player->mode());
                     r.rebuildPerFrame = c.player->rebuildsPerFrame();
                     r.frameMs.reserve(std::size_t(o.frames));
                     r.frameStats.reserve(std::size_t(o.frames));
                     configs.push_back(std::move(c));
                 }
+                if (skip) {
+                    break;
+                }
+            }
+            if (skip) {
+                // The scene is refused by the method, whatever the path or size.
+                configs.resize(first);
             }
         }
     }
@@ -226,7 +317,9 @@ int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScene
             throw std::runtime_error("--vs-povray: povray is not on PATH (apt install povray)");
         }
     }
-    std::vector<Config> configs = buildConfigs(o, methods, entries, threads, still);
+    std::vector<BenchSkip> skipped;
+    std::vector<Config> configs = buildConfigs(o, methods, entries, threads, still, skipped);
+    const bool all = std::find(o.methods.begin(), o.methods.end(), kAllMethods) != o.methods.end();
 
     // Once the input is known to be good (bad input gets its one line and nothing else).
     if (o.buildType != "Release") {
@@ -262,14 +355,20 @@ int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScene
     peers.llvmpipeRenderer =
         llvmpipeInfo.is_null() ? "" : llvmpipeInfo["renderer"].get<std::string>();
     const nlohmann::json results = reportResults(records, threads, peers);
+    const nlohmann::json skippedJson = all ? reportSkipped(skipped) : nlohmann::json();
     const nlohmann::json sweeps = o.sweep ? reportSweeps(records) : nlohmann::json();
+    const nlohmann::json crossovers = o.sweep ? reportCrossovers(sweeps) : nlohmann::json();
     if (!o.jsonPath.empty()) {
         AtomicFile file(o.jsonPath);
         {
             std::ofstream out(file.tempPath());
             nlohmann::json doc{{"machine", machineInfo(o, threads)}, {"results", results}};
+            if (!skippedJson.is_null()) {
+                doc["skipped"] = skippedJson;
+            }
             if (!sweeps.is_null()) {
                 doc["sweeps"] = sweeps;
+                doc["crossovers"] = crossovers;
             }
             if (!povrayInfo.is_null()) {
                 doc["povray"] = povrayInfo;

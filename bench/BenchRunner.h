@@ -39,13 +39,25 @@ struct BenchMethods {
     std::function<std::vector<std::string>(const std::string& name,
                                            const std::vector<std::string>& requested)>
         rtPaths;
+    // Every method `--methods all` runs, in order (cli/Methods.cpp's list); may be empty when the
+    // caller offers no `all`.
+    std::function<std::vector<std::string>()> names;
 };
 
-// The complexity sweep (--sweep): generated scenes instead of scene files.
+// `--methods all`: every method of BenchMethods::names, those that cannot take a scene skipped.
+constexpr const char* kAllMethods = "all";
+
+// The sweep (--sweep): generated scenes instead of scene files. range.variable says what
+// varies: objects (N of each generator), pixels (the sizes of sweepPixelSizes at the aspect of
+// the first --sizes entry, N = fixedObjects of each generator), depth (generateLayerScene of
+// fixedObjects triangles in LO..HI layers) or coherence (generateLayerScene of fixedDepth layers
+// whose triangles cover LO..HI pixels each).
 struct BenchSweep {
     SweepRange range;
     std::vector<SweepGenerator> generators;
     int stepsPerDecade = 3;
+    long long fixedObjects = 10000; // --sweep-objects
+    int fixedDepth = 4;             // --sweep-depth
 };
 
 // Programs outside sightline that render the same scenes for comparison. Each runs after
@@ -94,7 +106,9 @@ struct BenchScenes {
 // Runs the benchmark: builds every scene and renderer, renders warm-up then timed frames
 // interleaved over the configurations, runs the peers, prints the table(s) on stdout and
 // writes the JSON and CSV files (each complete or absent). Throws InputError on bad input (an
-// unknown method, a scene that does not load) before any frame; returns the exit status.
+// unknown method, a scene that does not load, a named method whose setScene refuses a scene)
+// before any frame; returns the exit status. With methods {"all"} a method whose setScene
+// throws InputError for a scene is skipped for that scene, and listed under "skipped".
 int runBench(const BenchConfig& config, const BenchMethods& methods, const BenchScenes& scenes);
 
 } // namespace sightline

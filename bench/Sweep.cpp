@@ -2,10 +2,13 @@
 
 #include "core/scene/SceneError.h"
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 namespace sightline {
@@ -32,15 +35,62 @@ std::optional<SweepGenerator> parseSweepGenerator(const std::string& name) {
     return std::nullopt;
 }
 
-SweepRange parseSweepSpec(const std::string& text) {
-    long long lo = 0, hi = 0;
-    int used = 0;
-    if (std::sscanf(text.c_str(), "objects=%lld..%lld%n", &lo, &hi, &used) != 2 ||
-        used != int(text.size()) || lo < 1 || hi < lo || hi > kMaxSweepObjects) {
-        throw InputError("--sweep: '" + text + "' is not objects=LO..HI with 1 <= LO <= HI <= " +
-                         std::to_string(kMaxSweepObjects));
+const char* sweepVariableName(SweepVariable v) {
+    switch (v) {
+    case SweepVariable::Objects:
+        return "objects";
+    case SweepVariable::Pixels:
+        return "pixels";
+    case SweepVariable::Depth:
+        return "depth";
+    case SweepVariable::Coherence:
+        return "coherence";
     }
-    return {lo, hi};
+    return "?";
+}
+
+SweepRange parseSweepSpec(const std::string& text) {
+    struct Kind {
+        SweepVariable variable;
+        long long max;
+    };
+    const Kind kinds[] = {{SweepVariable::Objects, kMaxSweepObjects},
+                          {SweepVariable::Pixels, kMaxSweepPixels},
+                          {SweepVariable::Depth, kMaxSweepDepth},
+                          {SweepVariable::Coherence, kMaxSweepCoherence}};
+    const std::size_t eq = text.find('=');
+    const std::string name = text.substr(0, eq);
+    for (const Kind& kind : kinds) {
+        if (name != sweepVariableName(kind.variable)) {
+            continue;
+        }
+        long long lo = 0, hi = 0;
+        int used = 0;
+        const std::string rest = eq == std::string::npos ? "" : text.substr(eq + 1);
+        if (std::sscanf(rest.c_str(), "%lld..%lld%n", &lo, &hi, &used) != 2 ||
+            used != int(rest.size()) || lo < 1 || hi < lo || hi > kind.max) {
+            throw InputError("--sweep: '" + text + "' is not " + name +
+                             "=LO..HI with 1 <= LO <= HI <= " + std::to_string(kind.max));
+        }
+        return {lo, hi, kind.variable};
+    }
+    throw InputError("--sweep: '" + text +
+                     "' is not VARIABLE=LO..HI with VARIABLE objects, pixels, depth or coherence");
+}
+
+std::vector<std::pair<int, int>> sweepPixelSizes(const SweepRange& range, int perDecade, int width,
+                                                 int height) {
+    const double aspect = double(width) / double(height);
+    std::vector<std::pair<int, int>> sizes;
+    for (const long long p : sweepCounts(range, perDecade)) {
+        const long long h =
+            std::clamp<long long>(std::llround(std::sqrt(double(p) / aspect)), 1, 16384);
+        const long long w = std::clamp<long long>(std::llround(double(h) * aspect), 1, 16384);
+        if (sizes.empty() || w * h > (long long)sizes.back().first * sizes.back().second) {
+            sizes.emplace_back(int(w), int(h));
+        }
+    }
+    return sizes;
 }
 
 std::vector<long long> sweepCounts(const SweepRange& range, int perDecade) {
@@ -177,6 +227,17 @@ double PowerFit::countAt(double t) const {
     return std::pow(t / c, 1.0 / k);
 }
 
+bool PowerFit::trusted() const {
+    return points >= 3 && r2 >= kMinTrustedR2;
+}
+
+double studentT975(int dof) {
+    if (dof < 1) {
+        return std::numeric_limits<double>::infinity();
+    }
+    return boost::math::quantile(boost::math::students_t(double(dof)), 0.975);
+}
+
 PowerFit fitPowerLaw(const std::vector<double>& counts, const std::vector<double>& times) {
     PowerFit fit;
     std::vector<double> x, y;
@@ -210,6 +271,22 @@ PowerFit fitPowerLaw(const std::vector<double>& counts, const std::vector<double
     fit.k = sxy / sxx;
     fit.c = std::exp(my - fit.k * mx);
     fit.r2 = syy > 0 ? std::min(1.0, (sxy * sxy) / (sxx * syy)) : 1.0;
+    // The residual sum of squares Σ(y − ŷ)², over points − 2 degrees of freedom.
+    const int dof = fit.points - 2;
+    if (dof < 1) {
+        fit.kLow = -std::numeric_limits<double>::infinity();
+        fit.kHigh = std::numeric_limits<double>::infinity();
+        return fit;
+    }
+    double residual = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double r = y[i] - (my + fit.k * (x[i] - mx));
+        residual += r * r;
+    }
+    fit.kError = std::sqrt(residual / double(dof) / sxx);
+    const double half = studentT975(dof) * fit.kError;
+    fit.kLow = fit.k - half;
+    fit.kHigh = fit.k + half;
     return fit;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sightline {
@@ -18,14 +19,33 @@ enum class SweepGenerator { Spheres, Triangles, Polyhedra };
 const char* sweepGeneratorName(SweepGenerator g); // "spheres", "triangles", "polyhedra"
 std::optional<SweepGenerator> parseSweepGenerator(const std::string& name);
 
+// What a sweep varies (docs/bench-harness.md, "Sweeps"): the number of objects N; the image's
+// pixels M at a fixed N; the depth complexity at a fixed N (bench/LayerScene.h); the coherence,
+// as the mean area of a triangle in pixels, at a fixed depth complexity (the same covered area
+// as few large or many small triangles).
+enum class SweepVariable { Objects, Pixels, Depth, Coherence };
+const char* sweepVariableName(SweepVariable v); // "objects", "pixels", "depth", "coherence"
+
 struct SweepRange {
     long long lo = 100;
     long long hi = 100000;
+    SweepVariable variable = SweepVariable::Objects;
 };
 
-// "objects=LO..HI" with 1 <= LO <= HI <= kMaxSweepObjects; throws InputError naming --sweep.
+// "VARIABLE=LO..HI" with VARIABLE objects, pixels, depth or coherence and 1 <= LO <= HI <= the
+// variable's maximum (kMaxSweepObjects, kMaxSweepPixels, kMaxSweepDepth, kMaxSweepCoherence);
+// throws InputError naming --sweep.
 constexpr long long kMaxSweepObjects = 10000000;
+constexpr long long kMaxSweepPixels = 16384LL * 16384LL;
+constexpr long long kMaxSweepDepth = 1000;
+constexpr long long kMaxSweepCoherence = 10000000;
 SweepRange parseSweepSpec(const std::string& text);
+
+// The image sizes of a pixel sweep: for each count P of sweepCounts(range, perDecade) the size
+// w × h nearest P pixels at the aspect width/height (h = round(sqrt(P / aspect)), w =
+// round(h · aspect), both >= 1 and <= 16384), duplicates dropped; strictly increasing in w · h.
+std::vector<std::pair<int, int>> sweepPixelSizes(const SweepRange& range, int perDecade, int width,
+                                                 int height);
 
 // LO, then LO·10^(i/perDecade) rounded, ..., always ending with HI; strictly increasing.
 std::vector<long long> sweepCounts(const SweepRange& range, int perDecade);
@@ -62,9 +82,22 @@ struct PowerFit {
     double c = 0;  // t(1), in the unit of the times
     double r2 = 0; // coefficient of determination of the log-log fit
     int points = 0;
+    // The standard error of the slope k, sqrt(s² / Σ(log N − mean)²) with s² the residual
+    // variance over points − 2 degrees of freedom, and the 95% confidence interval
+    // k ± t(0.975, points − 2) · error (Student's t). With two points there is no residual
+    // degree of freedom: error 0 and the interval is infinite (kLow = −inf, kHigh = +inf).
+    double kError = 0;
+    double kLow = 0;
+    double kHigh = 0;
     // The N at which the fitted t(N) reaches `t`, or 0 without a fit or for k <= 0.
     double countAt(double t) const;
+    // Whether the fit is a result: at least three points and r² >= kMinTrustedR2. A fit that is
+    // not is flagged in the output, never printed as an exponent.
+    bool trusted() const;
 };
+constexpr double kMinTrustedR2 = 0.9;
+// Student's t quantile t(0.975, dof) for the two-sided 95% interval; +inf for dof < 1.
+double studentT975(int dof);
 PowerFit fitPowerLaw(const std::vector<double>& counts, const std::vector<double>& times);
 
 // The largest counts[i] such that it and every smaller count have times within `budget` (0 if

@@ -8,8 +8,18 @@ Writes into DIR (created if needed), as PNG:
                    and 25 Hz (40 ms) budget lines (sweep results are left out: see sweep.png)
   medians.png      median frame time per configuration as bars, with whiskers to p95 (thick)
                    and p99 (thin)
-  sweep.png        only when a file holds "sweeps": median frame time against N on log-log
-                   axes, one series per generator and method, with the fitted t = c*N^k
+  sweep.png        only when a file holds "sweeps" over objects: median frame time against N
+                   on log-log axes, one series per generator and method, with the fitted
+                   t = c*N^k where the fit is trusted (r2 >= 0.9, >= 3 points); a flagged fit
+                   shows its points only
+  sweep_pixels.png, sweep_depth.png, sweep_coherence.png
+                   the same for the sweeps over image pixels, depth complexity and pixels per
+                   triangle
+  crossovers.png   only when a file holds "crossovers": per pair of methods the x where one
+                   overtakes the other (filled: the fitted lines meet; open: between measured
+                   points), on a log x axis
+  stages.png       only when a result reports stages: stacked bars of stages_ms per result
+  memory.png       only when a result reports peak_bytes > 0: peak bytes per result (MiB)
   povray.png       only with --vs-povray results: POV-Ray's trace time / sightline's median
 
 Needs Debian's python3-matplotlib (hence /usr/bin/python3); draws off-screen (Agg).
@@ -85,27 +95,110 @@ def plot_medians(results, out):
     plt.close(fig)
 
 
-def plot_sweep(sweeps, out):
+AXIS = {"objects": "N (objects)", "pixels": "M (pixels)", "depth": "depth complexity",
+        "coherence": "pixels per triangle"}
+
+
+def trusted(s):
+    if "fit_trusted" in s:
+        return s["fit_trusted"]
+    return s["fit_points"] >= 3 and s["fit_r2"] >= 0.9
+
+
+def plot_sweep(sweeps, variable, out):
     fig, ax = plt.subplots(figsize=(8, 6))
     for s in sweeps:
         name = "%s %s%s %s" % (s["generator"], s["method"],
                                "" if s.get("rt_path") in (None, "fast") else "/" + s["rt_path"],
-                               s["size"])
-        line, = ax.loglog(s["objects"], s["median_ms"], marker="o", linestyle="none",
-                          label="%s: k = %.2f" % (name, s["exponent_k"]))
-        if s["fit_points"] >= 2:
-            lo, hi = min(s["objects"]), max(s["objects"])
+                               s["size"] if variable != "pixels" else "")
+        xs = s.get("values", s["objects"])
+        if trusted(s):
+            text = "%s: k = %.2f" % (name, s["exponent_k"])
+            if "exponent_ci95" in s:
+                text += " [%.2f, %.2f]" % tuple(s["exponent_ci95"])
+        else:
+            text = "%s: fit flagged (%s)" % (name, s.get("fit_flag", "r2 < 0.9"))
+        line, = ax.loglog(xs, s["median_ms"], marker="o", linestyle="none", label=text)
+        if trusted(s):
+            lo, hi = min(xs), max(xs)
             ns = [lo * (hi / lo) ** (i / 50.0) for i in range(51)]
             ax.loglog(ns, [s["coefficient_ms"] * n ** s["exponent_k"] for n in ns],
                       color=line.get_color(), linewidth=1)
     budget_lines(ax)
-    ax.set_xlabel("N (objects)")
+    ax.set_xlabel(AXIS.get(variable, variable))
     ax.set_ylabel("median frame time (ms)")
-    ax.set_title("Cost against scene size, t = c N^k (least squares on log t, log N)")
+    ax.set_title("Cost against %s, t = c x^k (least squares on log t, log x)"
+                 % AXIS.get(variable, variable))
     ax.legend(fontsize="small")
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "sweep.png"), dpi=120)
+    name = "sweep.png" if variable == "objects" else "sweep_%s.png" % variable
+    fig.savefig(os.path.join(out, name), dpi=120)
+    plt.close(fig)
+    return name
+
+
+def plot_crossovers(crossovers, out):
+    fig, ax = plt.subplots(figsize=(8, max(3, 0.45 * len(crossovers) + 1.5)))
+    labels = []
+    for y, c in enumerate(crossovers):
+        labels.append("%s vs %s (%s %s %s)" % (c["methods"][0], c["methods"][1], c["variable"],
+                                               c["generator"], c["size"]))
+        if "fitted_x" in c:
+            ax.semilogx([c["fitted_x"]], [y], marker="o", color="tab:blue", linestyle="none",
+                        label="fitted lines meet" if y == 0 else None)
+        if c["measured_x"]:
+            ax.semilogx(c["measured_x"], [y] * len(c["measured_x"]), marker="o",
+                        markerfacecolor="none", color="tab:red", linestyle="none",
+                        label="between measured points" if y == 0 else None)
+    ax.set_yticks(list(range(len(crossovers))))
+    ax.set_yticklabels(labels, fontsize="small")
+    ax.set_xlabel("x where one method overtakes the other")
+    ax.set_title("Crossovers")
+    ax.legend(fontsize="small")
+    ax.grid(True, which="both", axis="x", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "crossovers.png"), dpi=120)
+    plt.close(fig)
+
+
+def plot_stages(results, out):
+    stages = []
+    for r in results:
+        for name in r.get("stages_ms", {}):
+            if name not in stages:
+                stages.append(name)
+    fig, ax = plt.subplots(figsize=(max(6, 0.8 * len(results) + 3), 5))
+    xs = range(len(results))
+    bottom = [0.0] * len(results)
+    for name in stages:
+        values = [r.get("stages_ms", {}).get(name, 0.0) for r in results]
+        ax.bar(xs, values, bottom=bottom, label=name)
+        bottom = [b + v for b, v in zip(bottom, values)]
+    ax.plot(list(xs), [r["median_ms"] for r in results], marker="_", markersize=20,
+            linestyle="none", color="black", label="median frame")
+    ax.set_xticks(list(xs))
+    ax.set_xticklabels([label(r) for r in results], rotation=30, ha="right", fontsize="small")
+    ax.set_ylabel("ms (median per stage)")
+    ax.set_title("Stages per result (stacked medians; the bar need not reach the frame)")
+    ax.legend(fontsize="small")
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "stages.png"), dpi=120)
+    plt.close(fig)
+
+
+def plot_memory(results, out):
+    fig, ax = plt.subplots(figsize=(max(6, 0.8 * len(results) + 3), 4.5))
+    xs = range(len(results))
+    ax.bar(xs, [r["peak_bytes"] / 2.0 ** 20 for r in results], color="tab:purple")
+    ax.set_xticks(list(xs))
+    ax.set_xticklabels([label(r) for r in results], rotation=30, ha="right", fontsize="small")
+    ax.set_ylabel("peak bytes (MiB)")
+    ax.set_title("Memory per result (the method's peak bytes over the timed frames)")
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "memory.png"), dpi=120)
     plt.close(fig)
 
 
@@ -129,7 +222,7 @@ def main(argv):
     parser.add_argument("results", nargs="+", help="sightline bench --json files")
     parser.add_argument("--out", required=True, help="directory for the PNG files")
     args = parser.parse_args(argv)
-    results, sweeps = [], []
+    results, sweeps, crossovers = [], [], []
     for path in args.results:
         try:
             with open(path) as f:
@@ -141,6 +234,7 @@ def main(argv):
                     r[key]  # a KeyError / TypeError names a file that is not a results file
             results += found
             sweeps += list(doc.get("sweeps", []))
+            crossovers += list(doc.get("crossovers", []))
         except (OSError, ValueError, KeyError, TypeError) as e:
             print("plot.py: %s: not a sightline bench results file (%s)" % (path, e),
                   file=sys.stderr)
@@ -152,9 +246,24 @@ def main(argv):
         plot_frame_times(plain, args.out)
         plot_medians(plain, args.out)
         written += ["frame_times.png", "medians.png"]
-    if sweeps:
-        plot_sweep(sweeps, args.out)
-        written.append("sweep.png")
+    variables = []
+    for s in sweeps:
+        if s.get("variable", "objects") not in variables:
+            variables.append(s.get("variable", "objects"))
+    for variable in variables:
+        written.append(plot_sweep([s for s in sweeps if s.get("variable", "objects") == variable],
+                                  variable, args.out))
+    if crossovers:
+        plot_crossovers(crossovers, args.out)
+        written.append("crossovers.png")
+    staged = [r for r in results if r.get("stages_ms")]
+    if staged:
+        plot_stages(staged, args.out)
+        written.append("stages.png")
+    measured = [r for r in results if r.get("peak_bytes", 0) > 0]
+    if measured:
+        plot_memory(measured, args.out)
+        written.append("memory.png")
     versus = [r for r in results if "povray_ratio" in r]
     if versus:
         plot_povray(versus, args.out)

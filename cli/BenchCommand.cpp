@@ -36,9 +36,11 @@ struct BenchOptions {
     std::string json;
     std::string csv;
     bool still = false; // --static
-    std::string sweep;  // "objects=LO..HI"
+    std::string sweep;  // "objects=LO..HI", "pixels=...", "depth=...", "coherence=..."
     std::string sweepScenes = "spheres,triangles,polyhedra";
-    int sweepSteps = 3; // counts per decade
+    int sweepSteps = 3;             // counts per decade
+    long long sweepObjects = 10000; // N of the pixel and depth sweeps
+    int sweepDepth = 4;             // depth complexity of the coherence sweep
     bool vsPovray = false;
     int povrayRuns = 3;
     bool vsLlvmpipe = false;
@@ -104,6 +106,14 @@ BenchConfig benchConfig(const BenchOptions& o) {
             throw InputError("--sweep-scenes needs at least one of spheres, triangles, polyhedra");
         }
         sweep.stepsPerDecade = o.sweepSteps;
+        sweep.fixedObjects = o.sweepObjects;
+        sweep.fixedDepth = o.sweepDepth;
+        if (sweep.range.variable == SweepVariable::Depth &&
+            sweep.fixedObjects < 2 * sweep.range.hi) {
+            throw InputError("--sweep: " + o.sweep + " needs --sweep-objects >= 2 * " +
+                             std::to_string(sweep.range.hi) + " (2 triangles per layer), not " +
+                             std::to_string(sweep.fixedObjects));
+        }
         c.sweep = sweep;
     }
     c.scenes = o.scenes;
@@ -151,6 +161,13 @@ BenchMethods benchMethods(const MethodOptions& base) {
         }
         return std::vector<std::string>{name == "raytrace-embree" ? "embree" : "-"};
     };
+    m.names = [] {
+        std::vector<std::string> names;
+        for (const MethodInfo& method : methods()) {
+            names.push_back(method.name);
+        }
+        return names;
+    };
     return m;
 }
 
@@ -177,7 +194,9 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("scenes", o->scenes,
                     "scene files, or gen:KIND:N for a generated scene of N spheres, triangles or "
                     "polyhedra (default: the built-in whitted scene)");
-    cmd->add_option("--methods", o->methods, "comma-separated methods (default raytrace)");
+    cmd->add_option("--methods", o->methods,
+                    "comma-separated methods (default raytrace), or all: every method, those "
+                    "that cannot take a scene skipped with a note");
     cmd->add_option("--rt-path", o->rtPaths,
                     "ray tracer paths to run, comma-separated: fast, seed, embree");
     cmd->add_option("--sizes", o->sizes, "comma-separated WxH (default 640x480)");
@@ -193,12 +212,20 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
                   "render the scene's own camera every frame (default: the scene's animation, or "
                   "a camera orbit of 45 deg/s at 30 fps for a scene without one)");
     cmd->add_option("--sweep", o->sweep,
-                    "complexity sweep objects=LO..HI on generated scenes: per method the largest "
-                    "N within 30 Hz and the exponent k of t ~ N^k");
+                    "sweep on generated scenes, objects=LO..HI (N), pixels=LO..HI (image pixels at "
+                    "fixed N), depth=LO..HI (depth complexity at fixed N) or coherence=LO..HI "
+                    "(pixels per triangle at fixed depth): per method the exponent k of t ~ x^k "
+                    "with r2 and 95% interval, the largest x within 30 and 25 Hz, crossovers");
     cmd->add_option("--sweep-scenes", o->sweepScenes,
                     "generated scenes of the sweep: spheres,triangles,polyhedra (default all)");
     cmd->add_option("--sweep-steps", o->sweepSteps, "sweep counts per decade of N (default 3)")
         ->check(CLI::Range(1, 20));
+    cmd->add_option("--sweep-objects", o->sweepObjects,
+                    "N of the pixels and depth sweeps (default 10000)")
+        ->check(CLI::Range(1LL, kMaxSweepObjects));
+    cmd->add_option("--sweep-depth", o->sweepDepth,
+                    "depth complexity of the coherence sweep (default 4)")
+        ->check(CLI::Range(1, int(kMaxSweepDepth)));
     cmd->add_flag("--vs-povray", o->vsPovray,
                   "also render each scene and size with POV-Ray 3.7 (same size, depth, threads, "
                   "no antialiasing) and record the ratio of its trace time to the median frame; "
