@@ -289,6 +289,7 @@ nlohmann::json reportSweeps(const std::vector<BenchRecord>& records) {
 }
 
 nlohmann::json reportCrossovers(const nlohmann::json& sweeps) {
+    constexpr double kCrossoverReach = 10;
     nlohmann::json out = nlohmann::json::array();
     auto fitOf = [](const nlohmann::json& s) {
         PowerFit f;
@@ -334,7 +335,12 @@ nlohmann::json reportCrossovers(const nlohmann::json& sweeps) {
             }
             const std::vector<double> measured = measuredCrossovers(xs, ta, tb);
             const PowerFit fa = fitOf(a), fb = fitOf(b);
-            const std::optional<double> fitted = fittedCrossover(fa, fb);
+            const std::optional<double> crossing = fittedCrossover(fa, fb);
+            // Beyond a decade outside the measured x a crossing is no longer a finding.
+            const bool fitted = crossing && !xs.empty() &&
+                                *crossing >= xs.front() / kCrossoverReach &&
+                                *crossing <= xs.back() * kCrossoverReach;
+            const double fittedX = fitted ? *crossing : 0;
             if (!fitted && measured.empty()) {
                 continue;
             }
@@ -355,15 +361,15 @@ nlohmann::json reportCrossovers(const nlohmann::json& sweeps) {
             }
             bool inRange = false;
             if (fitted) {
-                inRange = !xs.empty() && *fitted >= xs.front() && *fitted <= xs.back();
-                c["fitted_x"] = *fitted;
+                inRange = fittedX >= xs.front() && fittedX <= xs.back();
+                c["fitted_x"] = fittedX;
                 c["fitted_in_range"] = inRange;
                 // Below the crossing the larger exponent's line is the lower one.
                 c["fitted_faster_below"] = fa.k > fb.k ? label(a) : label(b);
             }
             char fittedText[32] = "-";
             if (fitted) {
-                std::snprintf(fittedText, sizeof fittedText, "%.4g", *fitted);
+                std::snprintf(fittedText, sizeof fittedText, "%.4g", fittedX);
             }
             std::printf("%-9s %-10s %-10s %-16s %-16s %12s %8s %s\n",
                         a["variable"].get<std::string>().c_str(),

@@ -67,7 +67,8 @@ struct BenchSkip {
 nlohmann::json reportSkipped(const std::vector<BenchSkip>& skipped);
 
 // Per pair of methods on the same sweep (variable, generator, path, size): where one overtakes
-// the other (bench/Crossover.h), printed as a table and returned as the JSON's "crossovers".
+// the other (bench/Crossover.h), printed as a table and returned as the JSON's "crossovers". A
+// fitted crossing more than a decade outside the measured x is left out (an extrapolation).
 nlohmann::json reportCrossovers(const nlohmann::json& sweeps);
 
 // One row per timed frame: scene,method,rt_path,size,threads,frame,ms (complete or absent).

@@ -170,19 +170,30 @@ TEST(Crossover, ReportedForTheSweepsThatCross) {
     json sweeps = json::array({series("a", 1, 1), series("b", 100, 0.5), series("c", 1e6, 0)});
     sweeps.push_back(series("d", 1, 1));
     sweeps.back()["size"] = "32x24"; // another size: compared with nothing
+    const double e = 100 * std::sqrt(5e6);
+    sweeps.push_back(series("e", e, 0));
     const json out = reportCrossovers(sweeps);
-    // a×b at 10⁴, a×c at 10⁶ (the last measured x: a tie), b×c at 10⁸ (outside the range).
-    ASSERT_EQ(out.size(), 3u);
+    // a×b at 10⁴; a×c at 10⁶ (the last measured x: a tie); a×e at e (measured too); b×c at 10⁸,
+    // two decades beyond the measured x: left out; b×e at 5·10⁶, within a decade: kept, out of
+    // range; c×e parallel and never equal: left out.
+    ASSERT_EQ(out.size(), 4u);
     EXPECT_EQ(out[0]["methods"], json::parse(R"(["a", "b"])"));
     EXPECT_NEAR(out[0]["fitted_x"].get<double>(), 1e4, 1e-6);
     EXPECT_TRUE(out[0]["fitted_in_range"].get<bool>());
     EXPECT_EQ(out[0]["fitted_faster_below"], "a");
     EXPECT_EQ(out[0]["faster_at_lowest_x"], "a");
     EXPECT_EQ(out[0]["faster_at_highest_x"], "b");
+    EXPECT_EQ(out[1]["methods"], json::parse(R"(["a", "c"])"));
     EXPECT_NEAR(out[1]["fitted_x"].get<double>(), 1e6, 1e-3);
-    EXPECT_NEAR(out[2]["fitted_x"].get<double>(), 1e8, 1e-1);
-    EXPECT_FALSE(out[2]["fitted_in_range"].get<bool>());
-    EXPECT_TRUE(out[2]["measured_x"].empty());
+    EXPECT_EQ(out[1]["measured_x"], json::parse("[1e6]"));
+    EXPECT_EQ(out[2]["methods"], json::parse(R"(["a", "e"])"));
+    EXPECT_NEAR(out[2]["fitted_x"].get<double>(), e, 1e-6 * e);
+    ASSERT_EQ(out[2]["measured_x"].size(), 1u);
+    EXPECT_NEAR(out[2]["measured_x"][0].get<double>(), e, 1e-6 * e);
+    EXPECT_EQ(out[3]["methods"], json::parse(R"(["b", "e"])"));
+    EXPECT_NEAR(out[3]["fitted_x"].get<double>(), 5e6, 1e-3);
+    EXPECT_FALSE(out[3]["fitted_in_range"].get<bool>());
+    EXPECT_TRUE(out[3]["measured_x"].empty());
 }
 
 // Möller–Trumbore with closed edges, in double.
