@@ -12,6 +12,7 @@
 #include "core/math/Camera.h"
 #include "core/scene/SceneError.h"
 #include "core/scene/SceneLoader.h"
+#include "tests/BenchSchema.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDirTest.h"
 
@@ -35,86 +36,7 @@ namespace sightline {
 namespace {
 
 using nlohmann::json;
-
-// Appends to `errors` every place where `value` breaks `schema` (a JSON Schema subset).
-void validate(const json& schema, const json& value, const std::string& where,
-              std::vector<std::string>& errors) {
-    if (schema.contains("type")) {
-        const std::string type = schema["type"];
-        const bool ok =
-            (type == "object" && value.is_object()) || (type == "array" && value.is_array()) ||
-            (type == "string" && value.is_string()) || (type == "boolean" && value.is_boolean()) ||
-            (type == "number" && value.is_number()) ||
-            (type == "integer" && value.is_number_integer());
-        if (!ok) {
-            errors.push_back(where + ": expected " + type + ", got " + value.dump());
-            return;
-        }
-    }
-    if (schema.contains("enum") &&
-        std::find(schema["enum"].begin(), schema["enum"].end(), value) == schema["enum"].end()) {
-        errors.push_back(where + ": " + value.dump() + " is not in " + schema["enum"].dump());
-    }
-    if (value.is_number()) {
-        const double v = value.get<double>();
-        if (!std::isfinite(v)) {
-            errors.push_back(where + ": not finite");
-        }
-        if (schema.contains("minimum") && v < schema["minimum"].get<double>()) {
-            errors.push_back(where + ": " + value.dump() + " < minimum");
-        }
-        if (schema.contains("maximum") && v > schema["maximum"].get<double>()) {
-            errors.push_back(where + ": " + value.dump() + " > maximum");
-        }
-    }
-    if (value.is_string() && schema.contains("pattern") &&
-        !std::regex_search(value.get<std::string>(),
-                           std::regex(schema["pattern"].get<std::string>()))) {
-        errors.push_back(where + ": " + value.dump() + " does not match " +
-                         schema["pattern"].dump());
-    }
-    if (value.is_object()) {
-        for (const auto& key : schema.value("required", json::array())) {
-            if (!value.contains(key.get<std::string>())) {
-                errors.push_back(where + ": missing " + key.get<std::string>());
-            }
-        }
-        if (schema.contains("properties")) {
-            for (const auto& [key, sub] : schema["properties"].items()) {
-                if (value.contains(key)) {
-                    validate(sub, value[key], where + "/" + key, errors);
-                }
-            }
-        }
-        if (schema.contains("additionalProperties")) {
-            for (const auto& [key, sub] : value.items()) {
-                if (!schema.value("properties", json::object()).contains(key)) {
-                    validate(schema["additionalProperties"], sub, where + "/" + key, errors);
-                }
-            }
-        }
-    }
-    if (value.is_array() && schema.contains("items")) {
-        for (std::size_t i = 0; i < value.size(); ++i) {
-            validate(schema["items"], value[i], where + "/" + std::to_string(i), errors);
-        }
-    }
-}
-
-json loadSchema() {
-    return json::parse(
-        test::readText(std::string(SIGHTLINE_SOURCE_DIR) + "/bench/results.schema.json"));
-}
-
-std::string schemaErrors(const json& doc) {
-    std::vector<std::string> errors;
-    validate(loadSchema(), doc, "", errors);
-    std::string all;
-    for (const std::string& e : errors) {
-        all += e + "\n";
-    }
-    return all;
-}
+using test::schemaErrors;
 
 const char* kStillScene = R"({
     "format": "sightline-scene/1",
@@ -249,84 +171,6 @@ TEST_F(BenchOutput, SweepRecordsTheFitPerGeneratorAndMethod) {
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
         EXPECT_NE(r.err.find("--sweep"), std::string::npos) << r.err;
     }
-}
-
-TEST_F(BenchOutput, SweepsOverDepthPixelsAndCoherence) {
-    // Depth complexity 1, 2, 4 of 16 triangles: the layer scene's depth is in every result.
-    const json depth =
-        runBench({"--sweep", "depth=1..4", "--sweep-objects", "16", "--methods", "zbuffer,raytrace",
-                  "--sizes", "16x12", "--frames", "1", "--warmup", "0", "--static"});
-    EXPECT_EQ(schemaErrors(depth), "");
-    ASSERT_EQ(depth["results"].size(), 6u);
-    for (const json& r : depth["results"]) {
-        EXPECT_EQ(r["sweep"]["variable"], "depth");
-        EXPECT_EQ(r["sweep"]["generator"], "layers");
-        EXPECT_EQ(r["sweep"]["objects"], 16);
-        EXPECT_EQ(r["sweep"]["depth_complexity"].get<double>(), r["sweep"]["value"].get<double>());
-    }
-    ASSERT_EQ(depth["sweeps"].size(), 2u);
-    for (const json& s : depth["sweeps"]) {
-        EXPECT_EQ(s["values"], json::parse("[1, 2, 4]"));
-        EXPECT_EQ(s["objects"], json::parse("[16, 16, 16]"));
-        EXPECT_EQ(s["fit_points"], 3);
-        EXPECT_EQ(s.contains("exponent_ci95"), true);
-        EXPECT_EQ(s["fit_trusted"].get<bool>(), s["fit_r2"].get<double>() >= 0.9);
-    }
-    EXPECT_TRUE(depth["crossovers"].is_array());
-    EXPECT_NE(m_out.find("k [95% interval]"), std::string::npos) << m_out;
-
-    // Pixels: about 100, 215, 464 and 1000 pixels at 4:3, one series across the sizes.
-    const json pixels = runBench({"--sweep", "pixels=100..1000", "--sweep-scenes", "triangles",
-                                  "--sweep-objects", "50", "--methods", "zbuffer", "--sizes",
-                                  "16x12", "--frames", "1", "--warmup", "0", "--static"});
-    EXPECT_EQ(schemaErrors(pixels), "");
-    ASSERT_EQ(pixels["results"].size(), 4u);
-    ASSERT_EQ(pixels["sweeps"].size(), 1u);
-    const json& p = pixels["sweeps"][0];
-    EXPECT_EQ(p["sizes"], json::parse(R"(["12x9", "17x13", "25x19", "36x27"])"));
-    EXPECT_EQ(p["values"], json::parse("[108, 221, 475, 972]"));
-    EXPECT_EQ(pixels["results"][3]["size"], "36x27");
-
-    // Coherence at depth 2 on 16×12: N = round(384 / s) for s = 4, 9, 19, 40, 64.
-    const json coherence =
-        runBench({"--sweep", "coherence=4..64", "--sweep-depth", "2", "--methods", "zbuffer",
-                  "--sizes", "16x12", "--frames", "1", "--warmup", "0", "--static"});
-    EXPECT_EQ(schemaErrors(coherence), "");
-    ASSERT_EQ(coherence["sweeps"].size(), 1u);
-    const json& c = coherence["sweeps"][0];
-    EXPECT_EQ(c["objects"], json::parse("[96, 43, 20, 10, 6]"));
-    ASSERT_EQ(c["values"].size(), 5u);
-    for (std::size_t i = 0; i < 5; ++i) {
-        EXPECT_DOUBLE_EQ(c["values"][i].get<double>(), 384.0 / c["objects"][i].get<double>());
-    }
-
-    // Too few triangles for the layers: exit 2, one line naming the flag.
-    const test::CliResult bad =
-        test::runCli({"bench", "--sweep", "depth=1..10", "--sweep-objects", "5"}, dir());
-    EXPECT_EQ(bad.status, 2) << bad.err;
-    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
-    EXPECT_NE(bad.err.find("--sweep"), std::string::npos) << bad.err;
-}
-
-TEST_F(BenchOutput, MethodsAllRunsEveryMethodThatTakesTheScene) {
-    const json doc = runBench({"gen:spheres:3", "--methods", "all", "--sizes", "16x12", "--frames",
-                               "1", "--warmup", "0", "--static"});
-    EXPECT_EQ(schemaErrors(doc), "");
-    ASSERT_TRUE(doc.contains("skipped"));
-    std::set<std::string> ran;
-    for (const json& r : doc["results"]) {
-        EXPECT_TRUE(ran.insert(r["method"].get<std::string>()).second) << r["method"];
-    }
-    for (const json& s : doc["skipped"]) {
-        EXPECT_FALSE(ran.count(s["method"].get<std::string>())) << s["method"];
-        EXPECT_FALSE(s["reason"].get<std::string>().empty());
-    }
-    // The methods on main take spheres (tessellated by the polygon methods).
-    for (const char* method : {"raytrace", "raytrace-embree", "zbuffer", "scanline-zbuffer",
-                               "span-scanline", "warnock", "bsp"}) {
-        EXPECT_TRUE(ran.count(method)) << method;
-    }
-    EXPECT_GE(ran.size() + doc["skipped"].size(), 7u);
 }
 
 TEST(PovRayPeer, ParsesTraceTime) {

@@ -13,6 +13,7 @@
 #include "core/math/Camera.h"
 #include "core/scene/SceneError.h"
 #include "core/scene/SceneLoader.h"
+#include "tests/BenchSchema.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDirTest.h"
 
@@ -23,6 +24,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <set>
 
 namespace sightline {
 namespace {
@@ -403,6 +405,100 @@ TEST_F(AllMethods, ANamedMethodThatCannotTakeASceneIsAnInputError) {
     BenchConfig c = config({"plain"});
     ASSERT_EQ(runBench(c, fakeMethods(), scenes()), 0);
     EXPECT_FALSE(json::parse(test::readText(dir() / "all.json")).contains("skipped"));
+}
+
+// `sightline bench` through the real CLI, its JSON validated against the schema.
+class CharacterizationCli : public test::TempDirTest {
+protected:
+    json runBench(std::vector<std::string> args) {
+        args.insert(args.begin(), "bench");
+        args.insert(args.end(), {"--threads", "1", "--json", (dir() / "out.json").string()});
+        const test::CliResult r = test::runCli(args, dir());
+        EXPECT_EQ(r.status, 0) << r.err;
+        m_out = r.out;
+        return json::parse(test::readText(dir() / "out.json"));
+    }
+    std::string m_out;
+};
+
+using test::schemaErrors;
+
+TEST_F(CharacterizationCli, SweepsOverDepthPixelsAndCoherence) {
+    // Depth complexity 1, 2, 4 of 16 triangles: the layer scene's depth is in every result.
+    const json depth =
+        runBench({"--sweep", "depth=1..4", "--sweep-objects", "16", "--methods", "zbuffer,raytrace",
+                  "--sizes", "16x12", "--frames", "1", "--warmup", "0", "--static"});
+    EXPECT_EQ(schemaErrors(depth), "");
+    ASSERT_EQ(depth["results"].size(), 6u);
+    for (const json& r : depth["results"]) {
+        EXPECT_EQ(r["sweep"]["variable"], "depth");
+        EXPECT_EQ(r["sweep"]["generator"], "layers");
+        EXPECT_EQ(r["sweep"]["objects"], 16);
+        EXPECT_EQ(r["sweep"]["depth_complexity"].get<double>(), r["sweep"]["value"].get<double>());
+    }
+    ASSERT_EQ(depth["sweeps"].size(), 2u);
+    for (const json& s : depth["sweeps"]) {
+        EXPECT_EQ(s["values"], json::parse("[1, 2, 4]"));
+        EXPECT_EQ(s["objects"], json::parse("[16, 16, 16]"));
+        EXPECT_EQ(s["fit_points"], 3);
+        EXPECT_EQ(s.contains("exponent_ci95"), true);
+        EXPECT_EQ(s["fit_trusted"].get<bool>(), s["fit_r2"].get<double>() >= 0.9);
+    }
+    EXPECT_TRUE(depth["crossovers"].is_array());
+    EXPECT_NE(m_out.find("k [95% interval]"), std::string::npos) << m_out;
+
+    // Pixels: about 100, 215, 464 and 1000 pixels at 4:3, one series across the sizes.
+    const json pixels = runBench({"--sweep", "pixels=100..1000", "--sweep-scenes", "triangles",
+                                  "--sweep-objects", "50", "--methods", "zbuffer", "--sizes",
+                                  "16x12", "--frames", "1", "--warmup", "0", "--static"});
+    EXPECT_EQ(schemaErrors(pixels), "");
+    ASSERT_EQ(pixels["results"].size(), 4u);
+    ASSERT_EQ(pixels["sweeps"].size(), 1u);
+    const json& p = pixels["sweeps"][0];
+    EXPECT_EQ(p["sizes"], json::parse(R"(["12x9", "17x13", "25x19", "36x27"])"));
+    EXPECT_EQ(p["values"], json::parse("[108, 221, 475, 972]"));
+    EXPECT_EQ(pixels["results"][3]["size"], "36x27");
+
+    // Coherence at depth 2 on 16×12: N = round(384 / s) for s = 4, 9, 19, 40, 64.
+    const json coherence =
+        runBench({"--sweep", "coherence=4..64", "--sweep-depth", "2", "--methods", "zbuffer",
+                  "--sizes", "16x12", "--frames", "1", "--warmup", "0", "--static"});
+    EXPECT_EQ(schemaErrors(coherence), "");
+    ASSERT_EQ(coherence["sweeps"].size(), 1u);
+    const json& c = coherence["sweeps"][0];
+    EXPECT_EQ(c["objects"], json::parse("[96, 43, 20, 10, 6]"));
+    ASSERT_EQ(c["values"].size(), 5u);
+    for (std::size_t i = 0; i < 5; ++i) {
+        EXPECT_DOUBLE_EQ(c["values"][i].get<double>(), 384.0 / c["objects"][i].get<double>());
+    }
+
+    // Too few triangles for the layers: exit 2, one line naming the flag.
+    const test::CliResult bad =
+        test::runCli({"bench", "--sweep", "depth=1..10", "--sweep-objects", "5"}, dir());
+    EXPECT_EQ(bad.status, 2) << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    EXPECT_NE(bad.err.find("--sweep"), std::string::npos) << bad.err;
+}
+
+TEST_F(CharacterizationCli, MethodsAllRunsEveryMethodThatTakesTheScene) {
+    const json doc = runBench({"gen:spheres:3", "--methods", "all", "--sizes", "16x12", "--frames",
+                               "1", "--warmup", "0", "--static"});
+    EXPECT_EQ(schemaErrors(doc), "");
+    ASSERT_TRUE(doc.contains("skipped"));
+    std::set<std::string> ran;
+    for (const json& r : doc["results"]) {
+        EXPECT_TRUE(ran.insert(r["method"].get<std::string>()).second) << r["method"];
+    }
+    for (const json& s : doc["skipped"]) {
+        EXPECT_FALSE(ran.count(s["method"].get<std::string>())) << s["method"];
+        EXPECT_FALSE(s["reason"].get<std::string>().empty());
+    }
+    // The methods on main take spheres (tessellated by the polygon methods).
+    for (const char* method : {"raytrace", "raytrace-embree", "zbuffer", "scanline-zbuffer",
+                               "span-scanline", "warnock", "bsp"}) {
+        EXPECT_TRUE(ran.count(method)) << method;
+    }
+    EXPECT_GE(ran.size() + doc["skipped"].size(), 7u);
 }
 
 } // namespace
