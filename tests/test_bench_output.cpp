@@ -12,6 +12,7 @@
 #include "core/math/Camera.h"
 #include "core/scene/SceneError.h"
 #include "core/scene/SceneLoader.h"
+#include "tests/BenchSchema.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDirTest.h"
 
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <limits>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -34,86 +36,7 @@ namespace sightline {
 namespace {
 
 using nlohmann::json;
-
-// Appends to `errors` every place where `value` breaks `schema` (a JSON Schema subset).
-void validate(const json& schema, const json& value, const std::string& where,
-              std::vector<std::string>& errors) {
-    if (schema.contains("type")) {
-        const std::string type = schema["type"];
-        const bool ok =
-            (type == "object" && value.is_object()) || (type == "array" && value.is_array()) ||
-            (type == "string" && value.is_string()) || (type == "boolean" && value.is_boolean()) ||
-            (type == "number" && value.is_number()) ||
-            (type == "integer" && value.is_number_integer());
-        if (!ok) {
-            errors.push_back(where + ": expected " + type + ", got " + value.dump());
-            return;
-        }
-    }
-    if (schema.contains("enum") &&
-        std::find(schema["enum"].begin(), schema["enum"].end(), value) == schema["enum"].end()) {
-        errors.push_back(where + ": " + value.dump() + " is not in " + schema["enum"].dump());
-    }
-    if (value.is_number()) {
-        const double v = value.get<double>();
-        if (!std::isfinite(v)) {
-            errors.push_back(where + ": not finite");
-        }
-        if (schema.contains("minimum") && v < schema["minimum"].get<double>()) {
-            errors.push_back(where + ": " + value.dump() + " < minimum");
-        }
-        if (schema.contains("maximum") && v > schema["maximum"].get<double>()) {
-            errors.push_back(where + ": " + value.dump() + " > maximum");
-        }
-    }
-    if (value.is_string() && schema.contains("pattern") &&
-        !std::regex_search(value.get<std::string>(),
-                           std::regex(schema["pattern"].get<std::string>()))) {
-        errors.push_back(where + ": " + value.dump() + " does not match " +
-                         schema["pattern"].dump());
-    }
-    if (value.is_object()) {
-        for (const auto& key : schema.value("required", json::array())) {
-            if (!value.contains(key.get<std::string>())) {
-                errors.push_back(where + ": missing " + key.get<std::string>());
-            }
-        }
-        if (schema.contains("properties")) {
-            for (const auto& [key, sub] : schema["properties"].items()) {
-                if (value.contains(key)) {
-                    validate(sub, value[key], where + "/" + key, errors);
-                }
-            }
-        }
-        if (schema.contains("additionalProperties")) {
-            for (const auto& [key, sub] : value.items()) {
-                if (!schema.value("properties", json::object()).contains(key)) {
-                    validate(schema["additionalProperties"], sub, where + "/" + key, errors);
-                }
-            }
-        }
-    }
-    if (value.is_array() && schema.contains("items")) {
-        for (std::size_t i = 0; i < value.size(); ++i) {
-            validate(schema["items"], value[i], where + "/" + std::to_string(i), errors);
-        }
-    }
-}
-
-json loadSchema() {
-    return json::parse(
-        test::readText(std::string(SIGHTLINE_SOURCE_DIR) + "/bench/results.schema.json"));
-}
-
-std::string schemaErrors(const json& doc) {
-    std::vector<std::string> errors;
-    validate(loadSchema(), doc, "", errors);
-    std::string all;
-    for (const std::string& e : errors) {
-        all += e + "\n";
-    }
-    return all;
-}
+using test::schemaErrors;
 
 const char* kStillScene = R"({
     "format": "sightline-scene/1",
@@ -474,12 +397,38 @@ TEST_F(BenchOutput, PlotDrawsTheCharts) {
         (dir() / "still-results.json").string() + " " + (dir() / "out.json").string() + " --out " +
         (dir() / "plots").string() + " > " + (dir() / "plot.txt").string() + " 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0) << test::readText(dir() / "plot.txt");
-    for (const char* name : {"frame_times.png", "medians.png", "sweep.png"}) {
+    // The ray tracer reports a stage and its peak bytes: the stage and memory charts.
+    for (const char* name :
+         {"frame_times.png", "medians.png", "sweep.png", "stages.png", "memory.png"}) {
         const std::string png = test::readText(dir() / "plots" / name);
         ASSERT_GT(png.size(), 8u) << name;
         EXPECT_EQ(png.substr(1, 3), "PNG") << name;
     }
     EXPECT_FALSE(std::filesystem::exists(dir() / "plots" / "povray.png"));
+    EXPECT_FALSE(std::filesystem::exists(dir() / "plots" / "crossovers.png"));
+    // A depth sweep with a trusted and a flagged fit and their crossover (hand-written).
+    test::writeText(dir() / "depth.json", R"({"results": [], "sweeps": [
+        {"generator": "layers", "method": "a", "size": "8x6", "variable": "depth",
+         "values": [1, 2, 4], "objects": [8, 8, 8], "median_ms": [1, 2, 4], "exponent_k": 1,
+         "coefficient_ms": 1, "fit_r2": 1, "fit_points": 3, "fit_trusted": true,
+         "exponent_ci95": [1, 1]},
+        {"generator": "layers", "method": "b", "size": "8x6", "variable": "depth",
+         "values": [1, 2, 4], "objects": [8, 8, 8], "median_ms": [3, 1, 3], "exponent_k": 0,
+         "coefficient_ms": 2, "fit_r2": 0, "fit_points": 3, "fit_trusted": false,
+         "fit_flag": "r2 0.000 < 0.9"}],
+      "crossovers": [{"variable": "depth", "generator": "layers", "size": "8x6",
+                      "methods": ["a", "b"], "measured_x": [1.6, 3]}]})");
+    const std::string depth = "/usr/bin/python3 " + std::string(SIGHTLINE_SOURCE_DIR) +
+                              "/bench/plot.py " + (dir() / "depth.json").string() + " --out " +
+                              (dir() / "plots2").string() + " > " + (dir() / "plot2.txt").string() +
+                              " 2>&1";
+    ASSERT_EQ(std::system(depth.c_str()), 0) << test::readText(dir() / "plot2.txt");
+    for (const char* name : {"sweep_depth.png", "crossovers.png"}) {
+        const std::string png = test::readText(dir() / "plots2" / name);
+        ASSERT_GT(png.size(), 8u) << name;
+        EXPECT_EQ(png.substr(1, 3), "PNG") << name;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir() / "plots2" / "sweep.png"));
     // A file that is not a results file: exit status 2.
     test::writeText(dir() / "bad.json", "{\"results\": 3}");
     const std::string bad = "/usr/bin/python3 " + std::string(SIGHTLINE_SOURCE_DIR) +
