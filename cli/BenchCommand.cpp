@@ -98,12 +98,13 @@ BenchConfig benchConfig(const BenchOptions& o) {
             const auto g = parseSweepGenerator(name);
             if (!g) {
                 throw InputError("--sweep-scenes: unknown scene kind '" + name +
-                                 "' (expected spheres, triangles or polyhedra)");
+                                 "' (expected spheres, triangles, polyhedra or heightfield)");
             }
             sweep.generators.push_back(*g);
         }
         if (sweep.generators.empty()) {
-            throw InputError("--sweep-scenes needs at least one of spheres, triangles, polyhedra");
+            throw InputError("--sweep-scenes needs at least one of spheres, triangles, polyhedra, "
+                             "heightfield");
         }
         sweep.stepsPerDecade = o.sweepSteps;
         sweep.fixedObjects = o.sweepObjects;
@@ -193,7 +194,7 @@ void addBenchCommand(CLI::App& app, std::function<int()>& run) {
     CLI::App* cmd = app.add_subcommand("bench", "time frames of scenes x methods x sizes");
     cmd->add_option("scenes", o->scenes,
                     "scene files, or gen:KIND:N for a generated scene of N spheres, triangles or "
-                    "polyhedra (default: the built-in whitted scene)");
+                    "polyhedra, or an NxN heightfield (default: the built-in whitted scene)");
     cmd->add_option("--methods", o->methods,
                     "comma-separated methods (default raytrace), or all: every method, those "
                     "that cannot take a scene skipped with a note");
