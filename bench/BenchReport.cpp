@@ -71,9 +71,8 @@ nlohmann::json machineInfo(const BenchConfig& config, int threads) {
 }
 
 void writeFrameCsv(const std::string& path, const std::vector<BenchRecord>& records, int threads) {
-    AtomicFile file(path);
-    {
-        std::ofstream csv(file.tempPath());
+    // Every stream state is checked before the rename: a full disk keeps the old file.
+    writeFileAtomically(path, [&](std::ostream& csv) {
         csv << "scene,method,rt_path,size,threads,frame,ms\n";
         for (const BenchRecord& r : records) {
             const std::string size = r.size();
@@ -82,8 +81,7 @@ void writeFrameCsv(const std::string& path, const std::vector<BenchRecord>& reco
                     << threads << ',' << f << ',' << r.frameMs[f] << '\n';
             }
         }
-    }
-    file.commit();
+    });
 }
 
 nlohmann::json reportResults(const std::vector<BenchRecord>& records, int threads,

@@ -264,9 +264,8 @@ int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScene
     const nlohmann::json results = reportResults(records, threads, peers);
     const nlohmann::json sweeps = o.sweep ? reportSweeps(records) : nlohmann::json();
     if (!o.jsonPath.empty()) {
-        AtomicFile file(o.jsonPath);
-        {
-            std::ofstream out(file.tempPath());
+        // Every stream state is checked before the rename: a full disk keeps the old file.
+        writeFileAtomically(o.jsonPath, [&](std::ostream& out) {
             nlohmann::json doc{{"machine", machineInfo(o, threads)}, {"results", results}};
             if (!sweeps.is_null()) {
                 doc["sweeps"] = sweeps;
@@ -278,8 +277,7 @@ int runBench(const BenchConfig& o, const BenchMethods& methods, const BenchScene
                 doc["llvmpipe"] = llvmpipeInfo;
             }
             out << doc.dump(2) << '\n';
-        }
-        file.commit();
+        });
     }
     return 0;
 }

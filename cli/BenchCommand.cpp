@@ -7,6 +7,7 @@
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
 #include "cli/ShadingFlags.h"
+#include "core/image/AtomicFile.h"
 #include "core/scene/SceneError.h"
 #include "core/scene/SceneLoader.h"
 
@@ -66,6 +67,11 @@ std::pair<int, int> parseSize(const std::string& text) {
     if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 ||
         h < 1 || w > kMaxImageSide || h > kMaxImageSide) {
         throw InputError("--sizes: '" + text + "' is not a size WxH (1..16384 each)");
+    }
+    // The same cap as `render` (core/scene/SceneLoader.h): memory stays bounded.
+    if ((long long)w * h > kMaxImagePixels) {
+        throw InputError("--sizes: " + text + " has more than " + std::to_string(kMaxImagePixels) +
+                         " pixels");
     }
     return {w, h};
 }
@@ -155,6 +161,13 @@ BenchMethods benchMethods(const MethodOptions& base) {
 }
 
 int runBenchCommand(const BenchOptions& o) {
+    // Bad output paths are bad input, found before any frame is timed.
+    for (const auto& [flag, path] : {std::pair{"--json", &o.json}, std::pair{"--csv", &o.csv}}) {
+        if (!path->empty()) {
+            checkOutputPath(flag, *path);
+        }
+    }
+    checkDistinctOutputs({{"--json", o.json}, {"--csv", o.csv}});
     MethodOptions methodOptions;
     parsePolygonFlags(o.section, o.chordError, methodOptions);
     parseShadingFlags(o.shading, methodOptions);

@@ -11,10 +11,8 @@
 #include "hsr/ScenePolygons.h"
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
-#include <stdexcept>
+#include <ostream>
 
 namespace sightline {
 
@@ -29,15 +27,7 @@ struct ExportMeshOptions {
 int runExportMesh(const ExportMeshOptions& o) {
     MethodOptions flags;
     parsePolygonFlags("", o.chordError, flags);
-    const std::filesystem::path path = o.output;
-    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) {
-        throw InputError("-o " + o.output + ": directory '" + dir.string() + "' does not exist");
-    }
-    if (std::filesystem::is_directory(path, ec)) {
-        throw InputError("-o " + o.output + ": is a directory");
-    }
+    checkOutputPath("-o", o.output);
     const Scene scene = loadSceneArgument(o.scene);
 
     TessellationPolicy policy;
@@ -46,10 +36,8 @@ int runExportMesh(const ExportMeshOptions& o) {
     }
     const std::vector<ObjectPolygons> objects = scenePolygons(scene, policy);
 
-    AtomicFile file(path);
     std::size_t vertices = 0, faces = 0;
-    {
-        std::ofstream out(file.tempPath(), std::ios::binary);
+    writeFileAtomically(o.output, [&](std::ostream& out) {
         out << "# sightline export-mesh: the polygons of the hidden-surface methods, world space\n";
         char line[160];
         for (const ObjectPolygons& object : objects) {
@@ -67,12 +55,7 @@ int runExportMesh(const ExportMeshOptions& o) {
             vertices += object.mesh.positions.size();
             faces += object.mesh.triangleCount();
         }
-        out.close();
-        if (!out) {
-            throw std::runtime_error("cannot write " + file.tempPath().string());
-        }
-    }
-    file.commit();
+    });
     std::printf("%s: %zu objects, %zu vertices, %zu triangles -> %s\n",
                 o.scene.empty() ? "scenes/whitted.json (built in)" : o.scene.c_str(),
                 objects.size(), vertices, faces, o.output.c_str());

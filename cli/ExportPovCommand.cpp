@@ -7,10 +7,8 @@
 #include "core/scene/SceneError.h"
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
-#include <stdexcept>
+#include <ostream>
 
 namespace sightline {
 
@@ -25,6 +23,8 @@ struct ExportPovOptions {
 };
 
 int runExportPov(const ExportPovOptions& o) {
+    // A bad -o is bad input, found before any work is done.
+    checkOutputPath("-o", o.output);
     Scene scene = loadSceneArgument(o.scene);
     if (o.width > 0) {
         scene.width = o.width;
@@ -34,28 +34,9 @@ int runExportPov(const ExportPovOptions& o) {
     }
     const int maxDepth = o.maxDepth >= 0 ? o.maxDepth : scene.maxDepth;
 
-    // A bad -o is bad input, found before any work is done.
-    const std::filesystem::path path = o.output;
-    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) {
-        throw InputError("-o " + o.output + ": directory '" + dir.string() + "' does not exist");
-    }
-    if (std::filesystem::is_directory(path, ec)) {
-        throw InputError("-o " + o.output + ": is a directory");
-    }
-
     const std::string text = exportPov(scene, maxDepth);
-    AtomicFile file(path);
-    {
-        std::ofstream out(file.tempPath(), std::ios::binary);
-        out.write(text.data(), std::streamsize(text.size()));
-        out.close();
-        if (!out) {
-            throw std::runtime_error("cannot write " + file.tempPath().string());
-        }
-    }
-    file.commit();
+    writeFileAtomically(
+        o.output, [&](std::ostream& out) { out.write(text.data(), std::streamsize(text.size())); });
     std::printf("%s: %dx%d, max depth %d -> %s\n",
                 o.scene.empty() ? "scenes/whitted.json (built in)" : o.scene.c_str(), scene.width,
                 scene.height, maxDepth, o.output.c_str());

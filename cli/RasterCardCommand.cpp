@@ -11,11 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <stb_image_write.h>
 
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <memory>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -53,41 +50,13 @@ std::vector<unsigned char> encodePng(const Bitmap& image) {
     return png;
 }
 
-void writeAtomically(const std::filesystem::path& path, const std::vector<unsigned char>& bytes) {
-    AtomicFile file(path);
-    errno = 0;
-    std::ofstream out(file.tempPath(), std::ios::binary | std::ios::trunc);
-    if (!out) {
-        throw InputError("-o: cannot write '" + path.string() + "'" +
-                         (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()));
-    }
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    out.close();
-    if (!out) {
-        throw InputError("-o: error writing '" + path.string() + "'");
-    }
-    try {
-        file.commit();
-    } catch (const std::runtime_error& e) {
-        throw InputError(std::string("-o: ") + e.what());
-    }
-}
-
 int runCard(const CardOptions& o) {
-    const std::filesystem::path path(o.output);
-    if (o.output.empty() || !path.has_filename()) {
-        throw InputError("-o: '" + o.output + "' is not a file name");
-    }
-    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) {
-        throw InputError("-o: the directory '" + dir.string() + "' does not exist");
-    }
-    if (std::filesystem::is_directory(path, ec)) {
-        throw InputError("-o: '" + path.string() + "' is a directory");
-    }
+    checkOutputPath("-o", o.output);
     const TestCard card = renderTestCard(standardCardPanels());
-    writeAtomically(path, encodePng(card.image));
+    const std::vector<unsigned char> png = encodePng(card.image);
+    writeFileAtomically(o.output, [&](std::ostream& out) {
+        out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
+    });
     printRasterJson({{"card", o.output},
                      {"panels", card.panels.size()},
                      {"width", card.image.width()},

@@ -3,6 +3,7 @@
 #include "cli/Methods.h"
 #include "cli/SceneInput.h"
 #include "cli/ShadingFlags.h"
+#include "core/image/AtomicFile.h"
 #include "core/image/ExrWriter.h"
 #include "core/image/PngWriter.h"
 #include "core/image/VectorWriters.h"
@@ -44,24 +45,42 @@ struct RenderOptions {
     std::string zbufferPath = "fast";
 };
 
-// `--frames A-B` (or `A`): the inclusive frame range.
+// `--frames A-B` (or `A`): the inclusive frame range. The numbers are read as digits without
+// sign or overflow (a number past 10^12 is refused, not wrapped), then checked against `limit`.
 std::pair<int, int> parseFrameRange(const std::string& text, int limit) {
-    int a = -1, b = -1, used = 0;
-    const bool single =
-        std::sscanf(text.c_str(), "%d%n", &a, &used) == 1 && used == int(text.size());
-    const bool range = !single && std::sscanf(text.c_str(), "%d-%d%n", &a, &b, &used) == 2 &&
-                       used == int(text.size());
-    if (single) {
-        b = a;
-    }
-    if ((!single && !range) || a < 0 || b < a) {
+    const auto number = [&](std::size_t begin, std::size_t end) -> long long {
+        if (begin == end || end - begin > 12) {
+            return -1;
+        }
+        long long v = 0;
+        for (std::size_t i = begin; i < end; ++i) {
+            if (!std::isdigit((unsigned char)text[i])) {
+                return -1;
+            }
+            v = v * 10 + (text[i] - '0');
+        }
+        return v;
+    };
+    const std::size_t dash = text.find('-');
+    const long long a = number(0, dash == std::string::npos ? text.size() : dash);
+    const long long b = dash == std::string::npos ? a : number(dash + 1, text.size());
+    if (a < 0 || b < a) {
         throw InputError("--frames: '" + text + "' is not a frame range A-B with 0 <= A <= B");
     }
     if (b >= limit) {
         throw InputError("--frames: frame " + std::to_string(b) + " is past the animation's " +
                          std::to_string(limit) + " frames (0.." + std::to_string(limit - 1) + ")");
     }
-    return {a, b};
+    return {int(a), int(b)};
+}
+
+// Whether an output of a later frame exists and is not a regular file (the first frame's, and
+// each new directory, get the whole checkOutputPath).
+bool frameOutputProblem(const std::filesystem::path& path) {
+    std::error_code ec;
+    const std::filesystem::file_type type = std::filesystem::status(path, ec).type();
+    return type != std::filesystem::file_type::not_found &&
+           type != std::filesystem::file_type::regular;
 }
 
 // The file name of frame `frame`: a printf-style %d / %0Nd in `pattern` is replaced by the
@@ -91,20 +110,6 @@ std::string frameFileName(const std::string& flag, const std::string& pattern, i
         number.insert(0, std::size_t(width) - number.size(), zero ? '0' : ' ');
     }
     return pattern.substr(0, pct) + number + pattern.substr(i + 1);
-}
-
-// The directory an output goes into must exist before any work is done, so a bad -o costs
-// nothing and leaves nothing behind.
-void checkWritable(const std::string& flag, const std::filesystem::path& path) {
-    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) {
-        throw InputError(flag + " " + path.string() + ": directory '" + dir.string() +
-                         "' does not exist");
-    }
-    if (std::filesystem::is_directory(path, ec)) {
-        throw InputError(flag + " " + path.string() + ": is a directory");
-    }
 }
 
 // `--stats`, the method's own record of the frame: its stages (#1's pipeline steps) with their
@@ -185,18 +190,28 @@ int runRender(const RenderOptions& o) {
     auto nameOf = [&](const std::string& flag, const std::string& path, int frame) {
         return animated ? frameFileName(flag, path, frame) : path;
     };
-    if (!exrPath.empty()) {
-        checkWritable("-o", nameOf("-o", exrPath, first));
+    // Every output of every frame is checked before any work, so a bad -o costs nothing and
+    // leaves nothing behind (core/image/AtomicFile.h: only regular files are replaced).
+    const std::vector<std::pair<std::string, std::string>> outputs{
+        {"-o", exrPath}, {"--png", o.png}, {"--lines", o.lines}, {"--svg", o.svg}};
+    std::vector<OutputPath> firstFrame;
+    for (const auto& [flag, path] : outputs) {
+        if (path.empty()) {
+            continue;
+        }
+        std::filesystem::path previousDir;
+        for (int frame = first; frame <= last; ++frame) {
+            const std::filesystem::path file = nameOf(flag, path, frame);
+            if (frame == first || file.parent_path() != previousDir) {
+                checkOutputPath(flag, file); // creates a probe file in a new directory
+            } else if (frameOutputProblem(file)) {
+                checkOutputPath(flag, file); // throws the message
+            }
+            previousDir = file.parent_path();
+        }
+        firstFrame.push_back({flag, nameOf(flag, path, first)});
     }
-    if (!o.png.empty()) {
-        checkWritable("--png", nameOf("--png", o.png, first));
-    }
-    if (!o.lines.empty()) {
-        checkWritable("--lines", nameOf("--lines", o.lines, first));
-    }
-    if (!o.svg.empty()) {
-        checkWritable("--svg", nameOf("--svg", o.svg, first));
-    }
+    checkDistinctOutputs(firstFrame);
 
     RenderSettings settings;
     settings.threads = o.threads;

@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <memory>
+#include <ostream>
 
 namespace sightline {
 
@@ -36,6 +36,9 @@ nlohmann::json hitJson(bool hit, const NearestHit& h) {
 int runValidate(const ValidateOptions& o) {
     if (o.rays < 1 || o.rays > 100000000) {
         throw InputError("--rays: expected 1..100000000");
+    }
+    if (!o.json.empty()) {
+        checkOutputPath("--json", o.json);
     }
     const Scene scene = loadSceneArgument(o.scene);
     const RefereeReport report = refereeAgainstEmbree(scene, o.rays, o.seed);
@@ -75,9 +78,7 @@ int runValidate(const ValidateOptions& o) {
              {"embree", hitJson(c.embreeHit, c.embree)}});
     }
     if (!o.json.empty()) {
-        AtomicFile file(o.json);
-        {
-            std::ofstream out(file.tempPath());
+        writeFileAtomically(o.json, [&](std::ostream& out) {
             out << nlohmann::json{{"scene", o.scene.empty() ? "scenes/whitted.json" : o.scene},
                                   {"rays", o.rays},
                                   {"seed", o.seed},
@@ -95,8 +96,7 @@ int runValidate(const ValidateOptions& o) {
                                   {"worst", worstJson}}
                        .dump(2)
                 << '\n';
-        }
-        file.commit();
+        });
     }
     return pass ? 0 : 1;
 }
