@@ -110,7 +110,7 @@ PovRayRun runPovRay(const std::string& executable, const Scene& scene, int width
     }
     PovRayRun run;
     run.command = "povray +Iscene.pov +W" + std::to_string(width) + " +H" + std::to_string(height) +
-                  " -A +WT" + std::to_string(threads) + " +MV3.7 -D +FN +O/dev/null";
+                  " -A +WT" + std::to_string(threads) + " +MV3.7 -D -F";
     const std::string shell = "cd " + shellQuote(dir.string()) + " && " + shellQuote(executable) +
                               run.command.substr(6) + " > pov.out 2> pov.err < /dev/null";
     for (int i = 0; i < runs; ++i) {

@@ -23,8 +23,9 @@ std::string findPovRay();
 std::string povRayVersion(const std::string& executable);
 
 // Exports `scene` at width × height and depth `maxDepth`, renders it `runs` times with
-//   povray +Iscene.pov +W<w> +H<h> -A +WT<threads> +MV3.7 -D +FN +O/dev/null
-// in a fresh temporary directory (POV-Ray only reads and writes files in a few directories),
+//   povray +Iscene.pov +W<w> +H<h> -A +WT<threads> +MV3.7 -D -F
+// in a fresh temporary directory (POV-Ray only reads and writes files in a few directories;
+// -F writes no image at all: +O/dev/null would make POV-Ray write /dev/null.png),
 // and returns POV-Ray's trace times. Throws std::runtime_error when povray fails or prints no
 // trace time.
 PovRayRun runPovRay(const std::string& executable, const Scene& scene, int width, int height,

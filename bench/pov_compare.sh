@@ -5,7 +5,7 @@
 #     bench/pov_compare.sh SCENE.json WxH THREADS [MAX_DEPTH]
 #
 # Exports the scene with `sightline export-pov`, renders it POV_RUNS times with
-#     povray +W.. +H.. -A +WT<threads> +MV3.7 -D +FN +O/dev/null
+#     povray +W.. +H.. -A +WT<threads> +MV3.7 -D -F
 # and takes the median of POV-Ray's own "Trace Time" (its render statistics on stderr: tracing
 # only, without parsing and bounding), then runs
 #     sightline bench SCENE --static --sizes WxH --threads THREADS --frames FRAMES --json ...
@@ -67,8 +67,8 @@ fi
 # POV-Ray's file I/O is restricted to a few directories, the current one among them: run there.
 povMs=()
 for ((run = 0; run < povRuns; ++run)); do
-    (cd "$tmp" && povray +Iscene.pov +W"$width" +H"$height" -A +WT"$threads" +MV3.7 -D +FN \
-        +O/dev/null > pov.out 2> pov.err) || {
+    (cd "$tmp" && povray +Iscene.pov +W"$width" +H"$height" -A +WT"$threads" +MV3.7 -D -F \
+        > pov.out 2> pov.err) || {
         echo "$0: povray failed:" >&2
         tail -n 20 "$tmp/pov.err" >&2
         exit 1
