@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -339,7 +340,9 @@ std::vector<ErrorCase> errorCases() {
     add({"NegativeKd", patched(R"({"materials": {"red": {"kd": -0.5}}})"), "/materials/red/kd",
          "is outside [0"});
     add({"ZeroIor", patched(R"({"materials": {"red": {"ior": 0}}})"), "/materials/red/ior",
-         "is outside (0"});
+         "is outside [0.01, 100.0]"});
+    add({"IorHuge", patched(R"({"materials": {"red": {"ior": 1e30}}})"), "/materials/red/ior",
+         "is outside [0.01, 100.0]"});
     add({"LightWithoutPosition", patched(R"({"lights": [{"type": "point"}]})"), "/lights/0",
          "missing required field 'position'"});
     add({"UnknownLightType", patched(R"({"lights": [{"type": "point", "position": [0, 5, 0]},
@@ -527,6 +530,81 @@ std::vector<ErrorCase> errorCases() {
          "not a regular file",
          {{"pipe.obj", "", true}},
          3});
+
+    // --- Issue #13: data that used to be accepted silently, or made the run unbounded.
+    add({"DuplicateTopLevelKey",
+         "{\"format\": \"sightline-scene/1\", \"max_depth\": 2,\n"
+         " \"max_depth\": 3, \"camera\": {}, \"objects\": []}\n",
+         "/max_depth", "duplicate key 'max_depth'"});
+    add({"DuplicateNestedKey",
+         "{\"format\": \"sightline-scene/1\", \"objects\": [{\"type\": \"sphere\"}, "
+         "{\"type\": \"sphere\", \"radius\": 1, \"radius\": 2}]}\n",
+         "/objects/1/radius", "duplicate key 'radius'"});
+    const std::string base = patched("{}");
+    add({"NulByteAfterTheDocument", base + std::string("\n\0{\"objects\": 7}", 16),
+         ":" + std::to_string(std::count(base.begin(), base.end(), '\n') + 2) + ":1",
+         "a NUL byte"});
+    add({"ReflectPlusTransmitAboveOne",
+         patched(R"({"materials": {"red": {"reflect": 1, "transmit": 1}}})"),
+         "/materials/red/transmit", "reflect + transmit is 2, more than 1"});
+    add({"ReflectAboveOne", patched(R"({"materials": {"red": {"reflect": 1.5}}})"),
+         "/materials/red/reflect", "more than 1"});
+    add({"FovJustUnder180", patched(R"({"camera": {"fov_y": 179.9999999}})"), "/camera/fov_y",
+         "is outside (0.0, 179.0]"});
+    add({"ObjVertexNan",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "tri.obj:2: coordinate 'nan' is not a finite number",
+         {{"tri.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"}}});
+    add({"ObjVertexInf",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "tri.obj:3: coordinate 'inf' is not a finite number",
+         {{"tri.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"}}});
+    add({"ObjVertexOverflows",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "coordinate '1e999' is not a finite number",
+         {{"tri.obj", "v 0 0 1e999\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"}}});
+    add({"ObjFaceIndexPast64Bits",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "tri.obj:4: face index '18446744073709551617' is not an integer",
+         {{"tri.obj", kTriangleVertices + "f 1 2 18446744073709551617\n"}}});
+    add({"ObjFaceIndexPast32Bits",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "face index '4294967297' is not an integer",
+         {{"tri.obj", kTriangleVertices + "f 1/1 2/4294967297 3\n"}}});
+    add({"ObjPolygonTooLarge",
+         withObjects(R"([{"type": "mesh", "file": "big.obj"}])"),
+         "/objects/0/file",
+         "a face of 1025 vertices (at most 1024)",
+         {{"big.obj", [] {
+               std::string obj, face = "f";
+               for (int i = 0; i < 1025; ++i) {
+                   obj += "v " + std::to_string(std::cos(i * 6.283185307 / 1025)) + " " +
+                          std::to_string(std::sin(i * 6.283185307 / 1025)) + " 0\n";
+                   face += " " + std::to_string(i + 1);
+               }
+               return obj + face + "\n";
+           }()}}});
+    add({"ObjNulByte",
+         withObjects(R"([{"type": "mesh", "file": "tri.obj"}])"),
+         "/objects/0/file",
+         "tri.obj:4: a NUL byte",
+         {{"tri.obj", kTriangleVertices + std::string("f 1 2 3\0 garbage\n", 17)}}});
+    add({"QuadricBoundsHuge",
+         withObjects(R"([{"type": "quadric", "coefficients": [1, 1, 0, 0, 0, 0, 0, 0, 0, -1],
+                          "bounds": {"min": [-1, -1, -1e30], "max": [1, 1, 1]}}])"),
+         "/objects/0/bounds/min", "at most 1e15 in magnitude"});
+    add({"TransformScaleTiny", withObjects(R"([{"type": "box", "min": [0, 0, 0], "max": [1, 1, 1],
+                          "transform": [{"scale": 1e-300}]}])"),
+         "/objects/0/transform/0", "less than 1e-9 (singular or out of range)"});
+    add({"TransformScaleProductOverflows", withObjects(R"([{"type": "sphere", "radius": 1,
+                          "transform": [{"scale": 1e5}, {"rotate": {"axis": [0, 1, 0], "deg": 30}},
+                                        {"scale": [1, 1e5, 1]}]}])"),
+         "/objects/0/transform/2", "scales by more than 1e9"});
     return c;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <set>
+#include <vector>
 
 namespace sightline {
 
@@ -65,6 +67,61 @@ std::size_t findNumberToken(std::string_view text, std::string_view token) {
     return 0;
 }
 
+// Duplicate keys: nlohmann keeps the last one silently, so the parser's callback tracks the keys
+// of every open object and the JSON pointer of the value being parsed.
+class DuplicateKeyCheck {
+public:
+    explicit DuplicateKeyCheck(const std::string& file) : m_file(file) {}
+
+    bool operator()(int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+        using Event = nlohmann::json::parse_event_t;
+        switch (event) {
+        case Event::object_start:
+        case Event::array_start:
+            m_frames.push_back({event == Event::object_start, {}, 0, {}});
+            break;
+        case Event::key: {
+            Frame& top = m_frames.back();
+            top.key = parsed.get<std::string>();
+            if (!top.keys.insert(top.key).second) {
+                throw InputError(m_file + ": " + pointer() + ": duplicate key '" + top.key +
+                                 "' (each key may appear once in an object)");
+            }
+            break;
+        }
+        case Event::object_end:
+        case Event::array_end:
+            m_frames.pop_back();
+            [[fallthrough]];
+        case Event::value:
+            if (!m_frames.empty() && !m_frames.back().object) {
+                ++m_frames.back().index;
+            }
+            break;
+        }
+        return true;
+    }
+
+private:
+    struct Frame {
+        bool object;
+        std::string key;   // object: the key whose value is being parsed
+        std::size_t index; // array: the element being parsed
+        std::set<std::string> keys;
+    };
+
+    std::string pointer() const {
+        std::string out;
+        for (const Frame& f : m_frames) {
+            out += "/" + (f.object ? escapePointerToken(f.key) : std::to_string(f.index));
+        }
+        return out;
+    }
+
+    const std::string& m_file;
+    std::vector<Frame> m_frames;
+};
+
 } // namespace
 
 std::string escapePointerToken(std::string_view key) {
@@ -86,8 +143,14 @@ nlohmann::json parseJsonText(std::string_view text, const std::string& file) {
                     [](char c) { return std::isspace((unsigned char)c); })) {
         throw InputError(file + ":1:1: the file is empty (expected a JSON object)");
     }
+    // A NUL byte ends the text for many readers (and nlohmann stops there): everything after it
+    // would be ignored silently.
+    if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+        throw InputError(file + ":" + lineColumn(text, nul) +
+                         ": a NUL byte in the file (a scene file is UTF-8 JSON text)");
+    }
     try {
-        return nlohmann::json::parse(text.begin(), text.end());
+        return nlohmann::json::parse(text.begin(), text.end(), DuplicateKeyCheck(file));
     } catch (const nlohmann::json::parse_error& e) {
         // e.byte is 1-based: the character at which parsing stopped.
         const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;

@@ -16,6 +16,15 @@ namespace {
 
 constexpr const char* kFormat = "sightline-scene/1";
 
+// The largest entry of an object transform's linear part and of its inverse (docs/cli.md,
+// "Limits"): lengths stretch or shrink by at most this factor.
+constexpr double kMaxTransformScale = 1e9;
+// The largest |coordinate| of a box or of a quadric's bounds.
+constexpr double kMaxBoundsCoordinate = 1e15;
+// Indices of refraction: every real material lies far inside.
+constexpr double kMinIor = 0.01;
+constexpr double kMaxIor = 100;
+
 class SceneReader {
 public:
     SceneReader(const std::filesystem::path& path) : m_path(path), m_file(path.string()) {}
@@ -114,7 +123,7 @@ void SceneReader::readCamera(const JsonNode& node, Scene& scene) {
     c.lookAt = node.at("look_at").vec3();
     c.up = node.vec3("up", Vec3d(0, 1, 0));
     if (node.has("fov_y")) {
-        c.fovY = node.at("fov_y").numberIn(0, 180, true, true);
+        c.fovY = node.at("fov_y").numberIn(0, kMaxFovY, true);
     }
     validateCamera(c, m_file, node.pointer());
 }
@@ -170,7 +179,16 @@ Material SceneReader::readMaterial(const JsonNode& node, const std::string& name
     m.reflect = coefficient("reflect", m.reflect);
     m.transmit = coefficient("transmit", m.transmit);
     if (node.has("ior")) {
-        m.ior = node.at("ior").numberIn(0, inf, true);
+        // An ior of 1e30 (or 1e-30) takes Snell's eta past float range (docs/cli.md, "Limits").
+        m.ior = node.at("ior").numberIn(kMinIor, kMaxIor);
+    }
+    // Each hit spawns a reflected and a transmitted ray with these weights: a sum above 1 lets a
+    // ray tree of max_depth bounces carry 2^max_depth rays of undiminished weight (a mirror box
+    // with such glass), so the tree is bounded only if every bounce loses weight or stays even.
+    if (m.reflect + m.transmit > 1) {
+        node.at(node.has("transmit") ? "transmit" : "reflect")
+            .fail("reflect + transmit is " + nlohmann::json(m.reflect + m.transmit).dump() +
+                  ", more than 1 (the light a surface passes on cannot exceed what it gets)");
     }
     return m;
 }
@@ -210,6 +228,13 @@ Box3d SceneReader::readBox(const JsonNode& node, const JsonNode& minNode, const 
             node.fail(std::string("min must be less than max on every axis (") + axis[a] +
                       ": min " + nlohmann::json(box.min[a]).dump() + ", max " +
                       nlohmann::json(box.max[a]).dump() + ")");
+        }
+        // Bounds of +-1e30 leave no float precision to tessellate or trace the surface in:
+        // the polygon methods and Embree need it.
+        if (!(std::abs(box.min[a]) <= kMaxBoundsCoordinate) ||
+            !(std::abs(box.max[a]) <= kMaxBoundsCoordinate)) {
+            const JsonNode& at = std::abs(box.min[a]) > kMaxBoundsCoordinate ? minNode : maxNode;
+            at.fail("coordinates of the box must be at most 1e15 in magnitude");
         }
     }
     return box;
@@ -421,6 +446,19 @@ Transform SceneReader::readTransform(const JsonNode& node) {
         } else {
             t = t.then(Transform::translate(step.at("translate").vec3()));
         }
+        // A singular (scale 1e-300) or overflowing (1e30 * 1e30) transform makes the object's
+        // inverse, and every ray in object space, infinite or NaN: refused at the step that
+        // takes the composed linear part, or its inverse, past the bound.
+        const Mat3d linear(t.matrix()), inverse(t.inverseMatrix());
+        for (int c = 0; c < 3; ++c) {
+            for (int r = 0; r < 3; ++r) {
+                if (!(std::abs(linear[c][r]) <= kMaxTransformScale) ||
+                    !(std::abs(inverse[c][r]) <= kMaxTransformScale)) {
+                    step.fail("the transform up to this step scales by more than 1e9 or less "
+                              "than 1e-9 (singular or out of range)");
+                }
+            }
+        }
     }
     return t;
 }
@@ -532,7 +570,7 @@ CameraPath SceneReader::readCameraPath(const JsonNode& node, const CameraDesc& b
         key.camera.eye = k.at("eye").vec3();
         key.camera.lookAt = k.at("look_at").vec3();
         key.camera.up = k.vec3("up", base.up);
-        key.camera.fovY = k.has("fov_y") ? k.at("fov_y").numberIn(0, 180, true, true) : base.fovY;
+        key.camera.fovY = k.has("fov_y") ? k.at("fov_y").numberIn(0, kMaxFovY, true) : base.fovY;
         validateCamera(key.camera, m_file, k.pointer());
         path.keys.push_back(key);
     }
@@ -566,12 +604,20 @@ void SceneReader::readAnimation(const JsonNode& node, Scene& scene) {
 }
 
 std::string readFile(const std::filesystem::path& path) {
+    // Only regular files: a device (/dev/zero) never ends and a FIFO blocks the open itself, so
+    // the type is checked before anything opens the path.
+    std::error_code ec;
+    const std::filesystem::file_type type = std::filesystem::status(path, ec).type();
+    if (type == std::filesystem::file_type::directory) {
+        throw InputError(path.string() + ": is a directory, not a scene file");
+    }
+    if (type != std::filesystem::file_type::regular &&
+        type != std::filesystem::file_type::not_found) {
+        throw InputError(path.string() + ": not a regular file (a scene is read from a file)");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         throw InputError(path.string() + ": cannot read scene file (" + std::strerror(errno) + ")");
-    }
-    if (std::filesystem::is_directory(path)) {
-        throw InputError(path.string() + ": is a directory, not a scene file");
     }
     std::ostringstream text;
     text << in.rdbuf();
@@ -596,8 +642,8 @@ void validateCamera(const CameraDesc& c, const std::string& file, const std::str
     if (!(glm::length(glm::cross(view / viewLength, c.up / upLength)) > 1e-6)) {
         node.fail("up is parallel to the view direction (look_at - eye)");
     }
-    if (!(c.fovY > 0 && c.fovY < 180)) {
-        node.fail("fov_y must be in (0, 180) degrees");
+    if (!(c.fovY > 0 && c.fovY <= kMaxFovY)) {
+        node.fail("fov_y must be in (0, 179] degrees");
     }
 }
 

@@ -13,6 +13,9 @@ namespace sightline {
 // kMaxImagePixels in all, so a typo cannot make a renderer allocate terabytes.
 constexpr int kMaxImageSide = 16384;
 constexpr long long kMaxImagePixels = 8192LL * 8192LL;
+// The widest vertical field of view in degrees: tan(fov_y / 2) must stay well inside float
+// precision of the ray directions (just under 180 the forward part of every ray is lost).
+constexpr double kMaxFovY = 179;
 constexpr int kMaxTraceDepth = 64;
 
 Scene loadScene(const std::filesystem::path& path);
