@@ -258,13 +258,22 @@ int runTransform(const TransformOptions& o) {
     for (const std::string& op : o.ops) {
         m = m * parseOp(op); // first to last: (x y 1) M1 M2 ...
     }
+    // A product of large factors overflows to infinity (and inf - inf to NaN), which JSON
+    // writes as null: bad input, refused before anything is printed.
     json matrix = json::array();
     for (const auto& row : m.rows()) {
+        if (!std::isfinite(row[0]) || !std::isfinite(row[1]) || !std::isfinite(row[2])) {
+            throw InputError("--op: the composed transform goes past the range of double");
+        }
         matrix.push_back({row[0], row[1], row[2]});
     }
     json out = {{"matrix", matrix}, {"points", json::array()}};
-    for (const Vec2d& p : points) {
-        const Vec2d q = m.apply(p);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const Vec2d q = m.apply(points[i]);
+        if (!std::isfinite(q.x) || !std::isfinite(q.y)) {
+            throw InputError("--points: point " + std::to_string(i + 1) +
+                             " is transformed past the range of double");
+        }
         out["points"].push_back({q.x, q.y});
     }
     printRasterJson(out);

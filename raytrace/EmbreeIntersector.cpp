@@ -3,6 +3,7 @@
 #include "core/geometry/SceneTessellation.h"
 
 #include <bit>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -58,6 +59,16 @@ RTCRayHit embreeRayHit(const Ray& ray, Interval range) {
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     return rh;
+}
+
+bool embreeAcceptsRay(const Ray& ray, Interval range) {
+    constexpr float kLarge = 1.844e18f; // Embree's FLT_LARGE
+    const auto inside = [](const Vec3f& v) {
+        // Written so that NaN fails every comparison.
+        return std::abs(v.x) <= kLarge && std::abs(v.y) <= kLarge && std::abs(v.z) <= kLarge;
+    };
+    return inside(ray.origin) && inside(ray.direction) && !(range.min < 0.0f) &&
+           !std::isnan(range.min) && !std::isnan(range.max);
 }
 
 EmbreeIntersector::EmbreeIntersector() {
@@ -140,6 +151,9 @@ bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hi
 
 bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hit,
                                   Vec3f& geometricNormal) const {
+    if (!embreeAcceptsRay(ray, range)) {
+        return false;
+    }
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh = embreeRayHit(ray, range);
@@ -159,6 +173,9 @@ bool EmbreeIntersector::intersect(const Ray& ray, Interval range, NearestHit& hi
 }
 
 float EmbreeIntersector::visibility(const Ray& ray, Interval range) const {
+    if (!embreeAcceptsRay(ray, range)) {
+        return 1.0f; // as a miss: nothing blocks it
+    }
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRay occlusion = embreeRayHit(ray, range).ray;

@@ -22,6 +22,11 @@ namespace sightline {
 // Our ray and open t interval as Embree's ray-hit record, ready for rtcIntersect1.
 RTCRayHit embreeRayHit(const Ray& ray, Interval range);
 
+// Whether Embree accepts the ray: origin and direction finite and within its FLT_LARGE
+// (1.844e18) per component, tnear >= 0. Embree asserts (SIGABRT) on any other ray, e.g. from an
+// eye at 1e20 or a NaN direction; the intersector treats such a ray as a miss instead.
+bool embreeAcceptsRay(const Ray& ray, Interval range);
+
 class EmbreeIntersector final : public Intersector {
 public:
     EmbreeIntersector();

@@ -14,6 +14,13 @@
 
 namespace sightline {
 
+namespace {
+
+// Shadow rays held at once per thread (ShadowTask is 48 bytes: 12 MB), see renderTiles.
+constexpr std::size_t kShadowBatch = std::size_t(1) << 18;
+
+} // namespace
+
 struct WhittedRenderer::TileScratch {
     std::vector<RayTask> rays, next;
     std::vector<NearestHit> hits;
@@ -285,9 +292,31 @@ void WhittedRenderer::renderTiles(const Path& path, const Camera& camera, Frameb
     {
         // One timer around the whole tile loop: per-ray timing would cost more than the rays.
         StageTimer trace(stats, "trace");
+        // A tile's shadow rays of one generation are kept until traced: pixels x lights of
+        // them. With many lights (10^5) that is gigabytes per thread, so a tile is rendered as
+        // pieces of at most kShadowBatch / lights pixels. A pixel's sums see only its own rays,
+        // so the image is the same bit for bit; with up to 1024 lights at the default tile
+        // size of 16 a tile is one piece, as before.
+        const std::size_t lights = std::max<std::size_t>(1, m_shading.lights().size());
+        const std::size_t budget = std::max<std::size_t>(1, kShadowBatch / lights);
         m_tiles->run(camera.width(), camera.height(), [&](const Tile& tile) {
             RayCounts counts;
-            renderTile(path, camera, tile, target, m_scratch->local(), counts);
+            const int width = tile.x1 - tile.x0;
+            const int cols = int(std::min<std::size_t>(std::size_t(width), budget));
+            const int rows = cols < width
+                                 ? 1
+                                 : int(std::min<std::size_t>(std::size_t(tile.y1 - tile.y0),
+                                                             budget / std::size_t(width)));
+            for (int y = tile.y0; y < tile.y1; y += rows) {
+                for (int x = tile.x0; x < tile.x1; x += cols) {
+                    Tile piece = tile;
+                    piece.x0 = x;
+                    piece.y0 = y;
+                    piece.x1 = std::min(x + cols, tile.x1);
+                    piece.y1 = std::min(y + rows, tile.y1);
+                    renderTile(path, camera, piece, target, m_scratch->local(), counts);
+                }
+            }
             shadow += counts.shadow;
             reflection += counts.reflection;
             refraction += counts.refraction;

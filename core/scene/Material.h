@@ -24,8 +24,15 @@ struct CheckerPattern {
     static int cell(const V& p, const V& n, typename V::value_type size) {
         using T = typename V::value_type;
         const V q = (p - n * (size * T(1e-3))) / size;
-        const long long sum =
-            (long long)std::floor(q.x) + (long long)std::floor(q.y) + (long long)std::floor(q.z);
+        // A tiny cell (size 1e-300) or a far point makes q huge or infinite, and converting
+        // that to an integer is undefined behaviour: clamp first (NaN to the bound too). Past
+        // 2^52 every double, and past 2^23 every float, is an even integer anyway.
+        const auto index = [](T v) {
+            constexpr T bound = T(1LL << 52);
+            const T f = std::floor(v);
+            return (long long)(!(f >= -bound) ? -bound : (f > bound ? bound : f));
+        };
+        const long long sum = index(q.x) + index(q.y) + index(q.z);
         return int(sum & 1);
     }
 };

@@ -4,6 +4,7 @@
 #include "core/math/Math.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace sightline {
 
@@ -18,11 +19,19 @@ inline Vec3f reflect(const Vec3f& d, const Vec3f& n) {
 inline bool refract(const Vec3f& d, const Vec3f& n, float eta, Vec3f& out) {
     const float cosIn = -glm::dot(d, n);
     const float sin2Out = eta * eta * std::max(0.0f, 1.0f - cosIn * cosIn);
-    if (sin2Out >= 1.0f) {
+    // NaN (an eta past float range times 0 at normal incidence) counts as no refraction.
+    if (!(sin2Out < 1.0f)) {
         return false;
     }
     const float cosOut = std::sqrt(1.0f - sin2Out);
-    out = glm::normalize(eta * d + (eta * cosIn - cosOut) * n);
+    const Vec3f dir = eta * d + (eta * cosIn - cosOut) * n;
+    // With an extreme eta the two terms cancel to zero length, and a normalised zero is NaN:
+    // no ray with a NaN component is ever traced.
+    const float length2 = glm::dot(dir, dir);
+    if (!(length2 > 0.0f) || !std::isfinite(length2)) {
+        return false;
+    }
+    out = dir * (1.0f / std::sqrt(length2));
     return true;
 }
 
