@@ -542,11 +542,13 @@ std::vector<ErrorCase> errorCases() {
          "/objects/1/radius", "duplicate key 'radius'"});
     const std::string base = patched("{}");
     add({"NulByteAfterTheDocument", base + std::string("\n\0{\"objects\": 7}", 16),
-         ":" + std::to_string(std::count(base.begin(), base.end(), '\n') + 2) + ":1",
+         std::string(":")
+             .append(std::to_string(std::count(base.begin(), base.end(), '\n') + 2))
+             .append(":1"),
          "a NUL byte"});
     add({"ReflectPlusTransmitAboveOne",
          patched(R"({"materials": {"red": {"reflect": 1, "transmit": 1}}})"),
-         "/materials/red/transmit", "reflect + transmit is 2, more than 1"});
+         "/materials/red/transmit", "reflect + transmit is 2.0, more than 1"});
     add({"ReflectAboveOne", patched(R"({"materials": {"red": {"reflect": 1.5}}})"),
          "/materials/red/reflect", "more than 1"});
     add({"FovJustUnder180", patched(R"({"camera": {"fov_y": 179.9999999}})"), "/camera/fov_y",
@@ -583,9 +585,12 @@ std::vector<ErrorCase> errorCases() {
          {{"big.obj", [] {
                std::string obj, face = "f";
                for (int i = 0; i < 1025; ++i) {
-                   obj += "v " + std::to_string(std::cos(i * 6.283185307 / 1025)) + " " +
-                          std::to_string(std::sin(i * 6.283185307 / 1025)) + " 0\n";
-                   face += " " + std::to_string(i + 1);
+                   // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on
+                   // "literal" + std::string&&.
+                   obj.append("v ").append(std::to_string(std::cos(i * 6.283185307 / 1025)));
+                   obj.append(" ").append(std::to_string(std::sin(i * 6.283185307 / 1025)));
+                   obj.append(" 0\n");
+                   face.append(" ").append(std::to_string(i + 1));
                }
                return obj + face + "\n";
            }()}}});
