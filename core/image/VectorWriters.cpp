@@ -5,36 +5,18 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <stdexcept>
+#include <ostream>
 
 namespace sightline {
 
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& why) {
-    throw std::runtime_error("cannot write '" + path.string() + "': " + why);
-}
-
 // The whole text through an AtomicFile, the stream checked before the rename.
 void writeText(const std::filesystem::path& path, const std::string& text) {
-    AtomicFile file(path);
-    errno = 0;
-    std::ofstream out(file.tempPath(), std::ios::binary | std::ios::trunc);
-    if (!out) {
-        fail(path, "cannot create '" + file.tempPath().string() + "'" +
-                       (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()));
-    }
-    out.write(text.data(), std::streamsize(text.size()));
-    out.close();
-    if (!out) {
-        fail(path, "error writing '" + file.tempPath().string() + "'");
-    }
-    file.commit();
+    writeFileAtomically(
+        path, [&](std::ostream& out) { out.write(text.data(), std::streamsize(text.size())); });
 }
 
 std::string svgColour(const Vec3d& linear) {
