@@ -5,6 +5,7 @@
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
 #include "hsr/WarnockRenderer.h"
+#include "hsr/WeilerAthertonRenderer.h"
 #include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
@@ -80,6 +81,16 @@ const std::vector<MethodInfo>& methods() {
              const ZBufferOptions z = polygonOptions(o);
              return std::make_unique<BspRenderer>(BspOptions{z.tessellation, z.shading});
          }},
+        {"weiler-atherton",
+         "#31 Weiler-Atherton: depth pre-sort, clipping by the front polygon into inner and "
+         "outer lists, recursive subdivision on order violations; exact visible polygons "
+         "(--svg; --shading, --shadows as zbuffer)",
+         [](const MethodOptions& o) {
+             const ZBufferOptions z = polygonOptions(o);
+             return std::make_unique<WeilerAthertonRenderer>(
+                 WeilerAthertonOptions{z.tessellation, z.shading});
+         },
+         VectorOutput::Polygons},
     };
     return list;
 }
