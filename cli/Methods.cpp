@@ -8,6 +8,7 @@
 #include "hsr/ScanlineZBufferRenderer.h"
 #include "hsr/SpanScanlineRenderer.h"
 #include "hsr/WarnockRenderer.h"
+#include "hsr/WeilerAthertonRenderer.h"
 #include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
@@ -76,13 +77,16 @@ const std::vector<MethodInfo>& methods() {
              const ZBufferOptions z = polygonOptions(o);
              return std::make_unique<WarnockRenderer>(WarnockOptions{z.tessellation, z.shading});
          }},
-        {"bsp",
-         "Fuchs-Kedem-Naylor BSP tree over the polygons, painted back to front from the eye "
-         "(beyond the notes; --shading, --shadows as zbuffer)",
+        {"weiler-atherton",
+         "#31 Weiler-Atherton: depth pre-sort, clipping by the front polygon into inner and "
+         "outer lists, recursive subdivision on order violations; exact visible polygons "
+         "(--svg; --shading, --shadows as zbuffer)",
          [](const MethodOptions& o) {
              const ZBufferOptions z = polygonOptions(o);
-             return std::make_unique<BspRenderer>(BspOptions{z.tessellation, z.shading});
-         }},
+             return std::make_unique<WeilerAthertonRenderer>(
+                 WeilerAthertonOptions{z.tessellation, z.shading});
+         },
+         VectorOutput::Polygons},
         {"priority-list",
          "#33 Newell-Newell-Sancha priority list: z_min sort, tests a-e, swaps, cyclic overlaps "
          "cut by plane, painted back to front (--shading, --shadows as zbuffer)",
@@ -92,6 +96,13 @@ const std::vector<MethodInfo>& methods() {
                  PriorityListOptions{z.tessellation, z.shading});
          },
          VectorOutput::None},
+        {"bsp",
+         "Fuchs-Kedem-Naylor BSP tree over the polygons, painted back to front from the eye "
+         "(beyond the notes; --shading, --shadows as zbuffer)",
+         [](const MethodOptions& o) {
+             const ZBufferOptions z = polygonOptions(o);
+             return std::make_unique<BspRenderer>(BspOptions{z.tessellation, z.shading});
+         }},
         {"roberts",
          "#26-#28, #35 Roberts hidden lines of convex bodies (box and polyhedron only): body "
          "matrices, back faces, edges hidden by other bodies, penetration lines (--lines, --svg)",
