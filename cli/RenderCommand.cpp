@@ -180,7 +180,9 @@ int runRender(const RenderOptions& o) {
 
     const std::string stem =
         o.scene.empty() ? "whitted" : std::filesystem::path(o.scene).stem().string();
-    const std::string exrPath = !o.output.empty() ? o.output : (o.png.empty() ? stem + ".exr" : "");
+    // Without -o the EXR goes to SCENE-STEM.exr, unless another output was asked for instead.
+    const bool otherOutput = !o.png.empty() || !o.lines.empty() || !o.svg.empty();
+    const std::string exrPath = !o.output.empty() ? o.output : (otherOutput ? "" : stem + ".exr");
 
     // Frames: the scene's animation, or the default orbit (as in `sightline bench`) for a scene
     // without one.
@@ -299,7 +301,9 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     CLI::App* cmd =
         app.add_subcommand("render", "render a frame (or frames) of a scene to EXR / PNG");
     cmd->add_option("scene", o->scene, "scene file (default: the built-in scenes/whitted.json)");
-    cmd->add_option("-o,--output", o->output, "EXR file to write (default: SCENE-STEM.exr)");
+    cmd->add_option(
+        "-o,--output", o->output,
+        "EXR file to write (default: SCENE-STEM.exr, none when --png, --lines or --svg is given)");
     cmd->add_option("--method", o->method, "visible-surface method, or 'list'");
     cmd->add_option("--rt-path", o->rtPath,
                     "ray tracer's intersection path: fast (BVH), seed (#36) or embree")

@@ -46,6 +46,16 @@ constexpr const char* kTinyScene = R"({
   "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m" } ]
 })";
 
+// The same with a box: what the line methods (roberts) take.
+constexpr const char* kTinyBoxScene = R"({
+  "format": "sightline-scene/1",
+  "image": { "width": 16, "height": 12 },
+  "camera": { "eye": [0, 0, -5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 45 },
+  "lights": [ { "type": "point", "position": [2, 3, -4], "color": [1, 1, 1] } ],
+  "materials": { "m": { "color": [0.8, 0.3, 0.2], "kd": 0.8 } },
+  "objects": [ { "type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "material": "m" } ]
+})";
+
 // One writing command: its arguments with "@OUT" where the output path goes.
 struct WritingCommand {
     std::string name;
@@ -59,11 +69,13 @@ protected:
         TempDirTest::SetUp();
         m_scene = (dir() / "tiny.json").string();
         test::writeText(m_scene, kTinyScene);
+        m_boxScene = (dir() / "box.json").string();
+        test::writeText(m_boxScene, kTinyBoxScene);
         fs::create_directory(dir() / "cap");
     }
 
     // Every command of docs/cli.md that writes a file, with the flag naming the file. --lines
-    // and --svg need a method with vectors (roberts); they join where it is built in.
+    // and --svg need a method with vectors: roberts, on the box scene.
     std::vector<WritingCommand> writingCommands() const {
         const std::string s = m_scene;
         std::vector<WritingCommand> commands{
@@ -81,20 +93,14 @@ protected:
             {"export-pov", {"export-pov", s, "-o", "@OUT"}, "-o"},
             {"export-mesh", {"export-mesh", s, "-o", "@OUT"}, "-o"},
             {"raster card", {"raster", "card", "-o", "@OUT"}, "-o"},
+            {"render --lines",
+             {"render", m_boxScene, "--method", "roberts", "--lines", "@OUT"},
+             "--lines"},
+            {"render --svg",
+             {"render", m_boxScene, "--method", "roberts", "--svg", "@OUT"},
+             "--svg"},
         };
-        if (hasRoberts()) {
-            commands.push_back({"render --lines",
-                                {"render", s, "--method", "roberts", "--lines", "@OUT"},
-                                "--lines"});
-            commands.push_back(
-                {"render --svg", {"render", s, "--method", "roberts", "--svg", "@OUT"}, "--svg"});
-        }
         return commands;
-    }
-
-    bool hasRoberts() const {
-        const CliResult r = runCli({"--method", "list"}, capture());
-        return r.out.find("\nroberts ") != std::string::npos || r.out.rfind("roberts ", 0) == 0;
     }
 
     static std::vector<std::string> withOutput(std::vector<std::string> args,
@@ -109,6 +115,7 @@ protected:
 
     fs::path capture() const { return dir() / "cap"; }
     std::string m_scene;
+    std::string m_boxScene;
 };
 
 // A run refused as bad input: exit 2, one line naming the flag, nothing on stdout.
@@ -145,7 +152,7 @@ TEST_F(ReliabilityTest, NonRegularDestinationIsRefusedByEveryCommand) {
             ++cases;
         }
     }
-    EXPECT_GE(cases, 8 * 4);
+    EXPECT_GE(cases, 10 * 4);
     EXPECT_EQ(listing(), before); // no temp file, no replaced node
     EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo)));
     EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir() / "link-to-fifo")));
@@ -179,7 +186,7 @@ TEST_F(ReliabilityTest, TheSameOutputTwiceIsABadFlag) {
     for (const auto& args : runs) {
         expectRefused(runCli(args, capture()), "name the same file");
     }
-    EXPECT_EQ(listing(), (std::set<std::string>{"cap", "tiny.json"}));
+    EXPECT_EQ(listing(), (std::set<std::string>{"box.json", "cap", "tiny.json"}));
 }
 
 // Class 2: output directories are checked before any work, so no output is committed when a
@@ -197,14 +204,14 @@ TEST_F(ReliabilityTest, UnwritableDirectoryIsRefusedBeforeAnyOutput) {
             ++cases;
         }
     }
-    EXPECT_GE(cases, 8 * 3);
+    EXPECT_EQ(cases, 10 * 3);
     // The EXR would have been written first: it must not be.
     for (const std::string& path : bad) {
         expectRefused(
             runCli({"render", m_scene, "-o", (dir() / "a.exr").string(), "--png", path}, capture()),
             "--png");
     }
-    EXPECT_EQ(listing(), (std::set<std::string>{"cap", "plain", "tiny.json"}));
+    EXPECT_EQ(listing(), (std::set<std::string>{"box.json", "cap", "plain", "tiny.json"}));
     if (::geteuid() != 0) { // root writes into a mode-0555 directory anyway
         const fs::path locked = dir() / "locked";
         fs::create_directory(locked);
@@ -296,8 +303,8 @@ TEST_F(ReliabilityTest, FailedWriteKeepsTheOldFileAndExitsOne) {
         EXPECT_EQ(test::readText(out), old);
         ++cases;
     }
-    EXPECT_GE(cases, 8);
-    std::set<std::string> expected{"cap", "tiny.json"};
+    EXPECT_EQ(cases, 10);
+    std::set<std::string> expected{"box.json", "cap", "tiny.json"};
     for (int i = 0; i < cases; ++i) {
         expected.insert("out-" + std::to_string(i));
     }
@@ -317,8 +324,8 @@ TEST_F(ReliabilityTest, LongFileNamesAreWritten) {
         EXPECT_TRUE(fs::is_regular_file(dir() / name));
         ++cases;
     }
-    EXPECT_GE(cases, 8);
-    EXPECT_EQ(listing().size(), 2u + std::size_t(cases));
+    EXPECT_EQ(cases, 10);
+    EXPECT_EQ(listing().size(), 3u + std::size_t(cases)); // the two scenes, cap/ and the outputs
     // 256 bytes is past the limit: bad input before any work.
     expectRefused(
         runCli({"export-pov", m_scene, "-o", (dir() / std::string(256, 'n')).string()}, capture()),
@@ -338,7 +345,8 @@ TEST_F(ReliabilityTest, StaleTempFilesAreCleanedOnCommit) {
     }
     const CliResult r = runCli({"export-mesh", m_scene, "-o", out.string()}, capture());
     EXPECT_EQ(r.status, 0) << r.err;
-    EXPECT_EQ(listing(), (std::set<std::string>{"cap", "tiny.json", "mesh.obj", alive, other}));
+    EXPECT_EQ(listing(),
+              (std::set<std::string>{"box.json", "cap", "tiny.json", "mesh.obj", alive, other}));
 }
 
 // Class 6: --frames numbers past int are refused, not wrapped.
@@ -350,7 +358,7 @@ TEST_F(ReliabilityTest, FrameRangesDoNotWrap) {
                    capture()),
             "--frames");
     }
-    EXPECT_EQ(listing(), (std::set<std::string>{"cap", "tiny.json"}));
+    EXPECT_EQ(listing(), (std::set<std::string>{"box.json", "cap", "tiny.json"}));
 }
 
 // Class 3: bench has render's pixel cap.
