@@ -2,6 +2,7 @@
 #include "hsr/FloatingHorizonRenderer.h"
 
 #include "core/image/VectorWriters.h"
+#include "core/scene/ObjectPlace.h"
 #include "core/scene/SceneError.h"
 #include "hsr/LineImage.h"
 
@@ -14,12 +15,6 @@
 namespace sightline {
 
 namespace {
-
-std::string placeOf(const Scene& scene, std::size_t index) {
-    const std::string file = scene.source.empty() ? "scene" : scene.source.string();
-    const std::string& pointer = scene.objects[index].pointer;
-    return file + ": " + (pointer.empty() ? "/objects/" + std::to_string(index) : pointer);
-}
 
 // The world parameter of film parameter s along a piece whose ends lie at depths za and zb:
 // 1/z is affine on the film, so t = s·za / ((1 − s)·zb + s·za).
@@ -36,12 +31,12 @@ void FloatingHorizonRenderer::setScene(const Scene& scene, const RenderSettings&
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const ShapeKind kind = scene.objects[i].kind();
         if (kind != ShapeKind::Heightfield) {
-            throw InputError(placeOf(scene, i) +
+            throw InputError(objectPlace(scene, i) +
                              ": floating-horizon draws heightfield objects only, not a " +
                              shapeKindName(kind));
         }
         if (found != scene.objects.size()) {
-            throw InputError(placeOf(scene, i) +
+            throw InputError(objectPlace(scene, i) +
                              ": floating-horizon draws one heightfield; this is a second one "
                              "(the first is object " +
                              std::to_string(found) + ")");
@@ -55,7 +50,7 @@ void FloatingHorizonRenderer::setScene(const Scene& scene, const RenderSettings&
     const SceneObject& object = scene.objects[found];
     const auto& shape = std::get<HeightfieldShape>(object.shape);
     if (!shape.field) {
-        throw InputError(placeOf(scene, found) + ": the heightfield has no samples");
+        throw InputError(objectPlace(scene, found) + ": the heightfield has no samples");
     }
     const Heightfield& field = *shape.field;
     m_scene = &scene;

@@ -1,6 +1,8 @@
 // The #1 stages for the image-space methods: see PolygonPipeline.h.
 #include "hsr/PolygonPipeline.h"
 
+#include "hsr/ParallelFor.h"
+
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
@@ -135,14 +137,7 @@ bool throughEye(double d) {
 
 template <class Body>
 void PolygonPipeline::parallelFor(std::size_t count, const Body& body) {
-    if (!m_arena) {
-        for (std::size_t i = 0; i < count; ++i) {
-            body(i);
-        }
-        return;
-    }
-    m_arena->execute(
-        [&] { tbb::parallel_for(std::size_t(0), count, [&](std::size_t i) { body(i); }); });
+    parallelForIn(m_arena.get(), count, body);
 }
 
 void PolygonPipeline::corners(std::uint32_t t, Vec3d c[3]) const {

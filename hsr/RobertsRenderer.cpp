@@ -2,10 +2,10 @@
 // penetration lines; see the header for the steps.
 #include "hsr/RobertsRenderer.h"
 
+#include "core/scene/ObjectPlace.h"
 #include "core/scene/SceneError.h"
 #include "hsr/LineImage.h"
-
-#include <tbb/parallel_for.h>
+#include "hsr/ParallelFor.h"
 
 #include <algorithm>
 #include <chrono>
@@ -23,24 +23,11 @@ constexpr double kMinPiece = 1e-9;
 // A vertex counts as in front of the eye when deeper than this fraction of the body's size.
 constexpr double kFrontFraction = 1e-9;
 
-std::string objectPlace(const Scene& scene, std::size_t index) {
-    const std::string file = scene.source.empty() ? std::string("scene") : scene.source.string();
-    const std::string& pointer = scene.objects[index].pointer;
-    return file + ": " + (pointer.empty() ? "/objects/" + std::to_string(index) : pointer);
-}
-
 } // namespace
 
 template <class Body>
 void RobertsRenderer::parallelFor(std::size_t count, const Body& body) {
-    if (!m_arena) {
-        for (std::size_t i = 0; i < count; ++i) {
-            body(i);
-        }
-        return;
-    }
-    m_arena->execute(
-        [&] { tbb::parallel_for(std::size_t(0), count, [&](std::size_t i) { body(i); }); });
+    parallelForIn(m_arena.get(), count, body);
 }
 
 void RobertsRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
