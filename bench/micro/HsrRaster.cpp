@@ -3,6 +3,7 @@
 // 100 px) screen triangles in a 1280 × 720 buffer, and whole frames of the fast and the notes
 // paths on the sweep's random triangle soup. Items are triangles.
 #include "bench/Sweep.h"
+#include "bench/micro/FrameTimer.h"
 #include "core/scene/SceneLoader.h"
 #include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferFastKernel.h"
@@ -91,51 +92,17 @@ BENCHMARK(HsrKernel_SmallScalar);
 BENCHMARK(HsrKernel_LargeSimd);
 BENCHMARK(HsrKernel_LargeScalar);
 
-// Whole frames (pipeline, binning or the notes' loop, shading) at 1280 × 720 on two threads,
-// with each stage's mean milliseconds as a counter, so the breakdown shows what dominates.
-template <typename R>
-void timeFrames(benchmark::State& state, R& renderer, const Scene& scene, std::int64_t items) {
-    RenderSettings settings;
-    settings.threads = 2;
-    renderer.setScene(scene, settings);
-    const Camera camera(scene.camera, kWidth, kHeight);
-    Framebuffer image(kWidth, kHeight);
-    std::vector<std::pair<const char*, double>> stages;
-    {
-        FrameStats warm; // the first frame sizes every per-frame array: not timed
-        renderer.renderFrame(camera, image, warm);
-    }
-    for (auto _ : state) {
-        FrameStats stats;
-        renderer.renderFrame(camera, image, stats);
-        benchmark::DoNotOptimize(image.objectIdPlane().data());
-        for (const FrameStats::Stage& s : stats.stages()) {
-            auto it = std::find_if(stages.begin(), stages.end(),
-                                   [&](const auto& p) { return p.first == s.name; });
-            if (it == stages.end()) {
-                stages.emplace_back(s.name, s.ms);
-            } else {
-                it->second += s.ms;
-            }
-        }
-    }
-    for (const auto& [name, ms] : stages) {
-        state.counters[std::string(name) + " ms"] = ms / double(state.iterations());
-    }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * items);
-}
-
 Scene soup(std::int64_t n) {
     return generateSweepScene(SweepGenerator::Triangles, n, kWidth, kHeight);
 }
 
 void HsrFrame_SoupFast(benchmark::State& state) {
     ZBufferFastRenderer renderer;
-    timeFrames(state, renderer, soup(state.range(0)), state.range(0));
+    timeFrames(state, renderer, kWidth, kHeight, soup(state.range(0)), state.range(0));
 }
 void HsrFrame_SoupNotes(benchmark::State& state) {
     ZBufferRenderer renderer;
-    timeFrames(state, renderer, soup(state.range(0)), state.range(0));
+    timeFrames(state, renderer, kWidth, kHeight, soup(state.range(0)), state.range(0));
 }
 BENCHMARK(HsrFrame_SoupFast)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(HsrFrame_SoupNotes)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
@@ -150,7 +117,7 @@ void bunnyFrame(benchmark::State& state, R& renderer) {
         state.SkipWithError(e.what());
         return;
     }
-    timeFrames(state, renderer, scene, 69666);
+    timeFrames(state, renderer, kWidth, kHeight, scene, 69666);
 }
 void HsrFrame_BunnyFast(benchmark::State& state) {
     ZBufferFastRenderer renderer;
