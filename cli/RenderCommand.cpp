@@ -330,9 +330,10 @@ void addRenderCommand(CLI::App& app, std::function<int()>& run) {
     cmd->add_flag("--stats", o->stats,
                   "print frame time, rays by type and Mrays/s, then the method's stages, "
                   "counters and peak bytes");
-    cmd->add_option("--frames", o->frames,
-                    "render frames A-B of the animation (default orbit without one); -o and "
-                    "--png then take a frame number (%04d, or out.exr -> out_0000.exr)");
+    cmd->add_option(
+        "--frames", o->frames,
+        "render frames A-B of the animation (default orbit without one); -o, --png, "
+        "--lines and --svg then take a frame number (%04d, or out.exr -> out_0000.exr)");
     cmd->add_option("--section", o->section,
                     "zbuffer: keep only what lies on or behind the plane a*x+b*y+c*z+d = 0, the "
                     "side (a,b,c) does not point to (\"a,b,c,d\")");

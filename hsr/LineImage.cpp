@@ -9,14 +9,6 @@ namespace sightline {
 
 namespace {
 
-Vec3f lineColour(const Scene& scene, std::uint32_t objectId) {
-    if (objectId == 0 || objectId > scene.objects.size()) {
-        return Vec3f(1);
-    }
-    const std::size_t m = std::size_t(scene.objects[objectId - 1].material);
-    return m < scene.materials.size() ? Vec3f(scene.materials[m].color) : Vec3f(1);
-}
-
 // One segment, stepped one pixel at a time along its longer film axis (a DDA). 1/depth is
 // affine along the projected segment, so each step's depth is 1 / lerp(1/za, 1/zb, s).
 std::size_t drawSegment(const LineSegment& segment, const Vec3f& rgb, const Camera& camera,
@@ -80,7 +72,8 @@ std::size_t drawVisibleLines(const VectorFrame& vectors, const Scene& scene, con
     std::size_t written = 0;
     for (const LineSegment& segment : vectors.segments) {
         if (segment.visible) {
-            written += drawSegment(segment, lineColour(scene, segment.objectId), camera, target);
+            written += drawSegment(segment, Vec3f(materialColour(scene, segment.objectId)), camera,
+                                   target);
         }
     }
     return written;

@@ -2,8 +2,7 @@
 #include "hsr/PriorityListRenderer.h"
 
 #include "hsr/Coverage.h"
-
-#include <tbb/parallel_for.h>
+#include "hsr/ParallelFor.h"
 
 #include <algorithm>
 #include <chrono>
@@ -227,13 +226,7 @@ void PriorityListRenderer::paint(int width, int height, FrameStats& stats) {
         }
     };
     const std::size_t bands = std::size_t((height + kBandRows - 1) / kBandRows);
-    if (m_arena) {
-        m_arena->execute([&] { tbb::parallel_for(std::size_t(0), bands, paintBand); });
-    } else {
-        for (std::size_t band = 0; band < bands; ++band) {
-            paintBand(band);
-        }
-    }
+    parallelForIn(m_arena.get(), bands, paintBand);
     stats.addCount("polygons painted", m_painted.size());
 }
 

@@ -1,6 +1,8 @@
 // #28: the t/α inequalities of a segment against one body, solved the notes' way.
 #include "hsr/RobertsEdgeTest.h"
 
+#include "core/geometry/Polyhedron.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,7 +18,7 @@ struct Constraint {
 };
 
 // The most planes a body of the scene format can have, plus the four bounds.
-constexpr std::size_t kMaxConstraints = 128 + 4;
+constexpr std::size_t kMaxConstraints = kMaxPolyhedronPlanes + 4;
 // The far bound on α, needed only when the eye lies on no plane's outer side (on a face
 // plane, or inside the body). α is homogeneous: α = A is the point 1/(1 + A) of the way from the
 // eye back to the segment, so this only cuts off what lies within 1e-9 of the eye.

@@ -275,8 +275,15 @@ void RobertsRenderer::renderFrame(const Camera& camera, Framebuffer& target, Fra
     stats.addCount("hidden intervals", intervals);
     stats.addCount("penetration segments", m_penetrations.size());
     stats.addCount("visible segments", visible);
-    stats.peakBytes = m_frame.segments.capacity() * sizeof(LineSegment) +
-                      m_w.capacity() * sizeof(double) + m_views.capacity() * sizeof(View);
+    std::uint64_t bytes = m_frame.segments.capacity() * sizeof(LineSegment) +
+                          m_w.capacity() * sizeof(double) + m_views.capacity() * sizeof(View);
+    for (const std::vector<Work>* works : {&m_edgeWork, &m_penetrationWork}) {
+        for (const Work& w : *works) {
+            bytes += w.segments.capacity() * sizeof(LineSegment) +
+                     w.hidden.capacity() * sizeof(std::pair<double, double>);
+        }
+    }
+    stats.peakBytes = std::max<std::uint64_t>(stats.peakBytes, bytes);
     stats.wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }

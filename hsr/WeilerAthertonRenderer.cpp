@@ -236,8 +236,8 @@ void WeilerAthertonRenderer::resolveInner(const FilmClipper& clipper, std::uint3
         ++m_counters.violations;
         const std::uint32_t v = m_pool.piece(k).polygon;
         if (depth + 1 >= kMaxDepth) {
-            leave(k); // the bound: dropped (never reached in the tests)
-            continue;
+            emit(k);  // the bound: output as it is, over the clip polygon's (never reached in
+            continue; // the tests)
         }
         if (isAncestor(v)) {
             splitCycle(clipper.polygon, k, list, depth);
@@ -278,6 +278,11 @@ void WeilerAthertonRenderer::splitCycle(std::uint32_t clipPolygon, std::uint32_t
     if (length > 0) { // else parallel planes: q is nearer on the whole piece
         const FilmLine line{da / length, db / length, dc / length}; // > 0 where q is nearer
         m_pool.split(k, line, &nearer, &farther);
+    }
+    if (nearer == PiecePool::kNoPiece) { // q is nearer nowhere on this piece: hidden
+        leave(k);
+        ++m_counters.hidden;
+        return;
     }
     std::vector<std::uint32_t>& in = m_in[std::size_t(depth)];
     if (nearer != k) {

@@ -19,7 +19,8 @@
 // therefore not used again; instead (the notes: "one polygon must be cut in two by the other")
 // its piece is split by the line where the two planes meet on the film, 1/z equal, and the part
 // where it is nearer becomes the clip polygon; the other part is hidden. The recursion is also
-// bounded (kMaxDepth): at the bound the clip polygon's pieces are output as they are.
+// bounded (kMaxDepth): at the bound a violating piece is output as it is, over the clip
+// polygon's own.
 //
 // The visible pieces go to vectors() as FilmPolygons (flat-shaded colour from the #37 model at
 // the piece's centre, no shadows; pieces are convex, so no holes), and are rasterised by the

@@ -33,6 +33,8 @@ void appendNumber(std::string& out, double v) {
     out += text;
 }
 
+} // namespace
+
 Vec3d materialColour(const Scene& scene, std::uint32_t objectId) {
     if (objectId == 0 || objectId > scene.objects.size()) {
         return Vec3d(1);
@@ -40,8 +42,6 @@ Vec3d materialColour(const Scene& scene, std::uint32_t objectId) {
     const std::size_t m = std::size_t(scene.objects[objectId - 1].material);
     return m < scene.materials.size() ? scene.materials[m].color : Vec3d(1);
 }
-
-} // namespace
 
 void writeLinesJson(const std::filesystem::path& path, const VectorFrame& vectors) {
     nlohmann::json segments = nlohmann::json::array();

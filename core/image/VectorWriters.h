@@ -25,6 +25,10 @@ std::string svgDocument(const VectorFrame& vectors, const Camera& camera, const 
 void writeSvg(const std::filesystem::path& path, const VectorFrame& vectors, const Camera& camera,
               const Scene& scene);
 
+// The colour a line of object `objectId` (1-based) is drawn in: its material's colour; white
+// for an id outside the scene.
+Vec3d materialColour(const Scene& scene, std::uint32_t objectId);
+
 // The part of segment a-b in front of the camera (depth >= nearDepth), or false when none is.
 bool clipToFront(const Camera& camera, Vec3d& a, Vec3d& b, double nearDepth);
 
