@@ -6,6 +6,7 @@ ASAN_BUILD  ?= build-asan
 FUZZ_BUILD  ?= build-fuzz
 JOBS        ?= $(shell nproc)
 FUZZ_SECONDS ?= 60
+FUZZ_MAX_LEN ?= 65536
 
 # Debian packages the build, the tests and the benchmarks need.
 PACKAGES := cmake g++ make pkg-config libembree-dev libopenexr-dev libglm-dev libtbb-dev \
@@ -59,15 +60,22 @@ test-asan: deps
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
-# libFuzzer on the scene loader, for a bounded time ($(FUZZ_SECONDS) s); not part of `make test`.
+# libFuzzer on the scene loader, the OBJ loader and the CLI's flag parsers, $(FUZZ_SECONDS) s each,
+# inputs up to $(FUZZ_MAX_LEN) bytes (docs/fuzzing.md); not part of `make test`.
 fuzz: deps fuzz-deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSIGHTLINE_FUZZ=ON
-	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_scene_loader
-	@mkdir -p tests/fuzz/corpus-run
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_scene_loader fuzz_obj_loader fuzz_cli_flags
+	@mkdir -p tests/fuzz/corpus-run tests/fuzz/obj-corpus-run tests/fuzz/flags-corpus-run
 	cp -n scenes/*.json tests/fuzz/corpus/* tests/fuzz/corpus-run/ 2>/dev/null || true
-	$(FUZZ_BUILD)/tests/fuzz/fuzz_scene_loader -max_total_time=$(FUZZ_SECONDS) -max_len=8192 \
-	  -artifact_prefix=$(FUZZ_BUILD)/ \
+	cp -n tests/fuzz/obj-corpus/* tests/fuzz/obj-corpus-run/ 2>/dev/null || true
+	cp -n tests/fuzz/flags-corpus/* tests/fuzz/flags-corpus-run/ 2>/dev/null || true
+	$(FUZZ_BUILD)/tests/fuzz/fuzz_scene_loader -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_MAX_LEN) \
+	  -artifact_prefix=$(FUZZ_BUILD)/scene- \
 	  -dict=tests/fuzz/scene.dict tests/fuzz/corpus-run
+	$(FUZZ_BUILD)/tests/fuzz/fuzz_obj_loader -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_MAX_LEN) \
+	  -artifact_prefix=$(FUZZ_BUILD)/obj- tests/fuzz/obj-corpus-run
+	$(FUZZ_BUILD)/tests/fuzz/fuzz_cli_flags -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	  -artifact_prefix=$(FUZZ_BUILD)/flags- tests/fuzz/flags-corpus-run
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.h')
