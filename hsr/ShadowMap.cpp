@@ -3,6 +3,7 @@
 
 #include "core/math/Camera.h"
 #include "hsr/Coverage.h"
+#include "hsr/ShadowMapCap.h"
 
 #include <algorithm>
 #include <array>
@@ -53,7 +54,8 @@ const ShadowMap::Face& ShadowMap::face(int index) {
 }
 
 void ShadowMap::setScene(const Scene& scene, const TessellationPolicy& policy, int resolution) {
-    m_resolution = std::max(1, resolution);
+    // The cap on all the maps' memory (hsr/ShadowMapCap.h).
+    m_resolution = cappedShadowResolution(resolution, scene.lights.size());
     m_lights.clear();
     for (const PointLight& light : scene.lights) {
         m_lights.push_back(light.position);

@@ -9,6 +9,8 @@
 
 #include "core/scene/SceneLoader.h"
 #include "hsr/ScenePolygons.h"
+#include "hsr/ShadowMap.h"
+#include "hsr/ShadowMapCap.h"
 #include "hsr/ZBufferRenderer.h"
 #include "raytrace/WhittedRenderer.h"
 
@@ -340,6 +342,56 @@ TEST(HsrShading, ShadowMapAgreesWithARayCastShadowMask) {
     std::cout << "[ shadow map vs ray cast ] " << agree << " of " << candidates
               << " lit-side pixels agree (" << rayShadowed << " shadowed by the rays, "
               << mapShadowed << " by the map)\n";
+}
+
+// The cap on the maps' memory (hsr/ShadowMapCap.h): 12 lights at the default 1024 would take
+// 12 x 24 MiB = 288 MiB. Oracles: the cap itself on the map's byte count and the frame's peak
+// bytes; the largest resolution r with 72·r² <= 64 Mi written out (965); the image equal bit for
+// bit to asking for 965 directly, with another thread count and tile size.
+TEST(HsrShading, ShadowMapsOfManyLightsStayWithinTheCap) {
+    std::string lights;
+    const int lightCount = 12;
+    for (int l = 0; l < lightCount; ++l) {
+        lights += std::string(l ? ", " : "") + R"({ "type": "point", "position": [)" +
+                  std::to_string(-2.2 + 0.4 * l) + R"(, 5, 0.4], "color": [0.1, 0.1, 0.1] })";
+    }
+    const std::string text = R"({
+      "format": "sightline-scene/1",
+      "image": { "width": 64, "height": 48 },
+      "camera": { "eye": [0, 4, -6], "look_at": [0, 0.5, 0], "up": [0, 1, 0], "fov_y": 45 },
+      "lights": [ )" + lights +
+                             R"( ],
+      "materials": { "m": { "color": [0.8, 0.8, 0.8], "ka": 0.1, "kd": 0.8, "ks": 0 } },
+      "objects": [
+        { "type": "plane", "normal": [0, 1, 0], "offset": 0, "material": "m" },
+        { "type": "box", "min": [-0.5, 1, -0.5], "max": [0.5, 1.6, 0.5], "material": "m" }
+      ]
+    })";
+    const Scene scene = loadSceneFromText(text, "many-lights.json");
+    ASSERT_EQ(scene.lights.size(), std::size_t(lightCount));
+    const std::uint64_t capBytes = std::uint64_t(256) << 20;
+
+    ShadowMap map;
+    FrameStats mapStats;
+    map.setScene(scene, {}, 1024);
+    map.build(mapStats);
+    EXPECT_LE(map.bytes(), capBytes);
+    EXPECT_EQ(map.resolution(), 965); // 72·965² = 67 048 200 <= 2^26 < 72·966²
+    EXPECT_EQ(mapStats.count("shadow map texels"), 72u * 965u * 965u);
+    // Below the cap nothing changes; one light gets its 8192 (6·8192² = 384 Mi > 64 Mi: 3344).
+    EXPECT_EQ(cappedShadowResolution(512, std::size_t(lightCount)), 512);
+    EXPECT_EQ(cappedShadowResolution(8192, 1), 3344);
+    EXPECT_EQ(cappedShadowResolution(1024, 100000000), 1);
+
+    ShadingOptions asked = mode(ShadingMode::Flat, true);
+    ShadingOptions lowered = asked;
+    lowered.shadowResolution = 965;
+    FrameStats stats;
+    const Framebuffer capped = renderZBuffer(scene, asked, 1, 16, &stats);
+    const Framebuffer direct = renderZBuffer(scene, lowered, 3, 7);
+    EXPECT_LE(stats.peakBytes, capBytes + (std::uint64_t(16) << 20));
+    EXPECT_GT(stats.count("shadow lookups blocked"), 0u);
+    EXPECT_TRUE(capped.rgbaPlane() == direct.rgbaPlane());
 }
 
 TEST(HsrShading, SameImageForAnyThreadCountAndTileSize) {
