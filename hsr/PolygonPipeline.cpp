@@ -292,7 +292,7 @@ void PolygonPipeline::setThreads(int threads) {
     m_arena = n > 1 ? std::make_unique<tbb::task_arena>(n) : nullptr;
 }
 
-void PolygonPipeline::run(const Camera& camera, FrameStats& stats, ChunkSink* sink) {
+void PolygonPipeline::run(const Camera& camera, FrameStats& stats) {
     m_film = FilmMapping(camera);
     m_width = camera.width();
     m_height = camera.height();
@@ -347,17 +347,7 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats, ChunkSink* si
         }
         m_projected.resize(total);
         m_sources.resize(total);
-        if (sink) {
-            sink->startFrame(chunks);
-        }
-        parallelFor(chunks, [&](std::size_t c) {
-            const Chunk& chunk = m_chunks[c];
-            projectChunk(chunk);
-            if (sink) {
-                sink->chunk(c, m_projected.data(), std::uint32_t(chunk.offset),
-                            std::uint32_t(chunk.offset + chunk.triangles));
-            }
-        });
+        parallelFor(chunks, [&](std::size_t c) { projectChunk(m_chunks[c]); });
     }
     stats.addCount("polygons after clip", m_projected.size());
 }

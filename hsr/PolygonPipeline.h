@@ -27,8 +27,7 @@
 //     [j, j+1)), the clipped polygons fan-triangulated, written straight into
 //     ProjectedTriangles; each carries the plane of 1/z over the screen, 1/z = a·x + b·y + c,
 //     exact for a planar polygon, so any method gets the exact depth at a pixel centre
-//     (x, y) = (i + 0.5, j + 0.5) as z = 1 / (a·x + b·y + c). A ChunkSink given to run() is
-//     handed each chunk of triangles as soon as it is written, while it is still in cache.
+//     (x, y) = (i + 0.5, j + 0.5) as z = 1 / (a·x + b·y + c).
 // The methods then cover pixels by the rule of hsr/Coverage.h (pixel centres, top-left rule).
 //
 // Counters: "polygons in" (scene triangles), "polygons after clip" (projected triangles).
@@ -92,20 +91,6 @@ struct ProjectedTriangle {
     int material;           // = sceneTriangles()[source].material
 };
 
-// Receives the projected triangles chunk by chunk, each as soon as it is written (while it is
-// still in cache), e.g. to bin them for a tiled rasteriser. chunk() runs on the thread that
-// wrote the chunk, chunks in any order and concurrently: an implementation keeps per-chunk
-// results apart and reads them in chunk order for a result that does not depend on threads.
-class ChunkSink {
-public:
-    virtual ~ChunkSink() = default;
-    // Before any chunk(), on the thread that called run(): the frame's chunk count.
-    virtual void startFrame(std::size_t chunks) = 0;
-    // Chunk `index` (0-based, in output order) is triangles()[begin, end).
-    virtual void chunk(std::size_t index, const ProjectedTriangle* triangles, std::uint32_t begin,
-                       std::uint32_t end) = 0;
-};
-
 class PolygonPipeline {
 public:
     // Tessellates the scene with `policy` (the same polygons export-mesh writes).
@@ -119,8 +104,7 @@ public:
     void setThreads(int threads);
 
     // The three stages for one frame; the result stays valid until the next run/setScene.
-    // `sink`, when given, receives every chunk of triangles() inside "project".
-    void run(const Camera& camera, FrameStats& stats, ChunkSink* sink = nullptr);
+    void run(const Camera& camera, FrameStats& stats);
 
     const std::vector<SceneTriangle>& sceneTriangles() const { return m_triangles; }
     const FilmMapping& film() const { return m_film; }

@@ -276,27 +276,11 @@ void expectSameTriangles(const PolygonPipeline& expected, const PolygonPipeline&
     }
 }
 
-// Records the chunks a pipeline hands its sink: each must be written when handed over.
-class RecordingSink : public ChunkSink {
-public:
-    void startFrame(std::size_t chunks) override {
-        ranges.assign(chunks, {~0u, ~0u});
-        copies.assign(chunks, {});
-    }
-    void chunk(std::size_t index, const ProjectedTriangle* triangles, std::uint32_t begin,
-               std::uint32_t end) override {
-        ranges[index] = {begin, end};
-        copies[index].assign(triangles + begin, triangles + end);
-    }
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
-    std::vector<std::vector<ProjectedTriangle>> copies;
-};
-
 // A mesh's triangles (vertices shared: transformed once per vertex) and the same triangles as a
 // soup (setTriangles: three vertices of their own each, transformed where they are used) give
 // the same projected triangles bit for bit, serially and in parallel, seen whole and from close
-// up (clipped); and a ChunkSink is handed every triangle once, in order, already written.
-TEST(HsrPipeline, SoupAndMeshPathsGiveTheSameTrianglesAndTheSinkSeesThemAll) {
+// up (clipped).
+TEST(HsrPipeline, SoupAndMeshPathsGiveTheSameTriangles) {
     const Scene scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
     int cases = 0;
     for (const double closeness : {1.0, 0.08}) {
@@ -313,24 +297,9 @@ TEST(HsrPipeline, SoupAndMeshPathsGiveTheSameTrianglesAndTheSinkSeesThemAll) {
             PolygonPipeline soup;
             soup.setTriangles(scene, mesh.sceneTriangles());
             soup.setThreads(threads);
-            RecordingSink sink;
             FrameStats soupStats;
-            soup.run(camera, soupStats, &sink);
+            soup.run(camera, soupStats);
             expectSameTriangles(mesh, soup, "soup, threads " + std::to_string(threads));
-            ASSERT_GT(sink.ranges.size(), 5u); // several chunks
-            std::uint32_t next = 0;
-            for (std::size_t c = 0; c < sink.ranges.size(); ++c) {
-                ASSERT_EQ(sink.ranges[c].first, next) << c;
-                ASSERT_LE(sink.ranges[c].first, sink.ranges[c].second) << c;
-                next = sink.ranges[c].second;
-                for (std::size_t i = 0; i < sink.copies[c].size(); ++i) {
-                    ASSERT_EQ(sink.copies[c][i].source,
-                              soup.triangles()[sink.ranges[c].first + i].source);
-                    ASSERT_EQ(sink.copies[c][i].raster[1],
-                              soup.triangles()[sink.ranges[c].first + i].raster[1]);
-                }
-            }
-            EXPECT_EQ(next, soup.triangles().size());
             ++cases;
         }
     }
