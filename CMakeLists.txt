@@ -19,6 +19,7 @@ option(SIGHTLINE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SIGHTLINE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(SIGHTLINE_TESTS "Build the test suite" ON)
 option(SIGHTLINE_PACKET_AVX2 "Trace packets of 8 rays (AVX2) even where AVX-512 allows 16" OFF)
+option(SIGHTLINE_HSR_AVX2 "Fast Z-buffer kernels in AVX2 even where AVX-512 is available" OFF)
 
 # Warning flags for our code only: targets link sightline_warnings privately.
 add_library(sightline_warnings INTERFACE)

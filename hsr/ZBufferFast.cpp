@@ -13,9 +13,6 @@
 
 namespace sightline {
 
-// Candidate boxes of at most this many pixels are drawn by the scalar kernel.
-constexpr int kScalarBoxPixels = 12;
-
 ZBufferFastRenderer::ZBufferFastRenderer(ZBufferFastOptions options) : m_options(options) {
     m_options.binTileSize = std::max(8, m_options.binTileSize);
 }
@@ -40,7 +37,7 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
     m_drawn.assign(triangles.size(), 0);
     const int tiles = m_bins.tileCount();
     m_tileCounts.assign(3 * std::size_t(tiles), 0);
-    // The SIMD kernel is exact for images up to 2^16 pixels a side (ZBufferFastKernel.h).
+    // The SIMD kernels are exact for images up to 2^16 pixels a side (ZBufferFastKernel.h).
     const bool simd = m_options.simd && zfastSimdAvailable() && width <= 65536 && height <= 65536;
     std::uint32_t* ids = m_visible.trianglePlane().data();
     float* depths = m_visible.depthPlane().data();
@@ -67,16 +64,9 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
                 const std::uint32_t t = list[k];
                 const BinRecord& b = records[k];
                 const SnappedTriangle& s = b.snapped;
-#if defined(SIGHTLINE_ZFAST_SIMD)
-                // A box of a few pixels is cheaper pixel by pixel than with the SIMD set-up
-                // (HsrKernel_Small*); both kernels give the same result.
-                const bool wide = (s.x1 - s.x0) * (s.y1 - s.y0) > kScalarBoxPixels;
-                const bool covered = simd && wide
-                                         ? drawTriangleSimd(s, b.invZ, t, target, counts)
-                                         : drawTriangleScalar(s, b.invZ, t, target, counts);
-#else
-                const bool covered = drawTriangleScalar(s, b.invZ, t, target, counts);
-#endif
+                // Small boxes pixel by pixel, larger ones row by row with SIMD: the same result
+                // (hsr/ZBufferFastKernel.h).
+                const bool covered = drawTriangleFast(s, b.invZ, t, target, counts, simd);
                 if (!covered) {
                     continue;
                 }
@@ -93,7 +83,6 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
             m_tileCounts[3 * std::size_t(tile) + 2] = inOneTile;
         });
     });
-    (void)simd;
     std::uint64_t drawn = 0, tested = 0, written = 0;
     for (std::uint8_t d : m_drawn) {
         drawn += d;

@@ -7,8 +7,8 @@
 //     parallel over consecutive ranges of triangles);
 //  2. "visibility": the tiles in parallel; each clears its part of the buffer (#32 steps 1–2)
 //     and draws its bin's triangles in drawing order (step 3), eight pixels at a time with
-//     AVX-512 (hsr/ZBufferFastKernel.h), so a pixel sees the triangles in the notes path's
-//     order and keeps the first at the nearest depth, as there;
+//     AVX-512 or AVX2 (hsr/ZBufferFastKernel.h), so a pixel sees the triangles in the notes
+//     path's order and keeps the first at the nearest depth, as there;
 //  3. the shared ShadingPass.
 // Each pixel is written by one tile only, so the image is the same for any thread count, bin
 // tile size and render tile size. No section plane here: the CLI runs the notes path for

@@ -1,14 +1,15 @@
 // The inner loop of the fast Z-buffer (hsr/ZBufferFast.h): one triangle drawn into one tile of
-// the visibility buffer, #32 step 3 restricted to the tile. Two kernels give the same result
+// the visibility buffer, #32 step 3 restricted to the tile. Every kernel gives the same result
 // bit for bit: a scalar one (64-bit integer edge functions, as hsr/Coverage.h) and, where the
-// build targets AVX-512, one over eight pixels of a row at a time.
+// build targets AVX-512 (or else AVX2 with FMA), a SIMD row kernel, eight pixels of a row at
+// a time.
 //
-// Why the SIMD kernel is exact: the edge functions a·px + b·py + c have integer coefficients on
+// Why the row kernel is exact: the edge functions a·px + b·py + c have integer coefficients on
 // the 1/256-pixel grid with |a|, |b| < 2^24 and |px|, |py|, |c| < 2^47 for images up to 2^16
 // pixels a side, so every product and sum is an integer below 2^53 and double arithmetic
 // (fused or not) gives it exactly; the coverage decision is the integer one. Depth is computed
 // as the notes path does, 1/z = a·x + b·y + c in double at the centre, z = 1/(1/z) rounded to
-// float, accepted when strictly nearer; the SIMD kernel evaluates that expression with one
+// float, accepted when strictly nearer; the SIMD kernels evaluate that expression with one
 // fused multiply-add, as the compiler contracts the scalar code when FMA is available (the
 // test of the fast path against the notes path checks both agree bit for bit).
 #pragma once
@@ -21,8 +22,19 @@
 
 namespace sightline {
 
-#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
+// The fast path's SIMD row kernel. 512: AVX-512 (F, VL, DQ); 256: AVX2 with FMA, where AVX-512
+// is absent or the build asks for it (CMake option SIGHTLINE_HSR_AVX2).
+#if defined(SIGHTLINE_HSR_AVX2) && defined(__AVX2__) && defined(__FMA__)
+#define SIGHTLINE_ZFAST_SIMD 256
+#elif defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
 #define SIGHTLINE_ZFAST_SIMD 512
+#elif defined(__AVX2__) && defined(__FMA__)
+#define SIGHTLINE_ZFAST_SIMD 256
+#endif
+// The AVX2 row kernel exists wherever the build has AVX2 and FMA, AVX-512 or not (its file is
+// compiled without AVX-512): an AVX-512 build does not use it but tests it.
+#if defined(__AVX2__) && defined(__FMA__)
+#define SIGHTLINE_ZFAST_AVX2 1
 #endif
 
 // Whether the SIMD kernel was compiled in.
@@ -49,12 +61,24 @@ struct KernelCounts {
 };
 
 // Draws triangle `t` (snapped `s`, depth plane `invZ`) into `tile`; true when it covers at
-// least one pixel centre there.
+// least one pixel centre there. Each kernel takes any triangle and gives the same result.
 bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
                         const TileTarget& tile, KernelCounts& counts);
 #if defined(SIGHTLINE_ZFAST_SIMD)
+// The row kernel of this build (images up to 2^16 pixels a side).
 bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
                       const TileTarget& tile, KernelCounts& counts);
 #endif
+#if defined(SIGHTLINE_ZFAST_AVX2)
+namespace avx2 {
+// The AVX2 row kernel (drawTriangleSimd where SIGHTLINE_ZFAST_SIMD is 256).
+bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+                     const TileTarget& tile, KernelCounts& counts);
+} // namespace avx2
+#endif
+// The kernel the fast path uses for `s` (by its candidate box; all give the same result):
+// with `simd` false, or without SIMD, the scalar one.
+bool drawTriangleFast(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+                      const TileTarget& tile, KernelCounts& counts, bool simd);
 
 } // namespace sightline

@@ -1,7 +1,8 @@
 // Micro-benchmarks of the Z-buffer's rasterisation (#32): the fast path's per-tile kernels
-// (hsr/ZBufferFastKernel.h, SIMD and scalar) on small (about 2 px across) and large (about
-// 100 px) screen triangles in a 1280 × 720 buffer, and whole frames of the fast and the notes
-// paths on the sweep's random triangle soup. Items are triangles.
+// (hsr/ZBufferFastKernel.h: scalar, this build's SIMD row kernel, the AVX2 row kernel, and the
+// fast path's choice) on screen triangles from about 2 px across to about 100 px in a 1280 × 720
+// buffer, and whole frames of the fast and the notes paths on the sweep's random triangle soup.
+// Items are triangles.
 #include "bench/Sweep.h"
 #include "bench/micro/FrameTimer.h"
 #include "core/scene/SceneLoader.h"
@@ -50,7 +51,27 @@ TriangleSet makeTriangles(double size) {
     return set;
 }
 
-void drawSet(benchmark::State& state, double size, bool simd) {
+enum class Which { Scalar, Row, Avx2Row, Fast };
+
+bool draw(Which which, const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+          const TileTarget& tile, KernelCounts& counts) {
+    switch (which) {
+#if defined(SIGHTLINE_ZFAST_SIMD)
+    case Which::Row:
+        return drawTriangleSimd(s, invZ, t, tile, counts);
+#endif
+#if defined(SIGHTLINE_ZFAST_AVX2)
+    case Which::Avx2Row:
+        return avx2::drawTriangleRow(s, invZ, t, tile, counts);
+#endif
+    case Which::Fast:
+        return drawTriangleFast(s, invZ, t, tile, counts, true);
+    default:
+        return drawTriangleScalar(s, invZ, t, tile, counts);
+    }
+}
+
+void drawSet(benchmark::State& state, double size, Which which) {
     const TriangleSet set = makeTriangles(size);
     std::vector<std::uint32_t> ids(std::size_t(kWidth) * kHeight);
     std::vector<float> depths(ids.size());
@@ -59,38 +80,52 @@ void drawSet(benchmark::State& state, double size, bool simd) {
     for (auto _ : state) {
         std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
         for (std::uint32_t t = 0; t < set.snapped.size(); ++t) {
-#if defined(SIGHTLINE_ZFAST_SIMD)
-            if (simd) {
-                drawTriangleSimd(set.snapped[t], set.projected[t].invZ, t, whole, counts);
-                continue;
-            }
-#endif
-            drawTriangleScalar(set.snapped[t], set.projected[t].invZ, t, whole, counts);
+            draw(which, set.snapped[t], set.projected[t].invZ, t, whole, counts);
         }
         benchmark::DoNotOptimize(ids.data());
     }
-    (void)simd;
     state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(set.snapped.size()));
     state.counters["pixels/s"] =
         benchmark::Counter(double(counts.tested), benchmark::Counter::kIsRate);
 }
 
 void HsrKernel_SmallSimd(benchmark::State& state) {
-    drawSet(state, 2.5, true);
+    drawSet(state, 2.5, Which::Row);
 }
 void HsrKernel_SmallScalar(benchmark::State& state) {
-    drawSet(state, 2.5, false);
+    drawSet(state, 2.5, Which::Scalar);
 }
 void HsrKernel_LargeSimd(benchmark::State& state) {
-    drawSet(state, 100, true);
+    drawSet(state, 100, Which::Row);
 }
 void HsrKernel_LargeScalar(benchmark::State& state) {
-    drawSet(state, 100, false);
+    drawSet(state, 100, Which::Scalar);
 }
 BENCHMARK(HsrKernel_SmallSimd);
 BENCHMARK(HsrKernel_SmallScalar);
 BENCHMARK(HsrKernel_LargeSimd);
 BENCHMARK(HsrKernel_LargeScalar);
+
+// Every kernel by triangle size (tenths of a pixel across; the bunny's triangles at 1280 × 720
+// are about 5 px, boxes of about 14 pixels): kernel 0 scalar, 1 this build's row kernel, 2 the
+// AVX2 row kernel, 3 the fast path's choice.
+void HsrKernel_BySize(benchmark::State& state) {
+    const auto which = Which(state.range(1));
+#if !defined(SIGHTLINE_ZFAST_AVX2)
+    if (which == Which::Avx2Row) {
+        state.SkipWithError("no AVX2 kernel in this build");
+        return;
+    }
+#endif
+    if (!zfastSimdAvailable() && which == Which::Row) {
+        state.SkipWithError("no SIMD kernel in this build");
+        return;
+    }
+    drawSet(state, double(state.range(0)) / 10, which);
+}
+BENCHMARK(HsrKernel_BySize)
+    ->ArgsProduct({{15, 25, 40, 50, 70, 100, 150, 250}, {0, 1, 2, 3}})
+    ->ArgNames({"size10", "kernel"});
 
 Scene soup(std::int64_t n) {
     return generateSweepScene(SweepGenerator::Triangles, n, kWidth, kHeight);

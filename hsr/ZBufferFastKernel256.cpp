@@ -1,0 +1,141 @@
+// The fast Z-buffer's AVX2 row kernel (hsr/ZBufferFastKernel.h), for machines without
+// AVX-512: eight pixel centres of a row at a time in two halves of four doubles, the same
+// decisions and arithmetic as the AVX-512 row kernel (hsr/ZBufferFastKernel512.cpp), with lane
+// masks held in vectors instead of mask registers: #32 step 3 as the scalar kernel, bit for bit.
+// This file is always compiled without AVX-512 (hsr/CMakeLists.txt), so an AVX-512 build holds
+// the AVX2 kernel to the scalar one too (tests/test_hsr_zbuffer_kernels.cpp).
+#include "hsr/ZBufferFastKernel.h"
+
+#if defined(SIGHTLINE_ZFAST_AVX2)
+
+#include "hsr/ZBufferFastEdges.h"
+
+#include <immintrin.h>
+
+#include <bit>
+#include <cmath>
+
+namespace sightline::avx2 {
+namespace {
+
+// All ones in the 32-bit lanes whose bit is set in `bits` (8 lanes).
+__m256i laneMask(unsigned bits) {
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    return _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(bits)), bit), bit);
+}
+
+// The sign bits of two halves of four doubles as eight bits.
+unsigned maskBits(__m256d low, __m256d high) {
+    return unsigned(_mm256_movemask_pd(low)) | unsigned(_mm256_movemask_pd(high)) << 4;
+}
+
+// Depth test and write of up to eight pixels at `at` whose lanes are set in `bits`: kept where
+// z is strictly nearer than the held depth. Returns the pixels written.
+unsigned writeNearer(const TileTarget& tile, std::size_t at, unsigned bits, __m256 z, __m256i ids) {
+    const __m256i lanes = laneMask(bits);
+    const __m256 held = _mm256_maskload_ps(tile.depth + at, lanes);
+    const __m256i nearer =
+        _mm256_and_si256(lanes, _mm256_castps_si256(_mm256_cmp_ps(z, held, _CMP_LT_OQ)));
+    _mm256_maskstore_ps(tile.depth + at, nearer, z);
+    _mm256_maskstore_epi32(reinterpret_cast<int*>(tile.id + at), nearer, ids);
+    return unsigned(std::popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(nearer)))));
+}
+
+} // namespace
+
+bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+                     const TileTarget& tile, KernelCounts& counts) {
+    int x0, y0, x1, y1;
+    if (!zfast::clipToTile(s, tile, x0, y0, x1, y1)) {
+        return false;
+    }
+    const zfast::Edges e = zfast::edgesOf(s);
+    constexpr double kGrid = double(kCoverageSubpixels);
+    const __m256d lane = _mm256_setr_pd(0, 1, 2, 3);
+    const __m256d laneGrid = _mm256_mul_pd(lane, _mm256_set1_pd(kGrid));
+    const __m256d halfGrid = _mm256_set1_pd(4 * kGrid), half = _mm256_set1_pd(4);
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d one = _mm256_set1_pd(1.0);
+    __m256d ea[3];
+    double inverseA[3] = {0, 0, 0};
+    const bool narrow = x1 - x0 <= 8;
+    for (int k = 0; k < 3; ++k) {
+        ea[k] = _mm256_set1_pd(double(e.a[k]));
+        if (!narrow && e.a[k] != 0) {
+            inverseA[k] = 1.0 / double(e.a[k]);
+        }
+    }
+    const __m256d planeA = _mm256_set1_pd(invZ.a);
+    const __m256d planeC = _mm256_set1_pd(invZ.c);
+    const __m256i ids = _mm256_set1_epi32(int(t));
+    std::uint64_t tested = 0, written = 0;
+    for (int j = y0; j < y1; ++j) {
+        const double py = double(TriangleCoverage::centre(j));
+        double row[3];
+        // The row's span, widened by a pixel, as the AVX-512 row kernel narrows it.
+        int from = x0, to = x1;
+        for (int k = 0; k < 3; ++k) {
+            row[k] = double(e.b[k]) * py + double(e.c[k]); // exact: an integer below 2^53
+            if (narrow) {
+                continue;
+            }
+            if (e.a[k] == 0) {
+                if (row[k] < 0) {
+                    to = from;
+                }
+                continue;
+            }
+            const double at = std::clamp((-row[k] * inverseA[k] - 0.5 * kGrid) / kGrid, -1e9, 1e9);
+            const int edgePixel = int(std::floor(at));
+            if (e.a[k] > 0) {
+                from = std::max(from, edgePixel);
+            } else {
+                to = std::min(to, edgePixel + 2);
+            }
+        }
+        if (from >= to) {
+            continue;
+        }
+        const __m256d by = _mm256_set1_pd(invZ.b * (j + 0.5));
+        const std::size_t rowStart = std::size_t(j) * tile.stride;
+        for (int i = from; i < to; i += 8) {
+            const unsigned inRange = to - i >= 8 ? 0xFFu : (1u << unsigned(to - i)) - 1u;
+            const __m256d pxLow =
+                _mm256_add_pd(_mm256_set1_pd(double(TriangleCoverage::centre(i))), laneGrid);
+            const __m256d pxHigh = _mm256_add_pd(pxLow, halfGrid);
+            __m256d inLow = _mm256_castsi256_pd(_mm256_set1_epi32(-1)), inHigh = inLow;
+            for (int k = 0; k < 3; ++k) {
+                const __m256d r = _mm256_set1_pd(row[k]);
+                inLow = _mm256_and_pd(
+                    inLow, _mm256_cmp_pd(_mm256_fmadd_pd(ea[k], pxLow, r), zero, _CMP_GE_OQ));
+                inHigh = _mm256_and_pd(
+                    inHigh, _mm256_cmp_pd(_mm256_fmadd_pd(ea[k], pxHigh, r), zero, _CMP_GE_OQ));
+            }
+            const unsigned m = maskBits(inLow, inHigh) & inRange;
+            if (m == 0) {
+                continue;
+            }
+            tested += unsigned(std::popcount(m));
+            // 1/z = a·x + b·y + c at the centres, as the notes path evaluates it.
+            const __m256d xLow = _mm256_add_pd(_mm256_set1_pd(i + 0.5), lane);
+            const __m256d xHigh = _mm256_add_pd(xLow, half);
+            const __m256d wLow = _mm256_add_pd(_mm256_fmadd_pd(planeA, xLow, by), planeC);
+            const __m256d wHigh = _mm256_add_pd(_mm256_fmadd_pd(planeA, xHigh, by), planeC);
+            const unsigned front = m & maskBits(_mm256_cmp_pd(wLow, zero, _CMP_GT_OQ),
+                                                _mm256_cmp_pd(wHigh, zero, _CMP_GT_OQ));
+            if (front == 0) {
+                continue;
+            }
+            const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_div_pd(one, wHigh)),
+                                             _mm256_cvtpd_ps(_mm256_div_pd(one, wLow)));
+            written += writeNearer(tile, rowStart + std::size_t(i), front, z, ids);
+        }
+    }
+    counts.tested += tested;
+    counts.written += written;
+    return tested > 0;
+}
+
+} // namespace sightline::avx2
+
+#endif

@@ -1,0 +1,285 @@
+// The fast Z-buffer's SIMD kernels (hsr/ZBufferFastKernel.h: this build's row kernel, the
+// AVX2 row kernel, which an AVX-512 build compiles and tests without using it, and the
+// dispatch the fast path uses) against the scalar kernel, which tests/test_hsr_zbuffer_fast.cpp
+// holds to brute-force coverage and the notes path: the same visibility buffer bit for bit
+// (triangle and float depth at every pixel), the same counters and the same "covered" answer
+// per call, on long sequences of small random triangles drawn into tiles. The triangles are
+// built to break a SIMD rasteriser: vertices on the half-pixel lattice (edges exactly through
+// centres, horizontal and vertical ones), pairs sharing an edge, degenerate ones, equal and
+// near-equal depths (the first at the nearest depth keeps the pixel), depth planes that reach
+// the eye inside the triangle, boxes of every width from one pixel to past eight (a row's
+// group), and large triangles whose pieces in a tile are narrow. Each coverage is also checked
+// against hsr/Coverage.h's covers() directly.
+#include "hsr/Coverage.h"
+#include "hsr/VisibilityBuffer.h"
+#include "hsr/ZBufferFastKernel.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sightline {
+namespace {
+
+using Kernel = std::function<bool(const SnappedTriangle&, const InverseDepthPlane&, std::uint32_t,
+                                  const TileTarget&, KernelCounts&)>;
+
+struct Drawn {
+    ProjectedTriangle projected;
+    SnappedTriangle snapped;
+};
+
+// A random small triangle around (cx, cy) of about `size` pixels, its vertices on a lattice
+// of 1/`lattice` pixel (2: half pixels, where centres fall on edges; 256: the grid itself).
+ProjectedTriangle randomTriangle(std::mt19937& rng, double cx, double cy, double size,
+                                 int lattice) {
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    ProjectedTriangle p{};
+    for (int k = 0; k < 3; ++k) {
+        const double x = cx + size * u(rng), y = cy + size * u(rng);
+        p.raster[k] =
+            Vec3d(std::round(x * lattice) / lattice, std::round(y * lattice) / lattice, 1);
+    }
+    return p;
+}
+
+// The sequence: `count` triangles over a width × height image; every fifth shares an edge
+// with the one before (the other winding), some are degenerate, some axis-aligned, depths
+// drawn from few values (ties) or one ulp apart.
+std::vector<Drawn> makeSequence(std::uint32_t seed, int count, int width, int height,
+                                double maxSize) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> cx(-2, width + 2), cy(-2, height + 2), unit(0, 1);
+    std::uniform_int_distribution<int> pick(0, 9);
+    std::vector<Drawn> out;
+    ProjectedTriangle last{};
+    bool haveLast = false;
+    for (int i = 0; i < count; ++i) {
+        const int kind = pick(rng);
+        const double size =
+            kind == 9 ? 60 + 200 * unit(rng) : 0.5 + maxSize * unit(rng) * unit(rng);
+        const int lattice = kind < 4 ? 2 : (kind < 6 ? 256 : 16);
+        ProjectedTriangle p = randomTriangle(rng, cx(rng), cy(rng), size, lattice);
+        if (haveLast && i % 5 == 0) {
+            // The edge 0–1 of the last triangle, the third vertex on its other side.
+            p.raster[0] = last.raster[1];
+            p.raster[1] = last.raster[0];
+            p.raster[2] = 2.0 * (0.5 * (last.raster[0] + last.raster[1])) - last.raster[2];
+            p.raster[2].z = 1;
+        } else if (i % 7 == 1) {
+            p.raster[1].y = p.raster[0].y; // a horizontal edge
+        } else if (i % 7 == 2) {
+            p.raster[1].x = p.raster[0].x; // a vertical edge
+        } else if (i % 31 == 3) {
+            p.raster[2] = 0.5 * (p.raster[0] + p.raster[1]); // degenerate: no area
+        }
+        // Depth: few distinct planes (exact ties), one ulp apart, or sloped through the eye
+        // (1/z ≤ 0 over part of the triangle).
+        const double level = 1.0 / (1 + int(4 * unit(rng)));
+        if (kind == 7) {
+            const double x0 = p.raster[0].x;
+            p.invZ = {0.05, 0.0, -0.05 * x0 + 0.01}; // 1/z = 0 just left of vertex 0
+        } else if (kind == 8) {
+            p.invZ = {0, 0, std::nextafter(level, 1.0)};
+        } else {
+            p.invZ = {kind % 2 == 0 ? 0.0 : 1e-3, kind % 3 == 0 ? 0.0 : -1e-3, level};
+        }
+        last = p;
+        haveLast = true;
+        SnappedTriangle s;
+        if (snapTriangle(p, width, height, s)) {
+            out.push_back({p, s});
+        }
+    }
+    return out;
+}
+
+struct Result {
+    std::vector<std::uint32_t> ids;
+    std::vector<float> depths;
+    KernelCounts counts;
+    std::vector<std::uint8_t> covered; // per triangle and tile, in call order
+};
+
+Result drawAll(const std::vector<Drawn>& sequence, int width, int height, int tileSize,
+               const Kernel& kernel) {
+    Result r;
+    r.ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
+    r.depths.assign(r.ids.size(), std::numeric_limits<float>::infinity());
+    for (std::uint32_t t = 0; t < sequence.size(); ++t) {
+        for (int ty = 0; ty < height; ty += tileSize) {
+            for (int tx = 0; tx < width; tx += tileSize) {
+                const TileTarget tile{r.ids.data(),
+                                      r.depths.data(),
+                                      std::size_t(width),
+                                      tx,
+                                      ty,
+                                      std::min(width, tx + tileSize),
+                                      std::min(height, ty + tileSize)};
+                r.covered.push_back(
+                    kernel(sequence[t].snapped, sequence[t].projected.invZ, t, tile, r.counts));
+            }
+        }
+    }
+    return r;
+}
+
+void expectSame(const Result& expected, const Result& actual, const std::string& what) {
+    ASSERT_EQ(expected.ids.size(), actual.ids.size());
+    std::size_t idDiffs = 0, depthDiffs = 0;
+    for (std::size_t i = 0; i < expected.ids.size(); ++i) {
+        idDiffs += expected.ids[i] != actual.ids[i];
+        depthDiffs += std::memcmp(&expected.depths[i], &actual.depths[i], sizeof(float)) != 0;
+    }
+    EXPECT_EQ(idDiffs, 0u) << what;
+    EXPECT_EQ(depthDiffs, 0u) << what;
+    EXPECT_EQ(expected.counts.tested, actual.counts.tested) << what;
+    EXPECT_EQ(expected.counts.written, actual.counts.written) << what;
+    EXPECT_TRUE(expected.covered == actual.covered) << what;
+}
+
+// The SIMD kernels this build has, by name.
+std::vector<std::pair<std::string, Kernel>> simdKernels() {
+    std::vector<std::pair<std::string, Kernel>> kernels;
+#if defined(SIGHTLINE_ZFAST_SIMD)
+    kernels.emplace_back("row", drawTriangleSimd);
+    kernels.emplace_back("dispatch",
+                         [](const SnappedTriangle& s, const InverseDepthPlane& invZ,
+                            std::uint32_t t, const TileTarget& tile, KernelCounts& counts) {
+                             return drawTriangleFast(s, invZ, t, tile, counts, true);
+                         });
+#endif
+#if defined(SIGHTLINE_ZFAST_AVX2)
+    kernels.emplace_back("avx2 row", avx2::drawTriangleRow);
+#endif
+    return kernels;
+}
+
+TEST(HsrZBufferKernels, SimdKernelsEqualTheScalarKernelOnSmallTriangles) {
+    const auto kernels = simdKernels();
+    if (kernels.empty()) {
+        GTEST_SKIP() << "built without AVX-512 or AVX2: only the scalar kernel exists";
+    }
+#if SIGHTLINE_ZFAST_SIMD == 512
+    ASSERT_EQ(kernels.size(), 3u); // AVX-512 row, dispatch, AVX2 row
+#endif
+    const int width = 97, height = 61;
+    int sequences = 0, comparisons = 0;
+    std::uint64_t tiny = 0, oneGroup = 0, severalGroups = 0, hidden = 0;
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+        // Sizes up to 6 pixels (the bunny's), then up to 24 (past a group of eight).
+        const double maxSize = seed <= 3 ? 6 : 24;
+        const std::vector<Drawn> sequence = makeSequence(seed, 3000, width, height, maxSize);
+        ASSERT_GT(sequence.size(), 1000u);
+        for (const Drawn& d : sequence) {
+            const int w = d.snapped.x1 - d.snapped.x0, h = d.snapped.y1 - d.snapped.y0;
+            tiny += w * h <= 12 ? 1 : 0; // the dispatch's scalar boxes
+            oneGroup += w * h > 12 && w <= 8 ? 1 : 0;
+            severalGroups += w > 8 ? 1 : 0;
+        }
+        // Tiles of 8 and 16 cut triangles into narrow pieces; 128 leaves every box whole.
+        for (int tileSize : {8, 16, 128}) {
+            const std::string what =
+                "seed " + std::to_string(seed) + ", tile " + std::to_string(tileSize);
+            const Result reference = drawAll(sequence, width, height, tileSize, drawTriangleScalar);
+            ASSERT_GT(reference.counts.written, 1000u) << what;
+            hidden += reference.counts.tested - reference.counts.written;
+            for (const auto& [name, kernel] : kernels) {
+                expectSame(reference, drawAll(sequence, width, height, tileSize, kernel),
+                           what + ", " + name);
+                ++comparisons;
+            }
+            ++sequences;
+        }
+    }
+    EXPECT_EQ(sequences, 18);
+    EXPECT_EQ(comparisons, 18 * int(kernels.size()));
+    // Every kind of box was drawn.
+    EXPECT_GT(tiny, 3000u);
+    EXPECT_GT(oneGroup, 1000u);
+    EXPECT_GT(severalGroups, 500u);
+    EXPECT_GT(hidden, 100000u); // depth tests that failed: ties and occlusion were exercised
+}
+
+// Each SIMD kernel's coverage of one triangle at a time against brute force (setupCoverage and
+// covers at every pixel), on half-pixel vertices where the top-left rule decides many centres.
+TEST(HsrZBufferKernels, SimdKernelsFollowTheCoverageRuleOnSmallTriangles) {
+    const auto kernels = simdKernels();
+    if (kernels.empty()) {
+        GTEST_SKIP() << "built without AVX-512 or AVX2: only the scalar kernel exists";
+    }
+    const int width = 45, height = 37;
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> cx(-1, width + 1), cy(-1, height + 1), size(0.5, 20);
+    std::vector<std::uint32_t> ids(std::size_t(width * height));
+    std::vector<float> depths(ids.size());
+    int triangles = 0;
+    std::uint64_t onEdge = 0, covered = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        ProjectedTriangle p = randomTriangle(rng, cx(rng), cy(rng), size(rng), 2);
+        if (trial % 3 == 1) {
+            p.raster[1].y = p.raster[0].y;
+        } else if (trial % 3 == 2) {
+            p.raster[1].x = p.raster[0].x;
+        }
+        p.invZ = {0.001, -0.002, 0.5};
+        TriangleCoverage cover;
+        SnappedTriangle s;
+        const bool any = setupCoverage(p, width, height, cover);
+        ASSERT_EQ(any, snapTriangle(p, width, height, s));
+        if (!any) {
+            continue;
+        }
+        for (const auto& [name, kernel] : kernels) {
+            for (int tileSize : {8, 64}) {
+                std::fill(ids.begin(), ids.end(), VisibilityBuffer::kNone);
+                std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
+                KernelCounts counts;
+                for (int ty = 0; ty < height; ty += tileSize) {
+                    for (int tx = 0; tx < width; tx += tileSize) {
+                        const TileTarget tile{ids.data(),
+                                              depths.data(),
+                                              std::size_t(width),
+                                              tx,
+                                              ty,
+                                              std::min(width, tx + tileSize),
+                                              std::min(height, ty + tileSize)};
+                        kernel(s, p.invZ, 1, tile, counts);
+                    }
+                }
+                std::uint64_t expectedCount = 0;
+                for (int j = 0; j < height; ++j) {
+                    for (int i = 0; i < width; ++i) {
+                        const bool expected = i >= cover.x0 && i < cover.x1 && j >= cover.y0 &&
+                                              j < cover.y1 && cover.covers(i, j);
+                        expectedCount += expected ? 1 : 0;
+                        ASSERT_EQ(expected, ids[std::size_t(j * width + i)] == 1u)
+                            << name << ", trial " << trial << " pixel " << i << "," << j << " tile "
+                            << tileSize;
+                        for (int k = 0; k < 3 && expected && tileSize == 8; ++k) {
+                            onEdge += cover.edge[k].at(TriangleCoverage::centre(i),
+                                                       TriangleCoverage::centre(j)) == 0;
+                        }
+                    }
+                }
+                EXPECT_EQ(counts.tested, expectedCount) << name;
+                EXPECT_EQ(counts.written, expectedCount) << name;
+                covered += expectedCount;
+            }
+        }
+        ++triangles;
+    }
+    EXPECT_GT(triangles, 2000);
+    EXPECT_GT(onEdge, 1000u * kernels.size());
+    EXPECT_GT(covered, 30000u * kernels.size());
+}
+
+} // namespace
+} // namespace sightline
