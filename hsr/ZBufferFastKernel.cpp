@@ -4,25 +4,29 @@
 #include "hsr/ZBufferFastEdges.h"
 
 namespace sightline {
-namespace {
 
-// Candidate boxes of at most this many pixels are drawn by the scalar kernel, cheaper there
-// than the SIMD set-up (HsrKernel_* micro-benchmarks; a 16-lane stamp kernel for small boxes
-// and a lower cut-over measured no faster on the bunny: docs/performance.md).
-constexpr int kScalarBoxPixels = 12;
+namespace zfast {
 
-} // namespace
-
-bool drawTriangleFast(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
-                      const TileTarget& tile, KernelCounts& counts, bool simd) {
-#if defined(SIGHTLINE_ZFAST_SIMD)
-    if (simd && (s.x1 - s.x0) * (s.y1 - s.y0) > kScalarBoxPixels) {
-        return drawTriangleSimd(s, invZ, t, tile, counts);
+[[gnu::noinline]] Edges edgesOf(const SnappedTriangle& s) {
+    const std::int64_t x[3] = {s.x[0], s.x[1], s.x[2]};
+    const std::int64_t y[3] = {s.y[0], s.y[1], s.y[2]};
+    const std::int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    const std::int64_t sign = area > 0 ? 1 : -1; // E > 0 inside for either winding
+    Edges e{};
+    for (int k = 0; k < 3; ++k) {
+        const int n = (k + 1) % 3;
+        const std::int64_t dx = x[n] - x[k], dy = y[n] - y[k];
+        e.a[k] = -sign * dy;
+        e.b[k] = sign * dx;
+        // Top-left rule: a centre on a left edge (a > 0) or top edge (a = 0, b > 0) is
+        // covered, on any other edge not: E ≥ 0 there, E ≥ 1 elsewhere.
+        const std::int64_t bias = (e.a[k] > 0 || (e.a[k] == 0 && e.b[k] > 0)) ? 0 : 1;
+        e.c[k] = sign * (dy * x[k] - dx * y[k]) - bias;
     }
-#endif
-    (void)simd;
-    return drawTriangleScalar(s, invZ, t, tile, counts);
+    return e;
 }
+
+} // namespace zfast
 
 #if SIGHTLINE_ZFAST_SIMD == 256
 bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,

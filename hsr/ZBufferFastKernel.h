@@ -76,9 +76,25 @@ bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, st
                      const TileTarget& tile, KernelCounts& counts);
 } // namespace avx2
 #endif
+
+// Candidate boxes of at most this many pixels are drawn by the scalar kernel, as fast there as
+// the SIMD set-up (HsrKernel_* micro-benchmarks; a 16-lane stamp kernel for small boxes and a
+// lower cut-over measured no faster on the bunny: docs/performance.md).
+inline constexpr int kZfastScalarBoxPixels = 12;
+
 // The kernel the fast path uses for `s` (by its candidate box; all give the same result):
-// with `simd` false, or without SIMD, the scalar one.
-bool drawTriangleFast(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
-                      const TileTarget& tile, KernelCounts& counts, bool simd);
+// with `simd` false, or without SIMD, the scalar one. Inline, so the tile loop calls the kernel
+// itself.
+inline bool drawTriangleFast(const SnappedTriangle& s, const InverseDepthPlane& invZ,
+                             std::uint32_t t, const TileTarget& tile, KernelCounts& counts,
+                             bool simd) {
+#if defined(SIGHTLINE_ZFAST_SIMD)
+    if (simd && (s.x1 - s.x0) * (s.y1 - s.y0) > kZfastScalarBoxPixels) {
+        return drawTriangleSimd(s, invZ, t, tile, counts);
+    }
+#endif
+    (void)simd;
+    return drawTriangleScalar(s, invZ, t, tile, counts);
+}
 
 } // namespace sightline

@@ -180,8 +180,8 @@ TEST(HsrZBufferKernels, SimdKernelsEqualTheScalarKernelOnSmallTriangles) {
         ASSERT_GT(sequence.size(), 1000u);
         for (const Drawn& d : sequence) {
             const int w = d.snapped.x1 - d.snapped.x0, h = d.snapped.y1 - d.snapped.y0;
-            tiny += w * h <= 12 ? 1 : 0; // the dispatch's scalar boxes
-            oneGroup += w * h > 12 && w <= 8 ? 1 : 0;
+            tiny += w * h <= kZfastScalarBoxPixels ? 1 : 0; // the dispatch's scalar boxes
+            oneGroup += w * h > kZfastScalarBoxPixels && w <= 8 ? 1 : 0;
             severalGroups += w > 8 ? 1 : 0;
         }
         // Tiles of 8 and 16 cut triangles into narrow pieces; 128 leaves every box whole.
