@@ -258,6 +258,9 @@ void SceneGeometry::objectNormals(const Object& o, const Vec3f& p, std::int32_t 
 
 HitRecord SceneGeometry::hitRecord(const Ray& ray, const NearestHit& hit) const {
     const Object& o = m_objects[std::size_t(hit.object)];
+    if (takesSurfaceLane(o)) {
+        return surfaceRecord(o, ray, hit);
+    }
     HitRecord rec;
     rec.t = hit.t;
     rec.object = std::uint32_t(hit.object);

@@ -30,6 +30,37 @@ struct HitRecord {
     bool entering = true;     // the ray arrived from the side the outward normal points to
 };
 
+// Hit records of a block of up to kHitLanes hits in SoA (the ray tracer's shading blocks): lane
+// i holds what hitRecord gives the block's ray i and its hit, to float rounding.
+inline constexpr int kHitLanes = 16;
+
+struct RayLanes {
+    alignas(64) float ox[kHitLanes], oy[kHitLanes], oz[kHitLanes];
+    alignas(64) float dx[kHitLanes], dy[kHitLanes], dz[kHitLanes];
+
+    void set(int lane, const Ray& ray) {
+        ox[lane] = ray.origin.x, oy[lane] = ray.origin.y, oz[lane] = ray.origin.z;
+        dx[lane] = ray.direction.x, dy[lane] = ray.direction.y, dz[lane] = ray.direction.z;
+    }
+    Ray ray(int lane) const {
+        return {{ox[lane], oy[lane], oz[lane]}, {dx[lane], dy[lane], dz[lane]}};
+    }
+};
+
+struct HitRecord;
+
+struct HitLanes {
+    alignas(64) float t[kHitLanes];
+    alignas(64) float px[kHitLanes], py[kHitLanes], pz[kHitLanes]; // position
+    alignas(64) float nx[kHitLanes], ny[kHitLanes], nz[kHitLanes]; // shading normal, faced
+    alignas(64) float gx[kHitLanes], gy[kHitLanes], gz[kHitLanes]; // geometric normal, faced
+    std::uint32_t object[kHitLanes];
+    std::uint32_t entering = 0; // a bit per lane: HitRecord::entering
+
+    inline HitRecord record(int lane) const;
+    inline void set(int lane, const HitRecord& rec);
+};
+
 // What an intersector remembers about the nearest hit.
 struct NearestHit {
     float t = kInfinity;
@@ -76,6 +107,12 @@ public:
     unsigned intersectPacket(std::size_t i, const RayPacket& packet, unsigned lanes,
                              const float* tMax, float* tHit, std::int32_t* triangle) const;
     HitRecord hitRecord(const Ray& ray, const NearestHit& hit) const;
+    // hitRecord for lanes [0, lanes) of a block (lanes ≤ kHitLanes): lane i's ray and hits[i].
+    // Untransformed spheres and planes, most hits of the shipped scenes, are computed for all
+    // lanes at once in vector code, the other shapes lane by lane by hitRecord; every lane
+    // from its own inputs only, equal to hitRecord's answer to float rounding.
+    void hitRecordLanes(const RayLanes& rays, const NearestHit* hits, int lanes,
+                        HitLanes& out) const;
     // NearestHit::triangle for a mesh object's triangle given by its index in the TriangleMesh
     // (what another intersector, such as Embree, reports).
     std::int32_t meshHitIndex(std::size_t object, std::uint32_t meshTriangle) const {
@@ -120,6 +157,12 @@ private:
     // The index into m_planes of a polyhedron's plane that was hit: `plane` when the intersector
     // recorded it (NearestHit::triangle), else the plane nearest p.
     std::size_t polyhedronPlane(const Object& o, const Vec3f& p, std::int32_t plane) const;
+    // Untransformed spheres and planes: their records come from one lane-wise function, the
+    // same in hitRecord and hitRecordLanes (SceneGeometryLanes.cpp).
+    static bool takesSurfaceLane(const Object& o) {
+        return o.kind == ShapeKind::Plane || (o.kind == ShapeKind::Sphere && o.identity);
+    }
+    HitRecord surfaceRecord(const Object& o, const Ray& ray, const NearestHit& hit) const;
     // The object-space point moved onto the analytic surface.
     Vec3f refineOnSurface(const Object& o, Vec3f p, std::int32_t triangle) const;
     // Unnormalised object-space normals at p: shading (smooth for meshes) and geometric.
@@ -131,6 +174,27 @@ private:
     std::vector<std::unique_ptr<TriangleMesh>> m_ownedMeshes; // heightfields' tessellations
     std::vector<Vec4f> m_planes;                              // polyhedra, object space
 };
+
+inline HitRecord HitLanes::record(int lane) const {
+    HitRecord rec;
+    rec.t = t[lane];
+    rec.position = {px[lane], py[lane], pz[lane]};
+    rec.normal = {nx[lane], ny[lane], nz[lane]};
+    rec.geometricNormal = {gx[lane], gy[lane], gz[lane]};
+    rec.object = object[lane];
+    rec.entering = (entering >> lane & 1u) != 0;
+    return rec;
+}
+
+inline void HitLanes::set(int lane, const HitRecord& rec) {
+    t[lane] = rec.t;
+    px[lane] = rec.position.x, py[lane] = rec.position.y, pz[lane] = rec.position.z;
+    nx[lane] = rec.normal.x, ny[lane] = rec.normal.y, nz[lane] = rec.normal.z;
+    gx[lane] = rec.geometricNormal.x, gy[lane] = rec.geometricNormal.y;
+    gz[lane] = rec.geometricNormal.z;
+    object[lane] = rec.object;
+    entering = (entering & ~(1u << lane)) | (rec.entering ? 1u << lane : 0u);
+}
 
 // Inline: the traversal loops of both paths call it for every candidate.
 inline bool SceneGeometry::intersectObject(std::size_t index, const Ray& worldRay, Interval range,

@@ -12,22 +12,35 @@
 #include "core/math/Math.h"
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 
 namespace sightline {
 
-inline Vec3f offsetRayOrigin(const Vec3f& p, const Vec3f& n, float sceneScale = 1.0f) {
+// One coordinate of offsetRayOrigin. The one product that meets a sum is an explicit fused
+// multiply-add, so this rounds the same in scalar code and in a vectorised loop over a block of
+// hits (the ray tracer's shading blocks), whatever the compiler contracts elsewhere.
+inline float offsetCoordinate(float p, float n, float sceneScale) {
     const float kOrigin = sceneScale / 32.0f;
     const float kFloatScale = sceneScale / 65536.0f;
     constexpr float kIntScale = 256.0f;
-    Vec3f out;
-    for (int a = 0; a < 3; ++a) {
-        const std::int32_t step = std::int32_t(kIntScale * n[a]);
-        const std::int32_t bits = std::bit_cast<std::int32_t>(p[a]);
-        const float moved = std::bit_cast<float>(bits + (p[a] < 0.0f ? -step : step));
-        out[a] = std::abs(p[a]) < kOrigin ? p[a] + kFloatScale * n[a] : moved;
-    }
-    return out;
+    const std::int32_t step = std::int32_t(kIntScale * n);
+    const std::int32_t bits = std::bit_cast<std::int32_t>(p);
+    const float moved = std::bit_cast<float>(bits + (p < 0.0f ? -step : step));
+    return std::abs(p) < kOrigin ? std::fma(kFloatScale, n, p) : moved;
+}
+
+inline Vec3f offsetRayOrigin(const Vec3f& p, const Vec3f& n, float sceneScale = 1.0f) {
+    return {offsetCoordinate(p.x, n.x, sceneScale), offsetCoordinate(p.y, n.y, sceneScale),
+            offsetCoordinate(p.z, n.z, sceneScale)};
+}
+
+// The origin of a ray spawned at hit point p with unit normal n (on the side the ray leaves
+// by): first `margin` along n (an intersector's surface tolerance), then offsetRayOrigin.
+inline Vec3f spawnOrigin(const Vec3f& p, const Vec3f& n, float margin, float sceneScale) {
+    const Vec3f q(std::fma(margin, n.x, p.x), std::fma(margin, n.y, p.y),
+                  std::fma(margin, n.z, p.z));
+    return offsetRayOrigin(q, n, sceneScale);
 }
 
 } // namespace sightline

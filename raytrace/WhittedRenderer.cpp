@@ -40,12 +40,32 @@ bool anyMasked(const std::uint8_t* mask, int width, const Tile& tile) {
 
 } // namespace
 
+namespace {
+
+// One block of hits' shadow rays besides their per-light lanes: the origins, normals and the
+// rest of the shading inputs (ShadeBlock), each lane's ambient term (weighted), ray weight and
+// tile pixel.
+struct ShadowBlock {
+    ShadeBlock shade;
+    alignas(64) float ar[kShadeLanes], ag[kShadeLanes], ab[kShadeLanes]; // weight × ambient term
+    alignas(64) float weight[kShadeLanes];
+    std::uint32_t pixel[kShadeLanes];
+    int lanes;
+};
+
+} // namespace
+
 struct WhittedRenderer::TileScratch {
     std::vector<RayTask> rays, next;
     std::vector<NearestHit> hits;
     std::vector<ShadowTask> shadows;
     std::vector<float> passed;
-    std::vector<LightLanes> lightLanes; // per light, for one block of hits (packet shading)
+    // Packet shading: a generation's hits in blocks of kShadeLanes, and per block and light the
+    // shadow rays in SoA (light-major: block b's light l is shadowLanes[b * lights + l]), which
+    // feed the visibility packets as they are; passed likewise, kShadeLanes per block and light.
+    std::vector<ShadowBlock> shadowBlocks;
+    std::vector<LightLanes> shadowLanes;
+    HitLanes hitLanes{}; // one block's hit records
     // Per tile pixel: the radiance summed so far, and what the primary hit leaves in the AOVs.
     std::vector<Vec3f> radiance;
     std::vector<float> depth;
@@ -173,11 +193,10 @@ void WhittedRenderer::shade(const Path& path, const RayTask& task, const HitReco
     // Spawned rays start off the surface on the side they leave by (see SpawnOffset.h), beyond
     // any tolerance of the path's own geometry.
     const float margin = path.surfaceTolerance(hit.object);
-    const auto spawnOrigin = [&](float side) {
-        const Vec3f n = side * hit.geometricNormal;
-        return offsetRayOrigin(hit.position + margin * n, n, m_spawnScale);
+    const auto spawnAt = [&](float side) {
+        return spawnOrigin(hit.position, side * hit.geometricNormal, margin, m_spawnScale);
     };
-    const Vec3f shadowOrigin = spawnOrigin(1.0f);
+    const Vec3f shadowOrigin = spawnAt(1.0f);
     for (const ShadingLight& light : m_shading.lights()) {
         Vec3f toLight = light.position - shadowOrigin;
         const float distance = glm::length(toLight);
@@ -190,13 +209,13 @@ void WhittedRenderer::shade(const Path& path, const RayTask& task, const HitReco
         scratch.shadows.push_back(
             {{shadowOrigin, toLight}, distance, task.weight * light.color * *local, task.pixel});
     }
-    spawnSecondary(path, task, hit, scratch, counts);
+    spawnSecondary(path, task, hit, counts, [&](const RayTask& t) { scratch.next.push_back(t); });
 }
 
-template <typename Path>
+template <typename Path, typename Emit>
 __attribute__((always_inline)) inline void
 WhittedRenderer::spawnSecondary(const Path& path, const RayTask& task, const HitRecord& hit,
-                                TileScratch& scratch, RayCounts& counts) const {
+                                RayCounts& counts, Emit&& emit) const {
     if (task.depth >= m_maxDepth) {
         return;
     }
@@ -204,9 +223,8 @@ WhittedRenderer::spawnSecondary(const Path& path, const RayTask& task, const Hit
     const ShadingMaterial& m = m_shading.objectMaterial(hit.object);
     const Vec3f& n = hit.normal;
     const float margin = path.surfaceTolerance(hit.object);
-    const auto spawnOrigin = [&](float side) {
-        const Vec3f n = side * hit.geometricNormal;
-        return offsetRayOrigin(hit.position + margin * n, n, m_spawnScale);
+    const auto spawnAt = [&](float side) {
+        return spawnOrigin(hit.position, side * hit.geometricNormal, margin, m_spawnScale);
     };
 
     // Recursive terms (#36, #42). Total internal reflection sends the transmitted share into
@@ -218,18 +236,18 @@ WhittedRenderer::spawnSecondary(const Path& path, const RayTask& task, const Hit
         Vec3f dir;
         if (refract(ray.direction, n, eta, dir)) {
             ++counts.refraction;
-            scratch.next.push_back(
-                {{spawnOrigin(-1.0f), dir}, task.weight * m.transmit, task.pixel, task.depth + 1});
+            emit(RayTask{
+                {spawnAt(-1.0f), dir}, task.weight * m.transmit, task.pixel, task.depth + 1});
         } else {
             reflectWeight += m.transmit;
         }
     }
     if (reflectWeight > 0.0f && reflectWeight * task.weight >= kMinRayWeight) {
         ++counts.reflection;
-        scratch.next.push_back({{spawnOrigin(1.0f), reflect(ray.direction, n)},
-                                task.weight * reflectWeight,
-                                task.pixel,
-                                task.depth + 1});
+        emit(RayTask{{spawnAt(1.0f), reflect(ray.direction, n)},
+                     task.weight * reflectWeight,
+                     task.pixel,
+                     task.depth + 1});
     }
 }
 
@@ -243,63 +261,181 @@ void WhittedRenderer::recordPrimary(const RayTask& task, const HitRecord& hit, c
 }
 
 template <typename Path>
-void WhittedRenderer::shadePackets(const Path& path, const Vec3f& forward, TileScratch& s,
-                                   RayCounts& counts) const {
+std::size_t WhittedRenderer::shadePackets(const Path& path, const Vec3f& forward, TileScratch& s,
+                                          RayCounts& counts) const {
+    static_assert(kHitLanes == kShadeLanes, "a block of hit records is a block of shading");
     const std::vector<ShadingLight>& lights = m_shading.lights();
-    s.lightLanes.resize(lights.size());
-    ShadeBlock block{}; // lanes past a short block are computed too: keep them initialised
-    HitRecord hits[kShadeLanes];
-    Vec3f origins[kShadeLanes];
+    const std::size_t lightCount = lights.size();
+    // At most one block per kShadeLanes rays; the buffers keep their size across tiles.
+    const std::size_t maxBlocks = (s.rays.size() + kShadeLanes - 1) / kShadeLanes;
+    if (s.shadowBlocks.size() < maxBlocks) {
+        s.shadowBlocks.resize(maxBlocks);
+    }
+    if (s.shadowLanes.size() < maxBlocks * lightCount) {
+        s.shadowLanes.resize(maxBlocks * lightCount);
+    }
+    RayLanes rays{}; // lanes past a short block are computed too: keep them initialised
+    NearestHit nearest[kShadeLanes];
     std::size_t rayOf[kShadeLanes];
-    for (std::size_t first = 0; first < s.rays.size(); first += kShadeLanes) {
-        const std::size_t end = std::min(s.rays.size(), first + kShadeLanes);
-        // Gather the block's hits (misses and the ambient term go to the pixel in ray order,
-        // as in the hit-by-hit shading).
-        int lanes = 0;
-        for (std::size_t i = first; i < end; ++i) {
-            const RayTask& task = s.rays[i];
-            Vec3f& radiance = s.radiance[task.pixel];
-            if (s.hits[i].object < 0) {
-                radiance += task.weight * m_shading.background();
-                continue;
-            }
-            // Built in place (no copy of a just-written record through the stack).
-            const HitRecord& hit = *::new (static_cast<void*>(&hits[lanes]))
-                                       HitRecord(m_geometry.hitRecord(task.ray, s.hits[i]));
-            recordPrimary(task, hit, forward, s);
-            const ShadingMaterial& m = m_shading.objectMaterial(hit.object);
-            const Vec3f c = surfaceColor(m, hit.position, hit.geometricNormal);
-            radiance += task.weight * ambientTerm(m_shading.ambient(), m, c);
-            // Shadow rays start off the surface on the outer side (see shade).
-            const Vec3f g = hit.geometricNormal;
-            origins[lanes] = offsetRayOrigin(hit.position + path.surfaceTolerance(hit.object) * g,
-                                             g, m_spawnScale);
-            block.set(lanes, origins[lanes], hit.normal, g, -task.ray.direction, c, m);
-            rayOf[lanes] = i;
-            ++lanes;
+    HitLanes& hits = s.hitLanes;
+    std::size_t blocks = 0;
+    int lanes = 0;
+    // A full block: its hit records, surface colours, ambient terms and shadow origins, every
+    // light's terms, then the lanes' secondary rays in hit order (the order of the hit-by-hit
+    // shading).
+    const auto finish = [&]() {
+        m_geometry.hitRecordLanes(rays, nearest, lanes, hits);
+        ShadowBlock& block = s.shadowBlocks[blocks];
+        block.lanes = lanes;
+        ShadeBlock& shade = block.shade;
+        alignas(64) float margin[kShadeLanes] = {};
+        for (int k = 0; k < lanes; ++k) {
+            const RayTask& task = s.rays[rayOf[k]];
+            const std::uint32_t object = hits.object[k];
+            recordPrimary(task, hits.record(k), forward, s);
+            const ShadingMaterial& m = m_shading.objectMaterial(object);
+            const Vec3f c = surfaceColor(m, Vec3f(hits.px[k], hits.py[k], hits.pz[k]),
+                                         Vec3f(hits.gx[k], hits.gy[k], hits.gz[k]));
+            const Vec3f ambient = task.weight * ambientTerm(m_shading.ambient(), m, c);
+            block.ar[k] = ambient.x, block.ag[k] = ambient.y, block.ab[k] = ambient.z;
+            shade.cr[k] = c.x, shade.cg[k] = c.y, shade.cb[k] = c.z;
+            shade.kd[k] = m.kd, shade.ks[k] = m.ks, shade.shininess[k] = m.shininess;
+            shade.specularZero[k] = m.specularZero;
+            block.weight[k] = task.weight;
+            block.pixel[k] = task.pixel;
+            margin[k] = path.surfaceTolerance(object);
         }
-        if (lanes == 0) {
+        // Lane-wise over the whole block (lanes past `lanes` are unused): the normals and view
+        // as they lie, and the shadow rays' origins off the surface on the outer side (see
+        // shade; spawnOrigin's operations, so the same origins bit for bit).
+        const float scale = m_spawnScale;
+#pragma GCC ivdep
+        for (int k = 0; k < kShadeLanes; ++k) {
+            shade.nx[k] = hits.nx[k], shade.ny[k] = hits.ny[k], shade.nz[k] = hits.nz[k];
+            shade.gx[k] = hits.gx[k], shade.gy[k] = hits.gy[k], shade.gz[k] = hits.gz[k];
+            shade.vx[k] = -rays.dx[k], shade.vy[k] = -rays.dy[k], shade.vz[k] = -rays.dz[k];
+            shade.ox[k] =
+                offsetCoordinate(std::fma(margin[k], hits.gx[k], hits.px[k]), hits.gx[k], scale);
+            shade.oy[k] =
+                offsetCoordinate(std::fma(margin[k], hits.gy[k], hits.py[k]), hits.gy[k], scale);
+            shade.oz[k] =
+                offsetCoordinate(std::fma(margin[k], hits.gz[k], hits.pz[k]), hits.gz[k], scale);
+        }
+        LightLanes* out = &s.shadowLanes[blocks * lightCount];
+        for (std::size_t l = 0; l < lightCount; ++l) {
+            lightTermsPacket(block.shade, lanes, lights[l].position, out[l]);
+            counts.shadow += std::uint64_t(__builtin_popcount(out[l].lit));
+        }
+        // At most two secondary rays per hit, gathered here and appended once per block.
+        if (s.rays[rayOf[0]].depth < m_maxDepth) {
+            RayTask spawned[2 * kShadeLanes];
+            int count = 0;
+            for (int k = 0; k < lanes; ++k) {
+                spawnSecondary(path, s.rays[rayOf[k]], hits.record(k), counts,
+                               [&](const RayTask& t) { spawned[count++] = t; });
+            }
+            s.next.insert(s.next.end(), spawned, spawned + count);
+        }
+        ++blocks;
+        lanes = 0;
+    };
+    // Blocks of kShadeLanes hits (misses skipped).
+    for (std::size_t i = 0; i < s.rays.size(); ++i) {
+        if (s.hits[i].object < 0) {
             continue;
         }
-        for (std::size_t l = 0; l < lights.size(); ++l) {
-            lightTermsPacket(block, lanes, lights[l].position, s.lightLanes[l]);
+        rays.set(lanes, s.rays[i].ray);
+        nearest[lanes] = s.hits[i];
+        rayOf[lanes] = i;
+        if (++lanes == kShadeLanes) {
+            finish();
         }
-        // Scatter hit by hit, light by light: the tasks' order of the hit-by-hit shading.
-        for (int lane = 0; lane < lanes; ++lane) {
-            const RayTask& task = s.rays[rayOf[lane]];
-            for (std::size_t l = 0; l < lights.size(); ++l) {
-                const LightLanes& t = s.lightLanes[l];
-                if (!(t.lit >> lane & 1u)) {
+    }
+    if (lanes > 0) {
+        finish();
+    }
+    // The background of misses and the ambient terms of hits go to the pixels in ray order,
+    // as in the hit-by-hit shading.
+    std::size_t block = 0;
+    int lane = 0;
+    for (std::size_t i = 0; i < s.rays.size(); ++i) {
+        const RayTask& task = s.rays[i];
+        Vec3f& radiance = s.radiance[task.pixel];
+        if (s.hits[i].object < 0) {
+            radiance += task.weight * m_shading.background();
+            continue;
+        }
+        const ShadowBlock& b = s.shadowBlocks[block];
+        radiance += Vec3f(b.ar[lane], b.ag[lane], b.ab[lane]);
+        if (++lane == kShadeLanes) {
+            ++block;
+            lane = 0;
+        }
+    }
+    return blocks;
+}
+
+template <typename Path>
+void WhittedRenderer::traceShadowBlocks(const Path& path, std::size_t blocks,
+                                        TileScratch& s) const {
+    const std::size_t lightCount = m_shading.lights().size();
+    s.passed.resize(blocks * lightCount * kShadeLanes);
+    RayPacket packet;
+    alignas(RayPacket::kAlign) float tMax[RayPacket::kWidth];
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const ShadeBlock& o = s.shadowBlocks[b].shade;
+        for (std::size_t l = 0; l < lightCount; ++l) {
+            const std::size_t slot = b * lightCount + l;
+            const LightLanes& t = s.shadowLanes[slot];
+            // A packet (16 lanes, or two of 8) per block and light: the lit lanes' shadow rays
+            // as they lie; the unlit lanes repeat a lit one so their arithmetic stays finite.
+            for (int first = 0; first < kShadeLanes; first += RayPacket::kWidth) {
+                const unsigned lanes = (t.lit >> first) & RayPacket::kAllLanes;
+                if (lanes == 0) {
                     continue;
                 }
-                ++counts.shadow;
-                const Vec3f local(t.r[lane], t.g[lane], t.b[lane]);
-                s.shadows.push_back({{origins[lane], Vec3f(t.lx[lane], t.ly[lane], t.lz[lane])},
-                                     t.distance[lane],
-                                     task.weight * lights[l].color * local,
-                                     task.pixel});
+                const int lead = first + __builtin_ctz(lanes);
+                const float lox = o.ox[lead], loy = o.oy[lead], loz = o.oz[lead];
+                const float ldx = t.lx[lead], ldy = t.ly[lead], ldz = t.lz[lead];
+                const float lend = t.distance[lead];
+#pragma GCC ivdep
+                for (int k = 0; k < RayPacket::kWidth; ++k) {
+                    const int i = first + k;
+                    const bool on = (lanes >> k & 1u) != 0;
+                    packet.ox[k] = on ? o.ox[i] : lox, packet.oy[k] = on ? o.oy[i] : loy;
+                    packet.oz[k] = on ? o.oz[i] : loz;
+                    packet.dx[k] = on ? t.lx[i] : ldx, packet.dy[k] = on ? t.ly[i] : ldy;
+                    packet.dz[k] = on ? t.lz[i] : ldz;
+                    packet.tMin[k] = 0.0f;
+                    tMax[k] = on ? t.distance[i] : lend;
+                }
+#ifndef NDEBUG
+                for (unsigned m = lanes; m; m &= m - 1) {
+                    const int k = __builtin_ctz(m);
+                    SIGHTLINE_ASSERT_TRACEABLE(packet.ray(k), (Interval{0.0f, tMax[k]}));
+                }
+#endif
+                visibilityPacket(path, packet, lanes, tMax, &s.passed[slot * kShadeLanes + first]);
             }
-            spawnSecondary(path, task, hits[lane], s, counts);
+        }
+    }
+    // Hit by hit, light by light, as the tasks of the hit-by-hit shading are summed: a pixel's
+    // sum order does not depend on how its rays fell into blocks.
+    const std::vector<ShadingLight>& lights = m_shading.lights();
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const ShadowBlock& block = s.shadowBlocks[b];
+        for (int lane = 0; lane < block.lanes; ++lane) {
+            Vec3f& radiance = s.radiance[block.pixel[lane]];
+            for (std::size_t l = 0; l < lightCount; ++l) {
+                const std::size_t slot = b * lightCount + l;
+                const LightLanes& t = s.shadowLanes[slot];
+                const float passed = s.passed[slot * kShadeLanes + std::size_t(lane)];
+                if (!(t.lit >> lane & 1u) || passed == 0.0f) {
+                    continue;
+                }
+                const Vec3f local(t.r[lane], t.g[lane], t.b[lane]);
+                radiance += passed * (block.weight[lane] * lights[l].color * local);
+            }
         }
     }
 }
@@ -341,22 +477,25 @@ void WhittedRenderer::renderTile(const Path& path, const Camera& camera, const T
                 intersectPacket(path, packet, lanes, tMax, &s.hits[first]);
             });
         s.next.clear();
-        s.shadows.clear();
         const std::size_t lights = m_shading.lights().size();
         if (lights >= m_packetLights && lights <= kMaxPacketLights) {
-            shadePackets(path, forward, s, counts);
-        } else {
-            for (std::size_t i = 0; i < s.rays.size(); ++i) {
-                const RayTask& task = s.rays[i];
-                Vec3f& radiance = s.radiance[task.pixel];
-                if (s.hits[i].object < 0) {
-                    radiance += task.weight * m_shading.background();
-                    continue;
-                }
-                const HitRecord hit = m_geometry.hitRecord(task.ray, s.hits[i]);
-                recordPrimary(task, hit, forward, s);
-                shade(path, task, hit, radiance, s, counts);
+            const std::size_t blocks = shadePackets(path, forward, s, counts);
+            traceShadowBlocks(path, blocks, s);
+            std::swap(s.rays, s.next);
+            continue; // the next generation
+        }
+        // Hit by hit (no lights, or more than the blocks hold): shadow tasks in AoS.
+        s.shadows.clear();
+        for (std::size_t i = 0; i < s.rays.size(); ++i) {
+            const RayTask& task = s.rays[i];
+            Vec3f& radiance = s.radiance[task.pixel];
+            if (s.hits[i].object < 0) {
+                radiance += task.weight * m_shading.background();
+                continue;
             }
+            const HitRecord hit = m_geometry.hitRecord(task.ray, s.hits[i]);
+            recordPrimary(task, hit, forward, s);
+            shade(path, task, hit, radiance, s, counts);
         }
         s.passed.resize(s.shadows.size() + RayPacket::kWidth);
         forEachPacket(
@@ -474,9 +613,10 @@ void WhittedRenderer::renderTiles(const Path& path, const Camera& camera, Frameb
         bytes +=
             s.rays.capacity() * sizeof(RayTask) + s.next.capacity() * sizeof(RayTask) +
             s.hits.capacity() * sizeof(NearestHit) + s.shadows.capacity() * sizeof(ShadowTask) +
-            s.passed.capacity() * sizeof(float) + s.lightLanes.capacity() * sizeof(LightLanes) +
-            s.radiance.capacity() * sizeof(Vec3f) + s.depth.capacity() * sizeof(float) +
-            s.normal.capacity() * sizeof(Vec3f) + s.objectId.capacity() * sizeof(std::uint32_t);
+            s.passed.capacity() * sizeof(float) + s.shadowBlocks.capacity() * sizeof(ShadowBlock) +
+            s.shadowLanes.capacity() * sizeof(LightLanes) + s.radiance.capacity() * sizeof(Vec3f) +
+            s.depth.capacity() * sizeof(float) + s.normal.capacity() * sizeof(Vec3f) +
+            s.objectId.capacity() * sizeof(std::uint32_t);
     }
     stats.peakBytes = std::max(stats.peakBytes, bytes);
 }

@@ -34,11 +34,11 @@ public:
     }
     TracePath path() const { return m_path; }
     // Scenes with at least this many lights (and at most 64) are shaded a block of hits at a
-    // time (raytrace/PacketShading.h), others hit by hit: the same model and ray tree, but
-    // the blocks' gather and scatter only pay where each hit has many light terms (measured
-    // in docs/performance.md, #12). Settable for tests and benchmarks; applies from the next
-    // frame.
-    static constexpr std::size_t kPacketShadingLights = 8;
+    // time (raytrace/PacketShading.h), with their shadow rays kept in SoA from the light terms
+    // to the visibility packets; others hit by hit: the same model and ray tree (measured in
+    // docs/performance.md, #12). Settable for tests and benchmarks (SIZE_MAX: always hit by
+    // hit); applies from the next frame.
+    static constexpr std::size_t kPacketShadingLights = 1;
     void setPacketShadingLights(std::size_t minLights) { m_packetLights = minLights; }
     void setScene(const Scene& scene, const RenderSettings& settings) override;
     void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) override;
@@ -76,15 +76,21 @@ private:
     template <typename Path>
     void shade(const Path& path, const RayTask& task, const HitRecord& hit, Vec3f& radiance,
                TileScratch& scratch, RayCounts& counts) const;
-    // The recursive terms (#36, #42) of one hit: its reflected and refracted rays go to `next`.
-    template <typename Path>
+    // The recursive terms (#36, #42) of one hit: its refracted, then its reflected ray go to
+    // `emit` (at most two).
+    template <typename Path, typename Emit>
     void spawnSecondary(const Path& path, const RayTask& task, const HitRecord& hit,
-                        TileScratch& scratch, RayCounts& counts) const;
-    // A generation's hits shaded kShadeLanes at a time (PacketShading.h): the same terms and
-    // tasks, in the same order, as `shade` hit by hit.
+                        RayCounts& counts, Emit&& emit) const;
+    // A generation's hits shaded kShadeLanes at a time (PacketShading.h): the same terms as
+    // `shade` hit by hit, the secondary rays in the same order, the shadow rays kept in SoA per
+    // block and light (TileScratch::shadowLanes). Returns the number of blocks.
     template <typename Path>
-    void shadePackets(const Path& path, const Vec3f& forward, TileScratch& scratch,
-                      RayCounts& counts) const;
+    std::size_t shadePackets(const Path& path, const Vec3f& forward, TileScratch& scratch,
+                             RayCounts& counts) const;
+    // The shadow rays of `blocks` blocks through the visibility packets, straight from their
+    // SoA lanes, and the passed light summed into the pixels in hit, then light order.
+    template <typename Path>
+    void traceShadowBlocks(const Path& path, std::size_t blocks, TileScratch& scratch) const;
     // A primary ray's hit fills its pixel's AOVs (depth along `forward`, N, object id).
     void recordPrimary(const RayTask& task, const HitRecord& hit, const Vec3f& forward,
                        TileScratch& scratch) const;

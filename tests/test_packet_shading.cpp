@@ -228,5 +228,81 @@ TEST(PacketShading, ImageIsBitIdenticalForAnyThreadsAndTiles) {
     }
 }
 
+Framebuffer renderStats(const Scene& scene, std::size_t packetLights, int threads, int tile,
+                        FrameStats& stats) {
+    WhittedRenderer renderer;
+    renderer.setPacketShadingLights(packetLights);
+    renderer.setScene(scene, {threads, tile, -1});
+    const Camera camera(scene.camera, scene.width, scene.height);
+    Framebuffer fb(scene.width, scene.height);
+    renderer.renderFrame(camera, fb, stats);
+    return fb;
+}
+
+Scene shippedScene(const char* name, int width, int height) {
+    Scene scene = loadScene(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "scenes" / name);
+    scene.width = width;
+    scene.height = height;
+    return scene;
+}
+
+// The shipped two-light scenes take the blocks by default (SoA hit records, light terms and
+// shadow rays): against the hit-by-hit shading of the same scene, the same ray tree (ray
+// counts), the same hits (AOVs bit for bit), radiance equal to float rounding.
+TEST(PacketShading, TwoLightScenesMatchHitByHitShading) {
+    int scenes = 0;
+    for (const char* name : {"whitted.json", "whitted2.json", "quadrics.json", "bodies.json"}) {
+        const Scene scene = shippedScene(name, 160, 120);
+        ASSERT_GE(scene.lights.size(), WhittedRenderer::kPacketShadingLights) << name;
+        FrameStats blockStats, scalarStats;
+        const Framebuffer packets =
+            renderStats(scene, WhittedRenderer::kPacketShadingLights, 2, 16, blockStats);
+        const Framebuffer scalar =
+            renderStats(scene, std::numeric_limits<std::size_t>::max(), 2, 16, scalarStats);
+        EXPECT_EQ(blockStats.primaryRays, scalarStats.primaryRays) << name;
+        EXPECT_EQ(blockStats.shadowRays, scalarStats.shadowRays) << name;
+        EXPECT_EQ(blockStats.reflectionRays, scalarStats.reflectionRays) << name;
+        EXPECT_EQ(blockStats.refractionRays, scalarStats.refractionRays) << name;
+        EXPECT_EQ(packets.depthPlane(), scalar.depthPlane()) << name;
+        EXPECT_EQ(packets.normalPlane(), scalar.normalPlane()) << name;
+        EXPECT_EQ(packets.objectIdPlane(), scalar.objectIdPlane()) << name;
+        int hits = 0, differ = 0;
+        float worst = 0.0f;
+        for (std::size_t i = 0; i < packets.pixelCount(); ++i) {
+            hits += packets.objectIdPlane()[i] != 0;
+            const Vec4f d = glm::abs(packets.rgbaPlane()[i] - scalar.rgbaPlane()[i]);
+            const float m = std::max({d.x, d.y, d.z, d.w});
+            worst = std::max(worst, m);
+            differ += m > 1e-5f;
+        }
+        EXPECT_GT(hits, int(packets.pixelCount() / 4)) << name;
+        EXPECT_LE(differ, 0) << name << ": worst " << worst;
+        ++scenes;
+    }
+    EXPECT_EQ(scenes, 4);
+}
+
+// Blocks are filled with a generation's hits in tile order: whitted2 (every shape of the
+// blocks, transparent and mirror objects: up to five generations) the same bit for bit for
+// every tile size from 1 to 64 and one or two threads.
+TEST(PacketShading, TwoLightImageIsBitIdenticalForAnyThreadsAndTiles) {
+    const Scene scene = shippedScene("whitted2.json", 97, 61);
+    FrameStats stats;
+    const Framebuffer a = renderStats(scene, WhittedRenderer::kPacketShadingLights, 1, 64, stats);
+    int renders = 0;
+    for (int tile = 1; tile <= 64; ++tile) {
+        const int threads = tile % 2 == 0 ? 2 : 1;
+        const Framebuffer b =
+            renderStats(scene, WhittedRenderer::kPacketShadingLights, threads, tile, stats);
+        EXPECT_EQ(a.rgbaPlane(), b.rgbaPlane()) << threads << " " << tile;
+        EXPECT_EQ(a.depthPlane(), b.depthPlane()) << threads << " " << tile;
+        EXPECT_EQ(a.normalPlane(), b.normalPlane()) << threads << " " << tile;
+        ++renders;
+    }
+    const Framebuffer two = renderStats(scene, WhittedRenderer::kPacketShadingLights, 2, 64, stats);
+    EXPECT_EQ(a.rgbaPlane(), two.rgbaPlane());
+    EXPECT_EQ(renders, 64);
+}
+
 } // namespace
 } // namespace sightline
