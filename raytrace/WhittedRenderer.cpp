@@ -23,8 +23,9 @@ constexpr std::size_t kShadowBatch = std::size_t(1) << 18;
 
 // Up to this many lights a generation's hits may be shaded kShadeLanes at a time
 // (PacketShading.h, from WhittedRenderer::kPacketShadingLights lights on), which keeps every
-// light's lane results of a block at once; other scenes are shaded hit by hit. Either way the
-// shadow tasks come out in the same order: hit by hit, light by light.
+// light's lane results of every block of the generation (SoA shadow rays, about 36 bytes per
+// hit and light, within kShadowBatch's budget); other scenes are shaded hit by hit. Either way
+// a pixel's shadow rays are summed in the same order: hit by hit, light by light.
 constexpr std::size_t kMaxPacketLights = 64;
 
 // Whether any pixel of `tile` is set in the row-major `mask` of an image `width` wide.
@@ -37,10 +38,6 @@ bool anyMasked(const std::uint8_t* mask, int width, const Tile& tile) {
     }
     return false;
 }
-
-} // namespace
-
-namespace {
 
 // One block of hits' shadow rays besides their per-light lanes: the origins, normals and the
 // rest of the shading inputs (ShadeBlock), each lane's ambient term (weighted), ray weight and
