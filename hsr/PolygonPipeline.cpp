@@ -86,6 +86,10 @@ void PolygonPipeline::prepare(const Scene& scene) {
     // A vertex used by two triangles or more on average is cheaper transformed once into an
     // array; a soup's vertex (one triangle each) is cheaper transformed where it is used.
     m_sharedVertices = 2 * m_worldPositions.size() <= m_triangleIndex.size();
+    m_inOrder = !m_sharedVertices && m_worldPositions.size() == m_triangleIndex.size();
+    for (std::size_t i = 0; m_inOrder && i < m_triangleIndex.size(); ++i) {
+        m_inOrder = m_triangleIndex[i] == i;
+    }
     m_cameraPositions.clear();
     m_cameraPositions.shrink_to_fit();
     if (m_sharedVertices) {
@@ -206,19 +210,42 @@ struct CameraLanes {
     }
 };
 
+// toCameraSpace in each lane (the same fused multiply-adds, so the same bits): c[axis] of the
+// world points w[axis].
+void toCameraEight(const CameraLanes& lanes, const __m256 w[3], __m512d c[3]) {
+    __m512d v[3];
+    for (int a = 0; a < 3; ++a) {
+        v[a] = _mm512_sub_pd(_mm512_maskz_cvtps_pd(0xFF, w[a]), lanes.eye[a]);
+    }
+    for (int a = 0; a < 3; ++a) {
+        const auto& axis = lanes.axis[a];
+        c[a] = _mm512_fmadd_pd(v[2], axis[2],
+                               _mm512_fmadd_pd(v[1], axis[1], _mm512_mul_pd(v[0], axis[0])));
+    }
+}
+
+// Where a triangle's corners come from: the per-vertex camera array (meshes), or its world
+// vertices transformed where used, through the index (kWorldIndexed) or, where every
+// triangle t owns vertices 3t, 3t + 1, 3t + 2 (a generated or BSP soup), without it.
+enum class CornerSource { kCameraArray, kWorldIndexed, kWorldInOrder };
+
+CornerSource cornerSourceOf(bool shared, bool inOrder) {
+    return shared ? CornerSource::kCameraArray
+                  : (inOrder ? CornerSource::kWorldInOrder : CornerSource::kWorldIndexed);
+}
+
 // The camera-space corners c[corner][axis] of the eight triangles whose first index entries
 // are `first` (3·t per lane): gathered from the per-vertex array, or transformed as
 // toCameraSpace does (the same fused multiply-adds, so the same bits).
-void gatherCorners(const int* index, const float* world, const double* camera, bool shared,
+void gatherCorners(const int* index, const float* world, const double* camera, CornerSource source,
                    const CameraLanes& lanes, __m256i first, __m512d c[3][3]) {
-    const auto& eye = lanes.eye;
-    const auto& axis = lanes.axis;
     const __m512d zero = _mm512_setzero_pd();
     for (int k = 0; k < 3; ++k) {
+        const __m256i entry = _mm256_add_epi32(first, _mm256_set1_epi32(k));
         const __m256i vertex =
-            _mm256_i32gather_epi32(index, _mm256_add_epi32(first, _mm256_set1_epi32(k)), 4);
+            source == CornerSource::kWorldInOrder ? entry : _mm256_i32gather_epi32(index, entry, 4);
         const __m256i at = _mm256_mullo_epi32(vertex, _mm256_set1_epi32(3));
-        if (shared) {
+        if (source == CornerSource::kCameraArray) {
             for (int a = 0; a < 3; ++a) {
                 // The masked forms: GCC 12's plain ones warn (an undefined source).
                 c[k][a] = _mm512_mask_i32gather_pd(
@@ -226,17 +253,61 @@ void gatherCorners(const int* index, const float* world, const double* camera, b
             }
             continue;
         }
-        __m512d v[3];
+        __m256 w[3];
         for (int a = 0; a < 3; ++a) {
-            const __m256 w =
-                _mm256_i32gather_ps(world, _mm256_add_epi32(at, _mm256_set1_epi32(a)), 4);
-            v[a] = _mm512_sub_pd(_mm512_maskz_cvtps_pd(0xFF, w), eye[a]);
+            w[a] = _mm256_i32gather_ps(world, _mm256_add_epi32(at, _mm256_set1_epi32(a)), 4);
         }
+        toCameraEight(lanes, w, c[k]);
+    }
+}
+
+// The permutations that take the 72 floats of eight in-order triangles (9 each: corner k's
+// axis a at 9·lane + 3·k + a) apart: for coordinate j = 3·k + a, lanes 0–3 from the 32 floats
+// starting at lowStart(j) and lanes 4–7 from those starting at highStart(j), each window two
+// unaligned loads (so no gather: the eight triangles are 288 consecutive bytes).
+constexpr int lowStart(int j) {
+    return j < 5 ? 0 : 4;
+}
+constexpr int highStart(int j) {
+    return j < 5 ? 36 : 40;
+}
+struct InOrderPermutes {
+    alignas(64) int low[9][16];
+    alignas(64) int high[9][16];
+    constexpr InOrderPermutes() : low{}, high{} {
+        for (int j = 0; j < 9; ++j) {
+            for (int lane = 0; lane < 8; ++lane) {
+                low[j][lane] = lane < 4 ? 9 * lane + j - lowStart(j) : 0;
+                high[j][lane] = lane < 4 ? 0 : 9 * lane + j - highStart(j);
+            }
+        }
+    }
+};
+constexpr InOrderPermutes kInOrderPermutes{};
+
+// gatherCorners for triangles t .. t + 7 whose vertices are 3t .. 3t + 23 in order: the same
+// floats, so the same bits, from plain loads and permutations.
+void loadCornersInOrder(const float* world, std::uint32_t t, const CameraLanes& lanes,
+                        __m512d c[3][3]) {
+    const float* p = world + 9 * std::size_t(t);
+    const __m512 w0a = _mm512_loadu_ps(p), w0b = _mm512_loadu_ps(p + 16);
+    const __m512 w4a = _mm512_loadu_ps(p + 4), w4b = _mm512_loadu_ps(p + 20);
+    const __m512 w36a = _mm512_loadu_ps(p + 36), w36b = _mm512_loadu_ps(p + 52);
+    const __m512 w40a = _mm512_loadu_ps(p + 40), w40b = _mm512_loadu_ps(p + 56);
+    for (int k = 0; k < 3; ++k) {
+        __m256 w[3];
         for (int a = 0; a < 3; ++a) {
-            c[k][a] =
-                _mm512_fmadd_pd(v[2], axis[a][2],
-                                _mm512_fmadd_pd(v[1], axis[a][1], _mm512_mul_pd(v[0], axis[a][0])));
+            const int j = 3 * k + a;
+            const __m512i low = _mm512_load_si512(kInOrderPermutes.low[j]);
+            const __m512i high = _mm512_load_si512(kInOrderPermutes.high[j]);
+            const __m512 lo = lowStart(j) == 0 ? _mm512_permutex2var_ps(w0a, low, w0b)
+                                               : _mm512_permutex2var_ps(w4a, low, w4b);
+            const __m512 hi = highStart(j) == 36 ? _mm512_permutex2var_ps(w36a, high, w36b)
+                                                 : _mm512_permutex2var_ps(w40a, high, w40b);
+            // The masked extract: GCC 12's cast warns (an undefined upper half).
+            w[a] = _mm512_maskz_extractf32x8_ps(0xFF, _mm512_mask_blend_ps(0xF0, lo, hi), 0);
         }
+        toCameraEight(lanes, w, c[k]);
     }
 }
 
@@ -277,7 +348,12 @@ std::uint32_t PolygonPipeline::classifySimd(Chunk& chunk, std::uint32_t begin,
     for (; t + 8 <= end; t += 8) {
         const __m256i first = _mm256_add_epi32(_mm256_set1_epi32(int(3 * t)), stride3);
         __m512d c[3][3]; // [corner][x, y, z]
-        gatherCorners(index, world, camera, m_sharedVertices, lanes, first, c);
+        if (m_inOrder) {
+            loadCornersInOrder(world, t, lanes, c);
+        } else {
+            gatherCorners(index, world, camera, cornerSourceOf(m_sharedVertices, m_inOrder), lanes,
+                          first, c);
+        }
         // Outcodes: inside every plane, or outside one.
         __mmask8 inside = 0xFF, outside = 0;
         for (int plane = 0; plane < 5; ++plane) {
@@ -405,8 +481,9 @@ void PolygonPipeline::clipChunk(Chunk& chunk) const {
     }
 }
 
-void PolygonPipeline::projectChunk(const Chunk& chunk) {
-    ProjectedTriangle* out = m_projected.data() + chunk.offset;
+void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
+    ProjectedTriangle* const base = m_projected.data() + chunk.offset;
+    ProjectedTriangle* out = base;
     std::uint32_t* source = m_sources.data() + chunk.offset;
     // The film offset (Camera::setFilmOffset) moves the raster origin by −offset.
     const double halfW = 0.5 * m_width - m_filmShift.x, halfH = 0.5 * m_height - m_filmShift.y;
@@ -455,18 +532,62 @@ void PolygonPipeline::projectChunk(const Chunk& chunk) {
             previous = current;
         }
     };
-    // Runs of eight wholly inside triangles go through projectEight, the rest (and what is
-    // left of a run before a clipped triangle, so the order stays) one at a time.
+    // Runs of wholly inside triangles go through projectEight, eight at a time, and what is
+    // left of a run before a clipped triangle (so the order stays) too where it is three or
+    // more (the lanes beyond it not written); the rest one at a time.
     std::uint32_t batch[8];
     const KeptTriangle* batchKept[8];
     int pending = 0;
+    // The sink gets a batch's lanes where it takes them, the triangles before it (from `given`
+    // on) first, so each triangle goes to it once.
+    std::size_t given = 0;
+    const auto giveUpTo = [&](std::size_t end) {
+        if (sink && end > given) {
+            sink->chunk(base + given, chunk.offset + given, end - given);
+        }
+        given = end;
+    };
+    alignas(64) double lanes[12][8];
+    const auto eight = [&](int count) {
+        if (!projectEight(batch, count, out, lanes)) {
+            return false;
+        }
+        const auto at = std::size_t(out - base);
+        if (sink && sink->lanes(out, chunk.offset + at, count, lanes)) {
+            giveUpTo(at);
+            given = at + std::size_t(count);
+        }
+        std::copy(batch, batch + count, source);
+        out += count;
+        source += count;
+        pending = 0;
+        return true;
+    };
     const auto flush = [&] {
+        if (pending >= kFewestInBatch && eight(pending)) {
+            return;
+        }
         for (int i = 0; i < pending; ++i) {
             project(*batchKept[i]);
         }
         pending = 0;
     };
-    for (const KeptTriangle& kept : chunk.kept) {
+    // A soup's corners are read from the world positions again here, long after "transform"
+    // read them (every chunk was classified since): out of cache, and the gathers wait on
+    // them. The kept triangles a few ahead are known, so their vertices are asked for early.
+    const bool prefetch = !m_sharedVertices;
+    const float* world = reinterpret_cast<const float*>(m_worldPositions.data());
+    const std::uint32_t* index = m_triangleIndex.data();
+    const std::size_t keptCount = chunk.kept.size();
+    for (std::size_t i = 0; i < keptCount; ++i) {
+        const KeptTriangle& kept = chunk.kept[i];
+        if (prefetch && i + kPrefetchAhead < keptCount) {
+            const std::uint32_t* ahead =
+                index + 3 * std::size_t(chunk.kept[i + kPrefetchAhead].source);
+            for (int k = 0; k < 3; ++k) {
+                __builtin_prefetch(world + 3 * std::size_t(ahead[k]));
+            }
+        }
         if (kept.count == 0) {
             continue; // clipped away
         }
@@ -477,34 +598,33 @@ void PolygonPipeline::projectChunk(const Chunk& chunk) {
         }
         batch[pending] = kept.source;
         batchKept[pending++] = &kept;
-        if (pending == 8) {
-            if (projectEight(batch, out)) {
-                std::copy(batch, batch + 8, source);
-                out += 8;
-                source += 8;
-                pending = 0;
-            } else {
-                flush();
-            }
+        if (pending == 8 && !eight(8)) {
+            flush();
         }
     }
     flush();
+    giveUpTo(chunk.triangles);
 }
 
-bool PolygonPipeline::projectEight(const std::uint32_t* source, ProjectedTriangle* out) const {
+bool PolygonPipeline::projectEight(const std::uint32_t* source, int count, ProjectedTriangle* out,
+                                   double (*rows)[8]) const {
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
     const CameraLanes lanes(m_eye, m_right, m_up, m_forward);
-    const __m256i t = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(source));
+    // Lanes beyond `count` repeat the last triangle (computed, not written).
+    const __m256i t = _mm256_mask_loadu_epi32(_mm256_set1_epi32(int(source[count - 1])),
+                                              __mmask8((1u << count) - 1), source);
     __m512d c[3][3];
     gatherCorners(reinterpret_cast<const int*>(m_triangleIndex.data()),
                   reinterpret_cast<const float*>(m_worldPositions.data()),
-                  reinterpret_cast<const double*>(m_cameraPositions.data()), m_sharedVertices,
-                  lanes, _mm256_mullo_epi32(t, _mm256_set1_epi32(3)), c);
+                  reinterpret_cast<const double*>(m_cameraPositions.data()),
+                  cornerSourceOf(m_sharedVertices, m_inOrder), lanes,
+                  _mm256_mullo_epi32(t, _mm256_set1_epi32(3)), c);
     __m512d n[3];
     const __m512d one = _mm512_set1_pd(1.0);
     const __m512d inverseD = _mm512_div_pd(one, planeOfEight(c, n));
-    // The lanes' values, then written triangle by triangle: [corner][x, y, z], then a, b, c.
-    alignas(64) double v[12][8];
+    // The lanes' values (into the caller's 64-byte aligned rows), then written triangle by
+    // triangle: [corner][x, y, z], then a, b, c.
+    double(*const v)[8] = rows;
     _mm512_store_pd(v[9], _mm512_mul_pd(_mm512_mul_pd(n[0], _mm512_set1_pd(m_film.kx)), inverseD));
     _mm512_store_pd(v[10], _mm512_mul_pd(_mm512_mul_pd(n[1], _mm512_set1_pd(m_film.ky)), inverseD));
     _mm512_store_pd(
@@ -523,7 +643,7 @@ bool PolygonPipeline::projectEight(const std::uint32_t* source, ProjectedTriangl
                         _mm512_fnmadd_pd(_mm512_mul_pd(c[k][1], inverse), toY, halfH));
         _mm512_store_pd(v[3 * k + 2], c[k][2]);
     }
-    for (int lane = 0; lane < 8; ++lane) {
+    for (int lane = 0; lane < count; ++lane) {
         ProjectedTriangle& p = out[lane];
         for (int k = 0; k < 3; ++k) {
             p.raster[k] = Vec3d(v[3 * k][lane], v[3 * k + 1][lane], v[3 * k + 2][lane]);
@@ -537,7 +657,9 @@ bool PolygonPipeline::projectEight(const std::uint32_t* source, ProjectedTriangl
     return true;
 #else
     (void)source;
+    (void)count;
     (void)out;
+    (void)rows;
     return false;
 #endif
 }
@@ -608,13 +730,7 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats, ProjectedSink
         if (sink) {
             sink->begin(total);
         }
-        parallelFor(chunks, [&](std::size_t c) {
-            const Chunk& chunk = m_chunks[c];
-            projectChunk(chunk);
-            if (sink && chunk.triangles > 0) {
-                sink->chunk(m_projected.data() + chunk.offset, chunk.offset, chunk.triangles);
-            }
-        });
+        parallelFor(chunks, [&](std::size_t c) { projectChunk(m_chunks[c], sink); });
     }
     stats.addCount("polygons after clip", m_projected.size());
 }

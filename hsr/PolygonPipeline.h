@@ -94,14 +94,27 @@ struct ProjectedTriangle {
 // Takes the projected triangles chunk by chunk inside "project", while they are still in
 // cache, so a method's per-triangle set-up does not read the whole array back from memory (the
 // fast Z-buffer snaps and records them there: hsr/TileBins.h). begin() is called once per frame
-// with the frame's total before any chunk; chunk() runs concurrently for disjoint ranges
-// [first, first + count) of triangles(), covering them all.
+// with the frame's total before any chunk; chunk() and lanes() run concurrently for disjoint
+// ranges [first, first + count) of triangles(), covering them all, each triangle once.
 class ProjectedSink {
 public:
     virtual ~ProjectedSink() = default;
     virtual void begin(std::size_t total) = 0;
     virtual void chunk(const ProjectedTriangle* triangles, std::size_t first,
                        std::size_t count) = 0;
+    // Offered `count` (1..8) triangles just projected eight at a time, [first, first + count),
+    // with their raster coordinates also lane by lane (raster[3k][l] and raster[3k + 1][l]: x
+    // and y of corner k of the l-th triangle; lanes from count on hold a copy of the last), so
+    // a SIMD sink need not gather them. true: taken (not given to chunk() again); the default
+    // takes none.
+    virtual bool lanes(const ProjectedTriangle* triangles, std::size_t first, int count,
+                       const double (*raster)[8]) {
+        (void)triangles;
+        (void)first;
+        (void)count;
+        (void)raster;
+        return false;
+    }
 };
 
 class PolygonPipeline {
@@ -129,6 +142,9 @@ public:
     // triangles()[i].source for every i, packed: what a per-pixel look-up needs.
     const std::vector<std::uint32_t>& sources() const { return m_sources; }
     double nearDistance() const { return m_near; }
+    // Whether the scene is a soup whose triangle t has vertices 3t, 3t + 1, 3t + 2 (the SIMD
+    // stages then load eight triangles' corners without gathers).
+    bool soupInOrder() const { return m_inOrder; }
     // The bytes the per-frame arrays hold (for FrameStats::peakBytes).
     std::uint64_t frameBytes() const;
 
@@ -162,10 +178,19 @@ private:
     std::uint32_t classifySimd(Chunk& chunk, std::uint32_t begin, std::uint32_t end) const;
     static void keep(Chunk& chunk, std::uint32_t t, bool inside);
     void clipChunk(Chunk& chunk) const;
-    void projectChunk(const Chunk& chunk);
-    // projectChunk for eight wholly inside triangles `source[0..8)` with AVX-512: the same bits
-    // as one at a time (false where the build has no AVX-512: nothing written).
-    bool projectEight(const std::uint32_t* source, ProjectedTriangle* out) const;
+    // Projects the chunk's triangles into its place in triangles() and hands them to `sink`.
+    void projectChunk(const Chunk& chunk, ProjectedSink* sink);
+    // projectChunk for `count` (1..8) wholly inside triangles `source[0..count)` with AVX-512:
+    // the same bits as one at a time, the lanes' raster coordinates also in `rows` (rows 3k,
+    // 3k + 1, 3k + 2: x, y, z of corner k); false where the build has no AVX-512: nothing
+    // written.
+    bool projectEight(const std::uint32_t* source, int count, ProjectedTriangle* out,
+                      double (*rows)[8]) const;
+    // The shortest run of wholly inside triangles projectEight takes (shorter ones go one at a
+    // time).
+    static constexpr int kFewestInBatch = 3;
+    // How many kept triangles ahead "project" prefetches a soup's world vertices.
+    static constexpr std::size_t kPrefetchAhead = 16;
     // body(i) for i in [0, count), in parallel on the arena when there is one.
     template <class Body>
     void parallelFor(std::size_t count, const Body& body);
@@ -180,6 +205,9 @@ private:
     };
     std::vector<TriangleTag> m_tags;
     bool m_sharedVertices = false; // transform per vertex into m_cameraPositions first
+    // Triangle t's vertices are 3t, 3t + 1, 3t + 2 (a soup in order): the SIMD stages load the
+    // corners of eight consecutive triangles without gathers.
+    bool m_inOrder = false;
     bool m_simd = true;
     double m_near = 1e-5;
 

@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 
@@ -61,6 +62,8 @@ void TileBins::configure(int width, int height, int tileSize, int groups,
     m_tilesY = (height + m_tileSize - 1) / m_tileSize;
     m_groups = std::max(1, groups);
     m_shading = shading;
+    m_tileShift =
+        std::has_single_bit(unsigned(m_tileSize)) ? std::countr_zero(unsigned(m_tileSize)) : -1;
     m_cursor.resize(std::size_t(m_groups) * std::size_t(tileCount()));
     m_tileStart.resize(std::size_t(tileCount()) + 1);
     m_groupTriangles.resize(std::size_t(m_groups));
@@ -81,8 +84,10 @@ namespace {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // snapTriangle for triangles t[0..8) with AVX-512, the same integers: out[lane] and whether
-// the lane has area and a candidate pixel (bit lane of the result).
-unsigned snapEight(const ProjectedTriangle* t, int width, int height, SnappedTriangle out[8]) {
+// the lane has area and a candidate pixel (bit lane of the result). The raster coordinates are
+// gathered from t, or, where `lanes` is given, loaded from it (ProjectedSink::lanes' layout).
+unsigned snapEight(const ProjectedTriangle* t, const double (*lanes)[8], int width, int height,
+                   SnappedTriangle out[8]) {
     static_assert(sizeof(ProjectedTriangle) % sizeof(double) == 0);
     constexpr long long kStride = sizeof(ProjectedTriangle) / sizeof(double);
     const __m512i lane =
@@ -93,8 +98,11 @@ unsigned snapEight(const ProjectedTriangle* t, int width, int height, SnappedTri
     const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
     // roundToGrid: trunc, then ±1 where the exact remainder reaches a half.
     const auto snap = [&](int offset) {
-        const __m512d coordinate = _mm512_mask_i64gather_pd(
-            zero, 0xFF, _mm512_add_epi64(lane, _mm512_set1_epi64(offset)), base, 8);
+        const __m512d coordinate =
+            lanes != nullptr
+                ? _mm512_loadu_pd(lanes[offset])
+                : _mm512_mask_i64gather_pd(
+                      zero, 0xFF, _mm512_add_epi64(lane, _mm512_set1_epi64(offset)), base, 8);
         const __m512d v = _mm512_mul_pd(coordinate, grid);
         __m512d r = _mm512_roundscale_pd(v, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
         const __m512d f = _mm512_sub_pd(v, r);
@@ -159,36 +167,79 @@ unsigned snapEight(const ProjectedTriangle* t, int width, int height, SnappedTri
 
 } // namespace
 
-void TileBins::chunk(const ProjectedTriangle* triangles, std::size_t first, std::size_t count) {
-    const int size = m_tileSize;
-    const auto record = [&](std::size_t i, const SnappedTriangle* snapped) {
-        const ProjectedTriangle& t = triangles[i];
-        BinRecord& r = m_records[first + i];
-        TileRange& range = m_ranges[first + i];
-        if (snapped == nullptr || (m_shading && m_shading->transparent(t.material))) {
-            range = {1, 0, 0, 0}; // not binned
-            return;
-        }
-        r.snapped = *snapped;
-        r.invZ = t.invZ;
-        const SnappedTriangle& s = r.snapped;
-        range = {std::uint16_t(s.x0 / size), std::uint16_t(s.y0 / size),
-                 std::uint16_t((s.x1 - 1) / size), std::uint16_t((s.y1 - 1) / size)};
+namespace {
+
+void copyRecord(BinRecord& to, const BinRecord& from, bool stream) {
+#if defined(__AVX512F__)
+    if (stream) {
+        _mm512_stream_si512(reinterpret_cast<__m512i*>(&to),
+                            _mm512_load_si512(reinterpret_cast<const __m512i*>(&from)));
+        return;
+    }
+#else
+    (void)stream;
+#endif
+    to = from;
+}
+
+} // namespace
+
+void TileBins::record(const ProjectedTriangle& t, std::size_t at, const SnappedTriangle* snapped) {
+    TileRange& range = m_ranges[at];
+    if (snapped == nullptr || (m_shading && m_shading->transparent(t.material))) {
+        range = {1, 0, 0, 0}; // not binned
+        return;
+    }
+    BinRecord& r = m_records[at];
+    r.snapped = *snapped;
+    r.invZ = t.invZ;
+    // The tile of a pixel coordinate (≥ 0): a shift where the tile size is a power of two (the
+    // default), since an integer division per box side would cost more than the snapping.
+    const auto tileOf = [&](std::int32_t v) {
+        return std::uint16_t(m_tileShift >= 0 ? v >> m_tileShift : v / m_tileSize);
     };
+    const SnappedTriangle& s = r.snapped;
+    range = {tileOf(s.x0), tileOf(s.y0), tileOf(s.x1 - 1), tileOf(s.y1 - 1)};
+}
+
+void TileBins::chunk(const ProjectedTriangle* triangles, std::size_t first, std::size_t count) {
     std::size_t i = 0;
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
     for (; m_simd && i + 8 <= count; i += 8) {
         SnappedTriangle snapped[8];
-        const unsigned ok = snapEight(triangles + i, m_width, m_height, snapped);
+        const unsigned ok = snapEight(triangles + i, nullptr, m_width, m_height, snapped);
         for (int l = 0; l < 8; ++l) {
-            record(i + std::size_t(l), (ok >> l) & 1 ? &snapped[l] : nullptr);
+            record(triangles[i + std::size_t(l)], first + i + std::size_t(l),
+                   (ok >> l) & 1 ? &snapped[l] : nullptr);
         }
     }
 #endif
     for (; i < count; ++i) {
         SnappedTriangle snapped;
-        record(i, snapTriangle(triangles[i], m_width, m_height, snapped) ? &snapped : nullptr);
+        record(triangles[i], first + i,
+               snapTriangle(triangles[i], m_width, m_height, snapped) ? &snapped : nullptr);
     }
+}
+
+bool TileBins::lanes(const ProjectedTriangle* triangles, std::size_t first, int count,
+                     const double (*raster)[8]) {
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+    if (!m_simd) {
+        return false;
+    }
+    SnappedTriangle snapped[8];
+    const unsigned ok = snapEight(triangles, raster, m_width, m_height, snapped);
+    for (int l = 0; l < count; ++l) {
+        record(triangles[l], first + std::size_t(l), (ok >> l) & 1 ? &snapped[l] : nullptr);
+    }
+    return true;
+#else
+    (void)triangles;
+    (void)first;
+    (void)count;
+    (void)raster;
+    return false;
+#endif
 }
 
 std::size_t TileBins::groupBegin(int g) const {
@@ -210,6 +261,10 @@ void TileBins::bin(tbb::task_arena& arena) {
                     continue;
                 }
                 ++binned;
+                if (r.tx0 == r.tx1 && r.ty0 == r.ty1) {
+                    ++count[r.ty0 * tilesX + r.tx0]; // one tile: the common case
+                    continue;
+                }
                 for (std::size_t ty = r.ty0; ty <= r.ty1; ++ty) {
                     for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
                         ++count[ty * tilesX + tx];
@@ -232,19 +287,34 @@ void TileBins::bin(tbb::task_arena& arena) {
     m_tileStart[tiles] = total;
     m_lists.resize(total);
     m_binned.resize(total);
+    // Bins far larger than the cache are written around it: each copy is a whole aligned line
+    // that the visibility pass reads back only after every other, so reading it in first
+    // (what a plain store does) is wasted.
+    const bool stream = total * sizeof(BinRecord) >= m_streamBytes;
     arena.execute([&] {
         tbb::parallel_for(0, m_groups, [&](int g) {
             std::uint64_t* cursor = &m_cursor[std::size_t(g) * tiles];
             for (std::size_t t = groupBegin(g), end = groupBegin(g + 1); t < end; ++t) {
                 const TileRange r = m_ranges[t];
+                if (r.tx0 == r.tx1 && r.ty0 == r.ty1) {
+                    const std::uint64_t at = cursor[r.ty0 * tilesX + r.tx0]++;
+                    m_lists[at] = std::uint32_t(t);
+                    copyRecord(m_binned[at], m_records[t], stream);
+                    continue;
+                }
                 for (std::size_t ty = r.ty0; ty <= r.ty1 && r.tx0 <= r.tx1; ++ty) {
                     for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
                         const std::uint64_t at = cursor[ty * tilesX + tx]++;
                         m_lists[at] = std::uint32_t(t);
-                        m_binned[at] = m_records[t];
+                        copyRecord(m_binned[at], m_records[t], stream);
                     }
                 }
             }
+#if defined(__AVX512F__)
+            if (stream) {
+                _mm_sfence(); // the streamed lines visible before the lists are read
+            }
+#endif
         });
     });
 }

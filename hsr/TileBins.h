@@ -64,11 +64,19 @@ public:
     // false: snap one triangle at a time even where the AVX-512 loop is compiled in (the
     // same records; for tests and timing).
     void setSimd(bool simd) { m_simd = simd; }
+    // bin() writes the tiles' record copies with streaming stores (past the cache) when they
+    // take at least this many bytes (the default: 16 MiB, far more than a core's cache); the
+    // same copies either way (for tests and timing).
+    void setStreamThreshold(std::uint64_t bytes) { m_streamBytes = bytes; }
 
     // Step 1 (ProjectedSink): sizes the records for `total` triangles; records triangles
     // [first, first + count).
     void begin(std::size_t total) override;
     void chunk(const ProjectedTriangle* triangles, std::size_t first, std::size_t count) override;
+    // The same records from the pipeline's SIMD lanes (no gathers; false with setSimd(false)
+    // or without AVX-512).
+    bool lanes(const ProjectedTriangle* triangles, std::size_t first, int count,
+               const double (*raster)[8]) override;
     // Step 2: the lists of every tile, the groups in parallel on `arena`.
     void bin(tbb::task_arena& arena);
     // Both steps on a whole array (without a pipeline run).
@@ -104,13 +112,18 @@ private:
     };
     // Triangles [first, last) of group g.
     std::size_t groupBegin(int g) const;
+    // Step 1 for one triangle, the frame's triangle `at`: its record and tile range, or "not
+    // binned" where `snapped` is null (no area or no candidate pixel) or it is transparent.
+    void record(const ProjectedTriangle& t, std::size_t at, const SnappedTriangle* snapped);
 
     int m_width = 0, m_height = 0;
     int m_tileSize = 64;
+    int m_tileShift = 6; // log2(m_tileSize), or −1 where it is not a power of two
     int m_tilesX = 0, m_tilesY = 0;
     int m_groups = 1;
     const ShadingPass* m_shading = nullptr;
     bool m_simd = true;
+    std::uint64_t m_streamBytes = std::uint64_t(16) << 20;
     std::size_t m_total = 0;
     std::vector<BinRecord> m_records;            // per triangle
     std::vector<TileRange> m_ranges;             // per triangle

@@ -1,0 +1,189 @@
+// The polygon pipeline's soup paths and its hand-over to the fast Z-buffer's bins
+// (hsr/PolygonPipeline.h, hsr/TileBins.h): the SIMD corner loads of in-order and indexed
+// soups against the scalar pipeline, and the bins filled from the pipeline's SIMD lanes
+// (ProjectedSink::lanes) against a brute-force overlap of setupCoverage's boxes (Coverage.h)
+// with every tile.
+#include "bench/Sweep.h"
+#include "core/scene/SceneLoader.h"
+#include "hsr/Coverage.h"
+#include "hsr/PolygonPipeline.h"
+#include "hsr/TileBins.h"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sightline {
+namespace {
+
+void expectSameTriangles(const PolygonPipeline& expected, const PolygonPipeline& got,
+                         const std::string& what) {
+    ASSERT_EQ(got.triangles().size(), expected.triangles().size()) << what;
+    for (std::size_t i = 0; i < got.triangles().size(); ++i) {
+        const ProjectedTriangle& e = expected.triangles()[i];
+        const ProjectedTriangle& g = got.triangles()[i];
+        ASSERT_EQ(g.source, e.source) << what << " " << i;
+        ASSERT_EQ(got.sources()[i], e.source) << what << " " << i;
+        for (int k = 0; k < 3; ++k) {
+            ASSERT_EQ(g.raster[k], e.raster[k]) << what << " " << i;
+        }
+        ASSERT_EQ(g.invZ.a, e.invZ.a) << what << " " << i;
+        ASSERT_EQ(g.invZ.b, e.invZ.b) << what << " " << i;
+        ASSERT_EQ(g.invZ.c, e.invZ.c) << what << " " << i;
+        ASSERT_EQ(g.objectId, e.objectId) << what << " " << i;
+        ASSERT_EQ(g.material, e.material) << what << " " << i;
+    }
+}
+
+// The random soup of the bench (gen:triangles:N, each triangle with vertices 3t, 3t + 1,
+// 3t + 2 of its own), and the same soup with its triangles listed back to front so the vertices
+// are no longer in triangle order (the pipeline then reads them through the index).
+Scene soupScene(long long n, bool reversed, int width, int height) {
+    Scene scene = generateNamedScene({SweepGenerator::Triangles, n}, width, height);
+    if (reversed) {
+        const auto& shape = std::get<MeshShape>(scene.objects.at(0).shape);
+        auto mesh = std::make_shared<TriangleMesh>(*shape.mesh);
+        std::reverse(mesh->triangles.begin(), mesh->triangles.end());
+        scene.objects[0].shape = MeshShape{mesh, shape.file, shape.smooth};
+    }
+    return scene;
+}
+
+// The AVX-512 classification and projection of soups (corners loaded without gathers where the
+// vertices are in triangle order, gathered through the index where not) against the scalar
+// stages: the same projected triangles bit for bit, one and two threads, the whole soup in view
+// and from close up (where the side and near planes clip, so runs of wholly inside triangles
+// are cut short: the partial batches).
+TEST(HsrPipelineSoup, SimdCornerLoadsGiveTheScalarTriangles) {
+    int cases = 0;
+    std::size_t clipped = 0;
+    for (const bool reversed : {false, true}) {
+        for (const double closeness : {1.0, 0.3}) {
+            Scene scene = soupScene(20011, reversed, 320, 180);
+            CameraDesc& desc = scene.camera;
+            desc.eye = desc.lookAt + closeness * (desc.eye - desc.lookAt);
+            const Camera camera(desc, 320, 180);
+            for (const int threads : {1, 2}) {
+                PolygonPipeline simd, scalar;
+                for (PolygonPipeline* p : {&simd, &scalar}) {
+                    p->setScene(scene, {});
+                    p->setThreads(threads);
+                }
+                EXPECT_EQ(simd.soupInOrder(), !reversed);
+                scalar.setSimd(false);
+                FrameStats a, b;
+                simd.run(camera, a);
+                scalar.run(camera, b);
+                ASSERT_GT(scalar.triangles().size(), 5000u);
+                std::size_t pieces = 0;
+                for (std::size_t i = 1; i < scalar.sources().size(); ++i) {
+                    pieces += scalar.sources()[i] == scalar.sources()[i - 1] ? 1 : 0;
+                }
+                clipped += pieces;
+                expectSameTriangles(scalar, simd,
+                                    std::string(reversed ? "indexed" : "in order") + " soup at " +
+                                        std::to_string(closeness) + ", threads " +
+                                        std::to_string(threads));
+                ++cases;
+            }
+        }
+    }
+    EXPECT_EQ(cases, 8);
+    EXPECT_GT(clipped, 100u); // fan pieces: straddling triangles cut the runs
+}
+
+// The bins a frame's pipeline fills (step 1 inside "project": from the SIMD lanes where
+// projectEight made the triangles, from the array elsewhere) list, for every tile, exactly the
+// triangles whose setupCoverage box meets it, in order, with their records; the same with the
+// scalar pipeline and snapping (setSimd(false) on both), with the copies streamed past the
+// cache (threshold 0) or not, for tile sizes that are and are not a power of two.
+TEST(HsrPipelineBins, BinsFromThePipelineListEveryTriangleOfEveryTile) {
+    const Scene bunny = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
+    const int width = 320, height = 240;
+    struct View {
+        Scene scene;
+        double closeness;
+        std::string name;
+    };
+    std::vector<View> views;
+    views.push_back({bunny, 1.0, "bunny"});
+    views.push_back({bunny, 0.08, "bunny close"});
+    views.push_back({soupScene(15000, false, width, height), 1.0, "soup"});
+    views.push_back({soupScene(15000, true, width, height), 0.3, "indexed soup close"});
+    tbb::task_arena arena(2);
+    int layouts = 0;
+    std::uint64_t checkedEntries = 0, laneTriangles = 0;
+    for (const View& view : views) {
+        CameraDesc desc = view.scene.camera;
+        desc.eye = desc.lookAt + view.closeness * (desc.eye - desc.lookAt);
+        const Camera camera(desc, width, height);
+        for (const int tileSize : {16, 50, 64}) {
+            for (const bool simd : {true, false}) {
+                for (const bool stream : {false, true}) {
+                    const std::string what = view.name + ", tile " + std::to_string(tileSize) +
+                                             (simd ? ", simd" : ", scalar") +
+                                             (stream ? ", streamed" : "");
+                    PolygonPipeline pipeline;
+                    pipeline.setScene(view.scene, {});
+                    pipeline.setThreads(2);
+                    pipeline.setSimd(simd);
+                    TileBins bins;
+                    bins.configure(width, height, tileSize, 3);
+                    bins.setSimd(simd);
+                    bins.setStreamThreshold(stream ? 0 : ~std::uint64_t(0));
+                    FrameStats stats;
+                    pipeline.run(camera, stats, &bins);
+                    bins.bin(arena);
+                    const std::vector<ProjectedTriangle>& triangles = pipeline.triangles();
+                    ASSERT_GT(triangles.size(), 1000u) << what;
+                    std::uint64_t entries = 0;
+                    for (int tile = 0; tile < bins.tileCount(); ++tile) {
+                        const int x0 = (tile % bins.tilesX()) * tileSize;
+                        const int y0 = (tile / bins.tilesX()) * tileSize;
+                        const int x1 = std::min(width, x0 + tileSize);
+                        const int y1 = std::min(height, y0 + tileSize);
+                        std::vector<std::uint32_t> expected;
+                        for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+                            TriangleCoverage c;
+                            if (setupCoverage(triangles[t], width, height, c) && c.x0 < x1 &&
+                                c.x1 > x0 && c.y0 < y1 && c.y1 > y0) {
+                                expected.push_back(t);
+                            }
+                        }
+                        const std::span<const std::uint32_t> got = bins.list(tile);
+                        ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), expected)
+                            << what << ", tile " << tile;
+                        const std::span<const BinRecord> copies = bins.binned(tile);
+                        ASSERT_EQ(copies.size(), got.size());
+                        for (std::size_t k = 0; k < got.size(); ++k) {
+                            const std::uint32_t t = got[k];
+                            SnappedTriangle s;
+                            ASSERT_TRUE(snapTriangle(triangles[t], width, height, s)) << what;
+                            ASSERT_EQ(std::memcmp(&copies[k].snapped, &s, sizeof s), 0)
+                                << what << ", triangle " << t;
+                            ASSERT_EQ(copies[k].invZ.a, triangles[t].invZ.a) << what;
+                            ASSERT_EQ(copies[k].invZ.b, triangles[t].invZ.b) << what;
+                            ASSERT_EQ(copies[k].invZ.c, triangles[t].invZ.c) << what;
+                        }
+                        entries += got.size();
+                    }
+                    EXPECT_EQ(bins.entries(), entries) << what;
+                    checkedEntries += entries;
+                    laneTriangles += simd ? triangles.size() : 0;
+                    ++layouts;
+                }
+            }
+        }
+    }
+    EXPECT_EQ(layouts, 48);
+    EXPECT_GT(checkedEntries, 100000u);
+    EXPECT_GT(laneTriangles, 50000u);
+}
+
+} // namespace
+} // namespace sightline
