@@ -80,9 +80,11 @@ namespace {
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
 // GCC 12's AVX-512 headers fill the unused source of the unmasked intrinsics with a
-// self-initialised "undefined" vector, which -Wmaybe-uninitialized reports once inlined.
+// self-initialised "undefined" vector, which -Wmaybe-uninitialized (or -Wuninitialized, as
+// inlined into TileBins::lanes) reports.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 // snapTriangle for triangles t[0..8) with AVX-512, the same integers: out[lane] and whether
 // the lane has area and a candidate pixel (bit lane of the result). The raster coordinates are
 // gathered from t, or, where `lanes` is given, loaded from it (ProjectedSink::lanes' layout).
@@ -164,23 +166,6 @@ unsigned snapEight(const ProjectedTriangle* t, const double (*lanes)[8], int wid
 }
 #pragma GCC diagnostic pop
 #endif
-
-} // namespace
-
-namespace {
-
-void copyRecord(BinRecord& to, const BinRecord& from, bool stream) {
-#if defined(__AVX512F__)
-    if (stream) {
-        _mm512_stream_si512(reinterpret_cast<__m512i*>(&to),
-                            _mm512_load_si512(reinterpret_cast<const __m512i*>(&from)));
-        return;
-    }
-#else
-    (void)stream;
-#endif
-    to = from;
-}
 
 } // namespace
 
@@ -287,10 +272,6 @@ void TileBins::bin(tbb::task_arena& arena) {
     m_tileStart[tiles] = total;
     m_lists.resize(total);
     m_binned.resize(total);
-    // Bins far larger than the cache are written around it: each copy is a whole aligned line
-    // that the visibility pass reads back only after every other, so reading it in first
-    // (what a plain store does) is wasted.
-    const bool stream = total * sizeof(BinRecord) >= m_streamBytes;
     arena.execute([&] {
         tbb::parallel_for(0, m_groups, [&](int g) {
             std::uint64_t* cursor = &m_cursor[std::size_t(g) * tiles];
@@ -299,22 +280,17 @@ void TileBins::bin(tbb::task_arena& arena) {
                 if (r.tx0 == r.tx1 && r.ty0 == r.ty1) {
                     const std::uint64_t at = cursor[r.ty0 * tilesX + r.tx0]++;
                     m_lists[at] = std::uint32_t(t);
-                    copyRecord(m_binned[at], m_records[t], stream);
+                    m_binned[at] = m_records[t];
                     continue;
                 }
                 for (std::size_t ty = r.ty0; ty <= r.ty1 && r.tx0 <= r.tx1; ++ty) {
                     for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
                         const std::uint64_t at = cursor[ty * tilesX + tx]++;
                         m_lists[at] = std::uint32_t(t);
-                        copyRecord(m_binned[at], m_records[t], stream);
+                        m_binned[at] = m_records[t];
                     }
                 }
             }
-#if defined(__AVX512F__)
-            if (stream) {
-                _mm_sfence(); // the streamed lines visible before the lists are read
-            }
-#endif
         });
     });
 }

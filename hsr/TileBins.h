@@ -64,10 +64,6 @@ public:
     // false: snap one triangle at a time even where the AVX-512 loop is compiled in (the
     // same records; for tests and timing).
     void setSimd(bool simd) { m_simd = simd; }
-    // bin() writes the tiles' record copies with streaming stores (past the cache) when they
-    // take at least this many bytes (the default: 16 MiB, far more than a core's cache); the
-    // same copies either way (for tests and timing).
-    void setStreamThreshold(std::uint64_t bytes) { m_streamBytes = bytes; }
 
     // Step 1 (ProjectedSink): sizes the records for `total` triangles; records triangles
     // [first, first + count).
@@ -123,7 +119,6 @@ private:
     int m_groups = 1;
     const ShadingPass* m_shading = nullptr;
     bool m_simd = true;
-    std::uint64_t m_streamBytes = std::uint64_t(16) << 20;
     std::size_t m_total = 0;
     std::vector<BinRecord> m_records;            // per triangle
     std::vector<TileRange> m_ranges;             // per triangle

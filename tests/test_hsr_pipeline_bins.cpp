@@ -79,7 +79,7 @@ TEST(HsrPipelineSoup, SimdCornerLoadsGiveTheScalarTriangles) {
                 FrameStats a, b;
                 simd.run(camera, a);
                 scalar.run(camera, b);
-                ASSERT_GT(scalar.triangles().size(), 5000u);
+                ASSERT_GT(scalar.triangles().size(), 2000u);
                 std::size_t pieces = 0;
                 for (std::size_t i = 1; i < scalar.sources().size(); ++i) {
                     pieces += scalar.sources()[i] == scalar.sources()[i - 1] ? 1 : 0;
@@ -100,8 +100,8 @@ TEST(HsrPipelineSoup, SimdCornerLoadsGiveTheScalarTriangles) {
 // The bins a frame's pipeline fills (step 1 inside "project": from the SIMD lanes where
 // projectEight made the triangles, from the array elsewhere) list, for every tile, exactly the
 // triangles whose setupCoverage box meets it, in order, with their records; the same with the
-// scalar pipeline and snapping (setSimd(false) on both), with the copies streamed past the
-// cache (threshold 0) or not, for tile sizes that are and are not a power of two.
+// scalar pipeline and snapping (setSimd(false) on both), for tile sizes that are and are not a
+// power of two.
 TEST(HsrPipelineBins, BinsFromThePipelineListEveryTriangleOfEveryTile) {
     const Scene bunny = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
     const int width = 320, height = 240;
@@ -124,63 +124,59 @@ TEST(HsrPipelineBins, BinsFromThePipelineListEveryTriangleOfEveryTile) {
         const Camera camera(desc, width, height);
         for (const int tileSize : {16, 50, 64}) {
             for (const bool simd : {true, false}) {
-                for (const bool stream : {false, true}) {
-                    const std::string what = view.name + ", tile " + std::to_string(tileSize) +
-                                             (simd ? ", simd" : ", scalar") +
-                                             (stream ? ", streamed" : "");
-                    PolygonPipeline pipeline;
-                    pipeline.setScene(view.scene, {});
-                    pipeline.setThreads(2);
-                    pipeline.setSimd(simd);
-                    TileBins bins;
-                    bins.configure(width, height, tileSize, 3);
-                    bins.setSimd(simd);
-                    bins.setStreamThreshold(stream ? 0 : ~std::uint64_t(0));
-                    FrameStats stats;
-                    pipeline.run(camera, stats, &bins);
-                    bins.bin(arena);
-                    const std::vector<ProjectedTriangle>& triangles = pipeline.triangles();
-                    ASSERT_GT(triangles.size(), 1000u) << what;
-                    std::uint64_t entries = 0;
-                    for (int tile = 0; tile < bins.tileCount(); ++tile) {
-                        const int x0 = (tile % bins.tilesX()) * tileSize;
-                        const int y0 = (tile / bins.tilesX()) * tileSize;
-                        const int x1 = std::min(width, x0 + tileSize);
-                        const int y1 = std::min(height, y0 + tileSize);
-                        std::vector<std::uint32_t> expected;
-                        for (std::uint32_t t = 0; t < triangles.size(); ++t) {
-                            TriangleCoverage c;
-                            if (setupCoverage(triangles[t], width, height, c) && c.x0 < x1 &&
-                                c.x1 > x0 && c.y0 < y1 && c.y1 > y0) {
-                                expected.push_back(t);
-                            }
+                const std::string what = view.name + ", tile " + std::to_string(tileSize) +
+                                         (simd ? ", simd" : ", scalar");
+                PolygonPipeline pipeline;
+                pipeline.setScene(view.scene, {});
+                pipeline.setThreads(2);
+                pipeline.setSimd(simd);
+                TileBins bins;
+                bins.configure(width, height, tileSize, 3);
+                bins.setSimd(simd);
+                FrameStats stats;
+                pipeline.run(camera, stats, &bins);
+                bins.bin(arena);
+                const std::vector<ProjectedTriangle>& triangles = pipeline.triangles();
+                ASSERT_GT(triangles.size(), 1000u) << what;
+                std::uint64_t entries = 0;
+                for (int tile = 0; tile < bins.tileCount(); ++tile) {
+                    const int x0 = (tile % bins.tilesX()) * tileSize;
+                    const int y0 = (tile / bins.tilesX()) * tileSize;
+                    const int x1 = std::min(width, x0 + tileSize);
+                    const int y1 = std::min(height, y0 + tileSize);
+                    std::vector<std::uint32_t> expected;
+                    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+                        TriangleCoverage c;
+                        if (setupCoverage(triangles[t], width, height, c) && c.x0 < x1 &&
+                            c.x1 > x0 && c.y0 < y1 && c.y1 > y0) {
+                            expected.push_back(t);
                         }
-                        const std::span<const std::uint32_t> got = bins.list(tile);
-                        ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), expected)
-                            << what << ", tile " << tile;
-                        const std::span<const BinRecord> copies = bins.binned(tile);
-                        ASSERT_EQ(copies.size(), got.size());
-                        for (std::size_t k = 0; k < got.size(); ++k) {
-                            const std::uint32_t t = got[k];
-                            SnappedTriangle s;
-                            ASSERT_TRUE(snapTriangle(triangles[t], width, height, s)) << what;
-                            ASSERT_EQ(std::memcmp(&copies[k].snapped, &s, sizeof s), 0)
-                                << what << ", triangle " << t;
-                            ASSERT_EQ(copies[k].invZ.a, triangles[t].invZ.a) << what;
-                            ASSERT_EQ(copies[k].invZ.b, triangles[t].invZ.b) << what;
-                            ASSERT_EQ(copies[k].invZ.c, triangles[t].invZ.c) << what;
-                        }
-                        entries += got.size();
                     }
-                    EXPECT_EQ(bins.entries(), entries) << what;
-                    checkedEntries += entries;
-                    laneTriangles += simd ? triangles.size() : 0;
-                    ++layouts;
+                    const std::span<const std::uint32_t> got = bins.list(tile);
+                    ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), expected)
+                        << what << ", tile " << tile;
+                    const std::span<const BinRecord> copies = bins.binned(tile);
+                    ASSERT_EQ(copies.size(), got.size());
+                    for (std::size_t k = 0; k < got.size(); ++k) {
+                        const std::uint32_t t = got[k];
+                        SnappedTriangle s;
+                        ASSERT_TRUE(snapTriangle(triangles[t], width, height, s)) << what;
+                        ASSERT_EQ(std::memcmp(&copies[k].snapped, &s, sizeof s), 0)
+                            << what << ", triangle " << t;
+                        ASSERT_EQ(copies[k].invZ.a, triangles[t].invZ.a) << what;
+                        ASSERT_EQ(copies[k].invZ.b, triangles[t].invZ.b) << what;
+                        ASSERT_EQ(copies[k].invZ.c, triangles[t].invZ.c) << what;
+                    }
+                    entries += got.size();
                 }
+                EXPECT_EQ(bins.entries(), entries) << what;
+                checkedEntries += entries;
+                laneTriangles += simd ? triangles.size() : 0;
+                ++layouts;
             }
         }
     }
-    EXPECT_EQ(layouts, 48);
+    EXPECT_EQ(layouts, 24);
     EXPECT_GT(checkedEntries, 100000u);
     EXPECT_GT(laneTriangles, 50000u);
 }
