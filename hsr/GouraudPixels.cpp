@@ -6,6 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace sightline {
 
@@ -89,13 +94,49 @@ GouraudTriangle gouraudTriangle(const SceneTriangle& t, const Vec3d& origin, con
 
 namespace {
 
-// The row loop for one choice of optional planes, so the choice costs nothing per pixel: without
-// the normal plane the interpolated normal (a normalisation per pixel on smooth surfaces) is
-// not computed at all.
+// One pixel of the row loop. Returns false (writing nothing) where the record is kExact.
 template <bool kNormals, bool kObjects>
-int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
-             const std::uint32_t* sources, const GouraudTriangle* records, const Vec3f& background,
-             Framebuffer& target) {
+inline bool shadePixel(int x, float fy, std::uint32_t t, const float* depths,
+                       const std::uint32_t* sources, const GouraudTriangle* records,
+                       const Vec4f& miss, Vec4f* rgba, float* zs, Vec3f* normals,
+                       std::uint32_t* objects) {
+    const GouraudTriangle* g = t == VisibilityBuffer::kNone ? nullptr : &records[sources[t]];
+    if (g == nullptr || g->objectId == 0) {
+        rgba[x] = miss;
+        zs[x] = kInfinity;
+        if constexpr (kNormals) {
+            normals[x] = Vec3f(0);
+        }
+        if constexpr (kObjects) {
+            objects[x] = 0;
+        }
+        return true;
+    }
+    if (g->flags & GouraudTriangle::kExact) {
+        return false;
+    }
+    const float z = depths[x];
+    const float u = float(x) - g->refX, v = fy - g->refY;
+    rgba[x] = Vec4f(z * gouraudMix(g->colorA.x, g->colorB.x, g->colorC.x, u, v),
+                    z * gouraudMix(g->colorA.y, g->colorB.y, g->colorC.y, u, v),
+                    z * gouraudMix(g->colorA.z, g->colorB.z, g->colorC.z, u, v), 1.0f);
+    zs[x] = z;
+    if constexpr (kNormals) {
+        normals[x] = gouraudNormal(*g, u, v);
+    }
+    if constexpr (kObjects) {
+        objects[x] = g->objectId;
+    }
+    return true;
+}
+
+// The scalar row loop for one choice of optional planes, so the choice costs nothing per pixel:
+// without the normal plane the interpolated normal (a normalisation per pixel on smooth
+// surfaces) is not computed at all.
+template <bool kNormals, bool kObjects>
+int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
+                   const std::uint32_t* sources, const GouraudTriangle* records,
+                   const Vec3f& background, Framebuffer& target) {
     const std::size_t row = target.index(0, y);
     Vec4f* rgba = target.rgbaPlane().data() + row;
     float* zs = target.depthPlane().data() + row;
@@ -117,35 +158,194 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
                 }
             }
         }
-        const std::uint32_t t = ids[x];
-        const GouraudTriangle* g = t == VisibilityBuffer::kNone ? nullptr : &records[sources[t]];
-        if (g == nullptr || g->objectId == 0) {
-            rgba[x] = miss;
-            zs[x] = kInfinity;
-            if constexpr (kNormals) {
-                normals[x] = Vec3f(0);
-            }
-            if constexpr (kObjects) {
-                objects[x] = 0;
-            }
-            continue;
-        }
-        if (g->flags & GouraudTriangle::kExact) {
+        if (!shadePixel<kNormals, kObjects>(x, fy, ids[x], depths, sources, records, miss, rgba, zs,
+                                            normals, objects)) {
             return x;
-        }
-        const float z = depths[x];
-        const float u = float(x) - g->refX, v = fy - g->refY;
-        rgba[x] = Vec4f(z * (g->colorA + u * g->colorB + v * g->colorC), 1.0f);
-        zs[x] = z;
-        if constexpr (kNormals) {
-            normals[x] = gouraudNormal(*g, u, v);
-        }
-        if constexpr (kObjects) {
-            objects[x] = g->objectId;
         }
     }
     return x1;
 }
+
+#if defined(__AVX512F__)
+
+// The float at byte `offset` of the 16 lanes' records (index: record · 32 floats), 0 in the
+// lanes off `mask`.
+inline __m512 gatherField(__mmask16 mask, __m512i index, const GouraudTriangle* records,
+                          std::size_t offset) {
+    const float* base = reinterpret_cast<const float*>(records) + offset / sizeof(float);
+    return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), mask, index, base, 4);
+}
+
+inline __m512 mix16(__m512 a, __m512 b, __m512 c, __m512 u, __m512 v) {
+    return _mm512_fmadd_ps(v, c, _mm512_fmadd_ps(u, b, a));
+}
+
+inline __m512 dot16(__m512 ax, __m512 ay, __m512 az, __m512 bx, __m512 by, __m512 bz) {
+    return _mm512_fmadd_ps(az, bz, _mm512_fmadd_ps(ay, by, _mm512_mul_ps(ax, bx)));
+}
+
+// Writes 16 pixels' (r, g, b, a) planes as 16 consecutive Vec4f: pairs (r, g) and (b, a)
+// interleaved, then the pairs of four pixels at a time.
+inline void storeRgba(float* out, __m512 r, __m512 g, __m512 b, __m512 a) {
+    const __m512i lo = _mm512_setr_epi32(0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+    const __m512i hi = _mm512_add_epi32(lo, _mm512_set1_epi32(8));
+    const __m512i quad0 = _mm512_setr_epi32(0, 1, 16, 17, 2, 3, 18, 19, 4, 5, 20, 21, 6, 7, 22, 23);
+    const __m512i quad1 = _mm512_add_epi32(quad0, _mm512_set1_epi32(8));
+    const __m512 rgLo = _mm512_permutex2var_ps(r, lo, g), rgHi = _mm512_permutex2var_ps(r, hi, g);
+    const __m512 baLo = _mm512_permutex2var_ps(b, lo, a), baHi = _mm512_permutex2var_ps(b, hi, a);
+    _mm512_storeu_ps(out, _mm512_permutex2var_ps(rgLo, quad0, baLo));
+    _mm512_storeu_ps(out + 16, _mm512_permutex2var_ps(rgLo, quad1, baLo));
+    _mm512_storeu_ps(out + 32, _mm512_permutex2var_ps(rgHi, quad0, baHi));
+    _mm512_storeu_ps(out + 48, _mm512_permutex2var_ps(rgHi, quad1, baHi));
+}
+
+// Writes 16 pixels' (x, y, z) planes as 16 consecutive Vec3f: float k of the 48 is channel
+// k mod 3 of pixel k / 3.
+inline void storeVec3(float* out, __m512 x, __m512 y, __m512 z) {
+    alignas(64) static constexpr std::int32_t kIndex[3][16] = {
+        {0, 16, 0, 1, 17, 1, 2, 18, 2, 3, 19, 3, 4, 20, 4, 5},
+        {21, 5, 6, 22, 6, 7, 23, 7, 8, 24, 8, 9, 25, 9, 10, 26},
+        {10, 11, 27, 11, 12, 28, 12, 13, 29, 13, 14, 30, 14, 15, 31, 15}};
+    // The lanes that take z (channel 2): k mod 3 == 2 for k = 16·part + lane.
+    constexpr __mmask16 kZ[3] = {0x4924, 0x2492, 0x9249};
+    for (int part = 0; part < 3; ++part) {
+        const __m512i index = _mm512_load_si512(kIndex[part]);
+        const __m512 xy = _mm512_permutex2var_ps(x, index, y);
+        _mm512_storeu_ps(out + 16 * part, _mm512_mask_permutexvar_ps(xy, kZ[part], index, z));
+    }
+}
+
+// The row loop, 16 pixels at a time: see shadeGouraudRow.
+template <bool kNormals, bool kObjects>
+int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
+             const std::uint32_t* sources, const GouraudTriangle* records, const Vec3f& background,
+             Framebuffer& target) {
+    const std::size_t row = target.index(0, y);
+    float* rgba = &target.rgbaPlane()[row].x;
+    float* zs = target.depthPlane().data() + row;
+    float* normals = kNormals ? &target.normalPlane()[row].x : nullptr;
+    std::uint32_t* objects = kObjects ? target.objectIdPlane().data() + row : nullptr;
+    const __m512i none = _mm512_set1_epi32(int(VisibilityBuffer::kNone));
+    const __m512i exact = _mm512_set1_epi32(int(GouraudTriangle::kExact));
+    const __m512i constantNormal = _mm512_set1_epi32(int(GouraudTriangle::kConstantNormal));
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    // Records are 32 floats: a gather's signed 32-bit float offset holds 2^26 of them.
+    const __m512i maxRecord = _mm512_set1_epi32((1 << 26) - 1);
+    const __m512 missR = _mm512_set1_ps(background.x), missG = _mm512_set1_ps(background.y),
+                 missB = _mm512_set1_ps(background.z);
+    const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
+    const __m512 infinity = _mm512_set1_ps(kInfinity);
+    const __m512 fy = _mm512_set1_ps(float(y));
+    int x = x0;
+    for (; x + 16 <= x1; x += 16) {
+        const __m512i id = _mm512_loadu_si512(ids + x);
+        const __mmask16 some = _mm512_cmpneq_epu32_mask(id, none);
+        const __m512i source =
+            _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), some, id, sources, 4);
+        if (_mm512_mask_cmpgt_epu32_mask(some, source, maxRecord) != 0) {
+            break; // the scalar loop takes the rest of the row
+        }
+        const __m512i index = _mm512_maskz_slli_epi32(__mmask16(0xFFFF), source, 5);
+        const __m512i objectId = _mm512_castps_si512(
+            gatherField(some, index, records, offsetof(GouraudTriangle, objectId)));
+        const __mmask16 hit = _mm512_mask_test_epi32_mask(some, objectId, objectId);
+        const __m512i flags =
+            _mm512_castps_si512(gatherField(hit, index, records, offsetof(GouraudTriangle, flags)));
+        if (_mm512_mask_test_epi32_mask(hit, flags, exact) != 0) {
+            // The scalar loop up to the kExact pixel, which it hands back.
+            const int end = shadeRowScalar<kNormals, kObjects>(y, x, x + 16, ids, depths, sources,
+                                                               records, background, target);
+            if (end < x + 16) {
+                return end;
+            }
+            continue;
+        }
+        const __m512 z = _mm512_loadu_ps(depths + x);
+        const __m512 fx = _mm512_maskz_cvtepi32_ps(__mmask16(0xFFFF),
+                                                   _mm512_add_epi32(_mm512_set1_epi32(x), lane));
+        const __m512 u =
+            _mm512_sub_ps(fx, gatherField(hit, index, records, offsetof(GouraudTriangle, refX)));
+        const __m512 v =
+            _mm512_sub_ps(fy, gatherField(hit, index, records, offsetof(GouraudTriangle, refY)));
+        __m512 channel[3];
+        for (int c = 0; c < 3; ++c) {
+            const std::size_t at = sizeof(float) * std::size_t(c);
+            const __m512 a =
+                gatherField(hit, index, records, offsetof(GouraudTriangle, colorA) + at);
+            const __m512 b =
+                gatherField(hit, index, records, offsetof(GouraudTriangle, colorB) + at);
+            const __m512 cc =
+                gatherField(hit, index, records, offsetof(GouraudTriangle, colorC) + at);
+            channel[c] = _mm512_mul_ps(z, mix16(a, b, cc, u, v));
+        }
+        storeRgba(rgba + 4 * x, _mm512_mask_blend_ps(hit, missR, channel[0]),
+                  _mm512_mask_blend_ps(hit, missG, channel[1]),
+                  _mm512_mask_blend_ps(hit, missB, channel[2]),
+                  _mm512_mask_blend_ps(hit, zero, one));
+        _mm512_storeu_ps(zs + x, _mm512_mask_blend_ps(hit, infinity, z));
+        if constexpr (kObjects) {
+            _mm512_storeu_si512(objects + x, _mm512_maskz_mov_epi32(hit, objectId));
+        }
+        if constexpr (kNormals) {
+            // (The masked intrinsics here and above: the unmasked ones trip g++ 12's
+            // -Wmaybe-uninitialized.)
+            // gouraudNormal per lane: normalA where it is constant; else the mix, normalised
+            // and faced, or the geometric normal where its length is 0 or not finite.
+            const __mmask16 constant = _mm512_mask_test_epi32_mask(hit, flags, constantNormal);
+            const __mmask16 smooth = hit & ~constant;
+            __m512 n[3], g[3] = {zero, zero, zero};
+            for (int c = 0; c < 3; ++c) {
+                const std::size_t at = sizeof(float) * std::size_t(c);
+                n[c] = gatherField(hit, index, records, offsetof(GouraudTriangle, normalA) + at);
+                if (smooth != 0) {
+                    const __m512 b = gatherField(smooth, index, records,
+                                                 offsetof(GouraudTriangle, normalB) + at);
+                    const __m512 cc = gatherField(smooth, index, records,
+                                                  offsetof(GouraudTriangle, normalC) + at);
+                    g[c] = gatherField(smooth, index, records,
+                                       offsetof(GouraudTriangle, geometric) + at);
+                    n[c] = _mm512_mask_mov_ps(n[c], smooth, mix16(n[c], b, cc, u, v));
+                }
+            }
+            if (smooth != 0) {
+                const __m512 len2 = dot16(n[0], n[1], n[2], n[0], n[1], n[2]);
+                const __mmask16 valid = _mm512_mask_cmp_ps_mask(smooth, len2, zero, _CMP_GT_OQ) &
+                                        _mm512_cmp_ps_mask(len2, infinity, _CMP_LT_OQ);
+                const __m512 inverse = _mm512_div_ps(one, _mm512_maskz_sqrt_ps(smooth, len2));
+                __m512 unit[3];
+                for (int c = 0; c < 3; ++c) {
+                    unit[c] = _mm512_mul_ps(n[c], inverse);
+                }
+                const __mmask16 flip =
+                    valid & _mm512_cmp_ps_mask(dot16(unit[0], unit[1], unit[2], g[0], g[1], g[2]),
+                                               zero, _CMP_LT_OQ);
+                // −unit by its sign bit, as the scalar negation (0 − unit would turn −0 into +0).
+                const __m512i sign = _mm512_set1_epi32(std::int32_t(0x80000000u));
+                for (int c = 0; c < 3; ++c) {
+                    const __m512 faced = _mm512_castsi512_ps(_mm512_mask_xor_epi32(
+                        _mm512_castps_si512(unit[c]), flip, _mm512_castps_si512(unit[c]), sign));
+                    n[c] = _mm512_mask_mov_ps(n[c], smooth, g[c]);
+                    n[c] = _mm512_mask_mov_ps(n[c], valid, faced);
+                }
+            }
+            storeVec3(normals + 3 * x, n[0], n[1], n[2]);
+        }
+    }
+    return shadeRowScalar<kNormals, kObjects>(y, x, x1, ids, depths, sources, records, background,
+                                              target);
+}
+
+#else
+
+template <bool kNormals, bool kObjects>
+int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
+             const std::uint32_t* sources, const GouraudTriangle* records, const Vec3f& background,
+             Framebuffer& target) {
+    return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, sources, records, background,
+                                              target);
+}
+
+#endif
 
 } // namespace
 
@@ -163,6 +363,26 @@ int shadeGouraudRow(int y, int x0, int x1, const std::uint32_t* ids, const float
         return shadeRow<false, true>(y, x0, x1, ids, depths, sources, records, background, target);
     }
     return shadeRow<false, false>(y, x0, x1, ids, depths, sources, records, background, target);
+}
+
+int shadeGouraudRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
+                          const std::uint32_t* sources, const GouraudTriangle* records,
+                          const Vec3f& background, Framebuffer& target) {
+    const FramebufferPlanes& planes = target.planes();
+    if (planes.normal && planes.objectId) {
+        return shadeRowScalar<true, true>(y, x0, x1, ids, depths, sources, records, background,
+                                          target);
+    }
+    if (planes.normal) {
+        return shadeRowScalar<true, false>(y, x0, x1, ids, depths, sources, records, background,
+                                           target);
+    }
+    if (planes.objectId) {
+        return shadeRowScalar<false, true>(y, x0, x1, ids, depths, sources, records, background,
+                                           target);
+    }
+    return shadeRowScalar<false, false>(y, x0, x1, ids, depths, sources, records, background,
+                                        target);
 }
 
 } // namespace sightline

@@ -61,6 +61,18 @@ GouraudTriangle gouraudTriangle(const SceneTriangle& t, const Vec3d& origin, con
                                 const Vec3d& g2, const Vec3f colors[3], const FilmMapping& film,
                                 double nearDistance);
 
+// The operations of the pixel loop, written with explicit fused multiply-adds where g++
+// contracted the plain expressions before (read from the disassembly of the Release build), so
+// the scalar loop, the AVX-512 loop and a build without contraction all get the same bits.
+// The mix A + B·u + C·v of one channel: (A + B·u) fused, then + C·v fused.
+inline float gouraudMix(float a, float b, float c, float u, float v) {
+    return std::fma(v, c, std::fma(u, b, a));
+}
+// glm::dot as g++ contracted it: x·x' rounded, then y·y' and z·z' fused in turn.
+inline float gouraudDot(const Vec3f& a, const Vec3f& b) {
+    return std::fma(a.z, b.z, std::fma(a.y, b.y, a.x * b.x));
+}
+
 // The shading normal of the record at (u, v): the interpolated vertex normal, unit, on the
 // geometric normal's side (core's faceNormals); the geometric one where the interpolation is
 // zero.
@@ -68,21 +80,31 @@ inline Vec3f gouraudNormal(const GouraudTriangle& g, float u, float v) {
     if (g.flags & GouraudTriangle::kConstantNormal) {
         return g.normalA;
     }
-    const Vec3f n = g.normalA + u * g.normalB + v * g.normalC;
-    const float len2 = glm::dot(n, n);
+    const Vec3f n(gouraudMix(g.normalA.x, g.normalB.x, g.normalC.x, u, v),
+                  gouraudMix(g.normalA.y, g.normalB.y, g.normalC.y, u, v),
+                  gouraudMix(g.normalA.z, g.normalB.z, g.normalC.z, u, v));
+    const float len2 = gouraudDot(n, n);
     if (!(len2 > 0.0f) || !std::isfinite(len2)) {
         return g.geometric;
     }
     const Vec3f unit = n * (1.0f / std::sqrt(len2));
-    return glm::dot(unit, g.geometric) < 0.0f ? -unit : unit;
+    return gouraudDot(unit, g.geometric) < 0.0f ? -unit : unit;
 }
 
 // Row y, pixels [x0, x1) of the Gouraud image: `ids` and `depths` the visibility buffer's row,
 // `sources` projected → scene triangle, `records` per scene triangle (only the shown ones are
 // read). Returns the first pixel it could not shade (a kExact record) or x1; the caller
 // shades that pixel otherwise and calls again from the next one.
+// With AVX-512, 16 pixels at a time (the record fields gathered, the planes written with
+// permutes), each lane doing the scalar loop's very operations; a block with a kExact record or
+// a scene triangle index of 2^26 or more (beyond the gathers' 32-bit offsets) is left to the
+// scalar loop.
 int shadeGouraudRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
                     const std::uint32_t* sources, const GouraudTriangle* records,
                     const Vec3f& background, Framebuffer& target);
+// The scalar loop alone, the same contract: the reference the SIMD loop must equal bit for bit.
+int shadeGouraudRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
+                          const std::uint32_t* sources, const GouraudTriangle* records,
+                          const Vec3f& background, Framebuffer& target);
 
 } // namespace sightline

@@ -24,6 +24,9 @@ struct ShadingOptions {
     // Unset (the default): t = transmit everywhere, the ray tracer's non-refractive limit.
     std::optional<double> transparencyPower; // p > 0
     double transparencyMin = 0;              // t_min, clamped to [0, transmit]
+    // gouraud: light each mesh vertex once per frame for all its triangles (the same image;
+    // hsr/SharedVertexColors.h); false: once per triangle corner (for tests and timing).
+    bool sharedVertexColors = true;
 };
 
 // "flat", "gouraud", "phong"; nullopt for anything else.

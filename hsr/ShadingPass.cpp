@@ -37,7 +37,7 @@ void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
 std::uint64_t ShadingPass::bytes() const {
     return m_frames.capacity() * sizeof(BarycentricFrame) +
            m_gouraud.capacity() * sizeof(GouraudTriangle) + m_transparentTriangle.capacity() +
-           m_shown.capacity() + m_transparency.bytes() +
+           m_shown.capacity() + m_transparency.bytes() + m_sharedColors.bytes() +
            (m_options.shadows ? m_shadowMap.bytes() : 0);
 }
 
@@ -79,6 +79,10 @@ void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
         m_transparentTriangle[t] = m_transparentMaterial[std::size_t(triangles[t].material)];
         m_anyTransparent = m_anyTransparent || m_transparentTriangle[t] != 0;
     }
+    // The shadow map's bias takes each triangle's geometric normal: no sharing with shadows.
+    m_sharedColors.prepare(triangles, m_shading,
+                           m_options.mode == ShadingMode::Gouraud && !m_options.shadows &&
+                               m_options.sharedVertexColors);
 }
 
 float ShadingPass::transmission(const ShadingMaterial& m, const Vec3f& normal,
@@ -186,6 +190,31 @@ void ShadingPass::markShown(const PolygonPipeline& pipeline, const VisibilityBuf
     m_tiles->run(visible.width(), visible.height(), std::cref(body));
 }
 
+namespace {
+
+// f(t) for the triangles t in [begin, end) whose `shown` flag is set.
+template <class F>
+void forEachShown(const std::uint8_t* shown, int begin, int end, const F& f) {
+    int t = begin;
+#if defined(__AVX512BW__)
+    // 64 flags at a time, then only the set ones: in a dense scene a shown triangle's
+    // neighbours are shown or not at random, which a branch per triangle mispredicts.
+    for (; t + 64 <= end; t += 64) {
+        const __m512i flags = _mm512_loadu_si512(shown + t);
+        for (__mmask64 set = _mm512_test_epi8_mask(flags, flags); set != 0; set &= set - 1) {
+            f(t + __builtin_ctzll(set));
+        }
+    }
+#endif
+    for (; t < end; ++t) {
+        if (shown[t] != 0) {
+            f(t);
+        }
+    }
+}
+
+} // namespace
+
 void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& stats) {
     // #38: the model at each vertex of each triangle, with that vertex's normal, seen from the
     // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel),
@@ -197,6 +226,23 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
     std::atomic<std::uint64_t> lookups{0}, blocked{0};
     const int count = int(triangles.size());
     const std::uint8_t* shown = m_shown.data();
+    const bool shared = m_sharedColors.active();
+    if (shared) {
+        // The vertices of the shown triangles, each lit once (hsr/SharedVertexColors.h).
+        m_sharedColors.beginFrame();
+        const auto mark = [&](const Tile& tile) {
+            forEachShown(shown, tile.x0, tile.x1,
+                         [&](int t) { m_sharedColors.mark(std::uint32_t(t)); });
+        };
+        m_vertexTiles->run(count, 1, std::cref(mark));
+        std::atomic<std::uint64_t> lit{0};
+        const auto light = [&](const Tile& tile) {
+            lit += m_sharedColors.light(std::uint32_t(tile.x0), std::uint32_t(tile.x1), eye,
+                                        m_shading);
+        };
+        m_vertexTiles->run(int(m_sharedColors.vertexCount()), 1, std::cref(light));
+        stats.addCount("shared vertices lit", lit);
+    }
     // std::cref: a std::function holding a reference_wrapper does not allocate.
     const auto body = [&](const Tile& tile) {
         std::uint64_t tileLookups = 0, tileBlocked = 0;
@@ -208,7 +254,10 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                 const Vec3d p(tri.position[k]);
                 const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
                 const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
-                color[k] = illuminate(m, p, n, -dir, tileLookups, tileBlocked);
+                if (!shared ||
+                    !m_sharedColors.cornerColor(std::uint32_t(t), k, n, m_shading, color[k])) {
+                    color[k] = illuminate(m, p, n, -dir, tileLookups, tileBlocked);
+                }
             }
             // The gradients again rather than read from m_frames: in a large scene the
             // 160-byte frames are cache misses, the arithmetic is not.
@@ -223,22 +272,7 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
             }
             m_gouraud[std::size_t(t)] = g;
         };
-        int t = tile.x0;
-#if defined(__AVX512BW__)
-        // 64 flags at a time, then only the set ones: in a dense scene a shown triangle's
-        // neighbours are shown or not at random, which a branch per triangle mispredicts.
-        for (; t + 64 <= tile.x1; t += 64) {
-            const __m512i flags = _mm512_loadu_si512(shown + t);
-            for (__mmask64 set = _mm512_test_epi8_mask(flags, flags); set != 0; set &= set - 1) {
-                one(t + __builtin_ctzll(set));
-            }
-        }
-#endif
-        for (; t < tile.x1; ++t) {
-            if (shown[t] != 0) {
-                one(t);
-            }
-        }
+        forEachShown(shown, tile.x0, tile.x1, one);
         lookups += tileLookups;
         blocked += tileBlocked;
     };

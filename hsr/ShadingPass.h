@@ -35,7 +35,8 @@
 // Pixels are independent, so the pass runs in tiles on the TileScheduler: the image is the same
 // for any thread count and tile size. Stages "shadow map" (the first frame after setScene, with
 // shadows), "shading" (with the collection of transparent pieces); counters "shadow map
-// texels", "shadow lookups", "shadow lookups blocked" (with shadows), "transparent fragments".
+// texels", "shadow lookups", "shadow lookups blocked" (with shadows), "transparent fragments",
+// "shared vertices lit" (gouraud where the vertices are shared: hsr/SharedVertexColors.h).
 #pragma once
 
 #include "core/image/Framebuffer.h"
@@ -46,6 +47,7 @@
 #include "hsr/PolygonPipeline.h"
 #include "hsr/ShadingOptions.h"
 #include "hsr/ShadowMap.h"
+#include "hsr/SharedVertexColors.h"
 #include "hsr/Transparency.h"
 #include "hsr/VisibilityBuffer.h"
 
@@ -106,6 +108,7 @@ private:
     ShadingOptions m_options;
     SceneShading m_shading;
     ShadowMap m_shadowMap;
+    SharedVertexColors m_sharedColors; // gouraud without shadows, where the mesh shares vertices
     std::vector<BarycentricFrame> m_frames;          // per scene triangle, built at the first frame
     std::vector<GouraudTriangle> m_gouraud;          // gouraud: per scene triangle, per frame
     std::vector<std::uint8_t> m_transparentMaterial; // per scene material

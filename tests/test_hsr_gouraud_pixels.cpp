@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -165,6 +167,119 @@ TEST(HsrGouraudPixels, APlaneThroughTheEyeIsLeftToTheGeneralPath) {
     const float depths[3] = {kInfinity, 5, 5};
     const std::uint32_t sources[1] = {0};
     EXPECT_EQ(shadeGouraudRow(3, 0, 3, ids, depths, sources, &record, Vec3f(0), image), 1);
+}
+
+// A record with random coefficients of every kind the row loop branches on: flat or smooth
+// normals, interpolated normals that vanish or overflow, objectId 0 (background), kExact.
+GouraudTriangle randomRecord(std::mt19937& rng) {
+    std::uniform_real_distribution<float> u(-1, 1), ref(-40, 200);
+    std::uniform_int_distribution<int> kind(0, 19);
+    GouraudTriangle g;
+    g.refX = std::floor(ref(rng));
+    g.refY = std::floor(ref(rng));
+    g.objectId = 1 + std::uint32_t(kind(rng));
+    const int k = kind(rng);
+    g.flags = k < 6 ? GouraudTriangle::kConstantNormal : 0;
+    const auto vec = [&](float scale) { return scale * Vec3f(u(rng), u(rng), u(rng)); };
+    g.colorA = vec(1.0f);
+    g.colorB = vec(0.01f);
+    g.colorC = vec(0.01f);
+    g.geometric = glm::normalize(vec(1.0f));
+    g.normalA = k < 6 ? glm::normalize(vec(1.0f)) : vec(1.0f);
+    g.normalB = vec(0.02f);
+    g.normalC = vec(0.02f);
+    if (k == 6) { // the mix is exactly 0 at every pixel: the geometric normal
+        g.normalA = g.normalB = g.normalC = Vec3f(0);
+    } else if (k == 7) { // its squared length overflows: the geometric normal
+        g.normalA = Vec3f(3e19f, -3e19f, 1.0f);
+    } else if (k == 8) {
+        g.objectId = 0;
+    } else if (k == 9) {
+        g.flags |= GouraudTriangle::kExact;
+    } else if (k == 10) { // a mix that is +0 or −0 in some channels
+        g.normalA = Vec3f(0, -0.0f, 0.5f);
+        g.normalB = g.normalC = Vec3f(0);
+    }
+    return g;
+}
+
+// The AVX-512 row loop (shadeGouraudRow) against the scalar one, bit for bit, on random rows
+// of random records, for every choice of optional planes; each loop is called again after the
+// kExact pixels it hands back, as ShadingPass does.
+TEST(HsrGouraudPixels, TheRowLoopEqualsTheScalarLoopBitForBit) {
+    std::mt19937 rng(1038);
+    constexpr int kRecords = 300, kProjected = 500, kRowWidth = 203, kRows = 40;
+    std::vector<GouraudTriangle> records;
+    for (int r = 0; r < kRecords; ++r) {
+        records.push_back(randomRecord(rng));
+    }
+    std::vector<std::uint32_t> sources(kProjected);
+    std::uniform_int_distribution<std::uint32_t> record(0, kRecords - 1),
+        projected(0, kProjected - 1);
+    for (std::uint32_t& s : sources) {
+        s = record(rng);
+    }
+    std::uniform_real_distribution<float> depth(0.5f, 40.0f), unit(0, 1);
+    std::size_t pixels = 0, handedBack = 0, smoothPixels = 0;
+    int cases = 0;
+    for (const FramebufferPlanes planes :
+         {FramebufferPlanes{true, true}, FramebufferPlanes{true, false},
+          FramebufferPlanes{false, true}, FramebufferPlanes{false, false}}) {
+        Framebuffer simd(kRowWidth, kRows), scalar(kRowWidth, kRows);
+        simd.setPlanes(planes);
+        scalar.setPlanes(planes);
+        simd.clear(Vec3f(9));
+        scalar.clear(Vec3f(9));
+        for (int y = 0; y < kRows; ++y, ++cases) {
+            // Runs of one projected triangle (as a rasteriser leaves them) and misses.
+            std::vector<std::uint32_t> ids(kRowWidth);
+            std::vector<float> depths(kRowWidth);
+            for (int x = 0; x < kRowWidth;) {
+                const std::uint32_t id =
+                    unit(rng) < 0.2f ? VisibilityBuffer::kNone : projected(rng);
+                const int run = 1 + int(unit(rng) * 12);
+                for (int k = 0; k < run && x < kRowWidth; ++k, ++x) {
+                    ids[std::size_t(x)] = id;
+                    depths[std::size_t(x)] = depth(rng);
+                }
+            }
+            const int x0 = int(unit(rng) * 20), x1 = kRowWidth - int(unit(rng) * 20);
+            const Vec3f background(0.25f, 0.5f, 0.75f);
+            for (int x = x0; x < x1;) {
+                const int a = shadeGouraudRow(y, x, x1, ids.data(), depths.data(), sources.data(),
+                                              records.data(), background, simd);
+                const int b =
+                    shadeGouraudRowScalar(y, x, x1, ids.data(), depths.data(), sources.data(),
+                                          records.data(), background, scalar);
+                ASSERT_EQ(a, b) << "row " << y << " from " << x;
+                handedBack += a < x1 ? 1 : 0;
+                x = a + 1;
+            }
+            for (int x = x0; x < x1; ++x) {
+                const std::uint32_t id = ids[std::size_t(x)];
+                smoothPixels +=
+                    id != VisibilityBuffer::kNone &&
+                            (records[sources[id]].flags & GouraudTriangle::kConstantNormal) == 0
+                        ? 1
+                        : 0;
+            }
+            pixels += std::size_t(x1 - x0);
+        }
+        // Every plane, bit for bit (std::memcmp: −0 against +0 and NaN payloads count).
+        const auto same = [](const auto& p, const auto& q) {
+            return p.size() == q.size() &&
+                   std::memcmp(p.data(), q.data(), p.size() * sizeof(p[0])) == 0;
+        };
+        EXPECT_TRUE(same(simd.rgbaPlane(), scalar.rgbaPlane()));
+        EXPECT_TRUE(same(simd.depthPlane(), scalar.depthPlane()));
+        EXPECT_TRUE(same(simd.normalPlane(), scalar.normalPlane()));
+        EXPECT_TRUE(same(simd.objectIdPlane(), scalar.objectIdPlane()));
+        EXPECT_EQ(simd.normalPlane().empty(), !planes.normal);
+    }
+    EXPECT_EQ(cases, 4 * kRows);
+    EXPECT_GE(pixels, 4u * kRows * 160u);
+    EXPECT_GE(handedBack, 40u); // kExact pixels met inside 16-pixel blocks
+    EXPECT_GE(smoothPixels, 10000u);
 }
 
 } // namespace

@@ -1,0 +1,197 @@
+// Gouraud's vertex colours lit once per vertex: see SharedVertexColors.h.
+#include "hsr/SharedVertexColors.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+namespace sightline {
+
+namespace {
+
+// A corner's identity: the bits of its position and normal, and its material.
+struct CornerKey {
+    std::uint32_t bits[7];
+    bool operator==(const CornerKey& o) const {
+        return std::memcmp(bits, o.bits, sizeof bits) == 0;
+    }
+};
+
+struct CornerHash {
+    std::size_t operator()(const CornerKey& k) const {
+        std::uint64_t h = 0x9E3779B97F4A7C15ull;
+        for (std::uint32_t b : k.bits) {
+            h = (h ^ b) * 0xFF51AFD7ED558CCDull;
+            h ^= h >> 32;
+        }
+        return std::size_t(h);
+    }
+};
+
+CornerKey cornerKey(const SceneTriangle& t, int k) {
+    CornerKey key;
+    std::memcpy(key.bits, &t.position[k], 12);
+    std::memcpy(key.bits + 3, &t.normal[k], 12);
+    std::memcpy(key.bits + 6, &t.material, 4);
+    return key;
+}
+
+// The corners seen before sharing is judged: a scene whose first corners are mostly distinct
+// (a soup) is not mapped at all.
+constexpr std::size_t kProbeCorners = 12288;
+
+} // namespace
+
+void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
+                                 const SceneShading& shading, bool enabled) {
+    m_lights = shading.lights().size();
+    m_corner.clear();
+    m_position.clear();
+    m_normal.clear();
+    m_material.clear();
+    if (!enabled || m_lights > kMaxLights || triangles.empty()) {
+        return;
+    }
+    std::unordered_map<CornerKey, std::uint32_t, CornerHash> vertices;
+    std::vector<std::uint32_t> corner(3 * triangles.size(), kNoVertex);
+    std::size_t seen = 0;
+    bool probed = false;
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const SceneTriangle& tri = triangles[t];
+        const ShadingMaterial& m = shading.materials()[std::size_t(tri.material)];
+        for (int k = 0; k < 3; ++k) {
+            // The checker takes the geometric normal, a zero normal the geometric one: per
+            // corner.
+            const Vec3f unit = normalizedOr(tri.normal[k], Vec3f(0));
+            if (m.checker || unit == Vec3f(0)) {
+                continue;
+            }
+            ++seen;
+            const auto [at, added] =
+                vertices.try_emplace(cornerKey(tri, k), std::uint32_t(m_position.size()));
+            if (added) {
+                m_position.push_back(tri.position[k]);
+                m_normal.push_back(unit);
+                m_material.push_back(tri.material);
+            }
+            corner[3 * t + std::size_t(k)] = at->second;
+        }
+        if (!probed && seen >= kProbeCorners) {
+            probed = true;
+            if (2 * m_position.size() > seen) {
+                break; // mostly distinct: nothing to share
+            }
+        }
+    }
+    // Sharing pays where a vertex has two corners or more on average.
+    if (2 * m_position.size() > seen) {
+        m_position.clear();
+        m_normal.clear();
+        m_material.clear();
+        return;
+    }
+    m_corner = std::move(corner);
+    const std::size_t count = m_position.size();
+    m_marked.assign(count, 0);
+    m_dir.assign(count, Vec3f(0));
+    m_kept.assign(count, 0);
+    m_toLight.assign(count * m_lights, Vec3f(0));
+    m_local.assign(count * m_lights * 2, Vec3f(0));
+}
+
+std::uint64_t SharedVertexColors::bytes() const {
+    return m_corner.capacity() * sizeof(std::uint32_t) +
+           (m_position.capacity() + m_normal.capacity() + m_dir.capacity()) * sizeof(Vec3f) +
+           m_material.capacity() * sizeof(int) + m_marked.capacity() +
+           m_kept.capacity() * sizeof(std::uint32_t) +
+           (m_toLight.capacity() + m_local.capacity()) * sizeof(Vec3f);
+}
+
+void SharedVertexColors::beginFrame() {
+    std::fill(m_marked.begin(), m_marked.end(), 0);
+}
+
+void SharedVertexColors::mark(std::uint32_t triangle) {
+    for (std::size_t k = 0; k < 3; ++k) {
+        const std::uint32_t v = m_corner[3 * std::size_t(triangle) + k];
+        if (v != kNoVertex) {
+            // Several triangles may mark one vertex: the same value, atomically.
+            std::atomic_ref<std::uint8_t>(m_marked[v]).store(1, std::memory_order_relaxed);
+        }
+    }
+}
+
+std::size_t SharedVertexColors::light(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
+                                      const SceneShading& shading) {
+    const std::vector<ShadingLight>& lights = shading.lights();
+    std::size_t lit = 0;
+    for (std::uint32_t v = begin; v < end; ++v) {
+        if (m_marked[v] == 0) {
+            continue;
+        }
+        ++lit;
+        // The per-corner path's operations: ShadingPass::shadeVertices and illuminate.
+        const Vec3d p(m_position[v]);
+        const Vec3f pf(p);
+        Vec3f dir = normalizedOr(Vec3f(p - eye), Vec3f(0)); // zero: the fallback, per corner
+        Vec3f* toLight = m_toLight.data() + std::size_t(v) * m_lights;
+        for (std::size_t l = 0; l < m_lights && dir != Vec3f(0); ++l) {
+            toLight[l] = normalizedOr(lights[l].position - pf, Vec3f(0));
+            if (toLight[l] == Vec3f(0)) {
+                dir = Vec3f(0); // p at the light: the fallback takes the geometric normal
+            }
+        }
+        m_dir[v] = dir;
+        if (dir == Vec3f(0)) {
+            continue;
+        }
+        const ShadingMaterial& m = shading.materials()[std::size_t(m_material[v])];
+        const Vec3f view = -dir;
+        std::uint32_t kept = 0;
+        Vec3f* local = m_local.data() + std::size_t(v) * m_lights * 2;
+        for (std::size_t side = 0; side < 2; ++side) {
+            const Vec3f normal = side == 0 ? m_normal[v] : -m_normal[v];
+            for (std::size_t l = 0; l < m_lights; ++l) {
+                // The geometric normal's test is the corner's: here n·L > 0 twice.
+                const std::optional<Vec3f> term =
+                    localTerm(m, m.color, normal, normal, toLight[l], view);
+                if (term) {
+                    kept |= std::uint32_t(1) << (16 * side + l);
+                    local[side * m_lights + l] = *term;
+                }
+            }
+        }
+        m_kept[v] = kept;
+    }
+    return lit;
+}
+
+bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const FacedNormals& n,
+                                     const SceneShading& shading, Vec3f& color) const {
+    const std::uint32_t v = m_corner[3 * std::size_t(t) + std::size_t(k)];
+    if (v == kNoVertex || m_dir[v] == Vec3f(0)) {
+        return false;
+    }
+    // n.normal is ±m_normal[v] (the same normalisation, turned to the geometric normal's side).
+    const std::size_t side = n.normal == m_normal[v] ? 0 : 1;
+    const ShadingMaterial& m = shading.materials()[std::size_t(m_material[v])];
+    const std::vector<ShadingLight>& lights = shading.lights();
+    const Vec3f* toLight = m_toLight.data() + std::size_t(v) * m_lights;
+    const Vec3f* local = m_local.data() + std::size_t(v) * m_lights * 2 + side * m_lights;
+    Vec3f rgb = ambientTerm(shading.ambient(), m, m.color);
+    const std::uint32_t kept = m_kept[v] >> (16 * side);
+    for (std::size_t l = 0; l < m_lights; ++l) {
+        // localTerm's second test, in its form (a build contracts both alike).
+        if ((kept >> l & 1) == 0 || glm::dot(n.geometricNormal, toLight[l]) <= 0.0f) {
+            continue;
+        }
+        // Written as illuminate's sum is, so that a build contracts (fuses) both alike.
+        rgb += lights[l].color * local[l];
+    }
+    color = rgb;
+    return true;
+}
+
+} // namespace sightline

@@ -1,0 +1,74 @@
+// Gouraud's vertex colours (#38: #37 at each vertex with its normal) lit once per frame per
+// vertex of the mesh instead of once per corner of every triangle, with the same bits.
+//
+// Why this is exact: the ShadingPass lights corner k of triangle t at p = its position, with
+//   dir = p − eye normalised, view = −dir, the geometric normal g = the face normal turned to
+//   the eye, the shading normal n = the vertex normal normalised and turned to g's side, and
+//   I = Ia·ka·C + Σ_l Il·local_l,  local_l = #37's diffuse and specular term for the light l
+//   at toLight_l = (light − p) normalised, kept only where n·toLight_l > 0 and g·toLight_l > 0.
+// Of all that only g depends on the triangle (not on the vertex), and the colour takes g only
+// through (a) the side n is turned to, (b) the tests g·toLight_l > 0, (c) the checker pattern
+// (C) and the shadow map's bias, and (d) the fallbacks of the normalisations (a zero vector
+// takes g or −face normal). So per vertex and frame, for both sides ±n, the terms local_l
+// (with n·toLight_l > 0 only) are computed once; per corner only (a) and (b) remain, and the
+// sum is added in light order with the same fused multiply-adds as the per-corner path. Left to
+// the per-corner path: checker materials, shadows (the whole scene), and vertices where a
+// normalisation would take its fallback (a zero normal, p at the eye or at a light).
+//
+// The vertices are the distinct (position, normal, material) triples of the scene's corners,
+// found once per scene; sharing is off for scenes whose corners are mostly distinct (a
+// triangle soup: nothing to share) or with more than kMaxLights lights.
+#pragma once
+
+#include "core/shading/Shading.h"
+#include "hsr/PolygonPipeline.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace sightline {
+
+class SharedVertexColors {
+public:
+    static constexpr std::size_t kMaxLights = 16;
+    static constexpr std::uint32_t kNoVertex = ~std::uint32_t(0);
+
+    // Per scene: the corner → vertex map, or nothing (active() false) when `enabled` is false
+    // or sharing cannot pay.
+    void prepare(const std::vector<SceneTriangle>& triangles, const SceneShading& shading,
+                 bool enabled);
+    bool active() const { return !m_corner.empty(); }
+    std::size_t vertexCount() const { return m_position.size(); }
+    std::uint64_t bytes() const;
+
+    // Per frame: clears the marks; then mark() the shown triangles (any thread), light() every
+    // vertex range (any partition, any threads), then cornerColor().
+    void beginFrame();
+    void mark(std::uint32_t triangle);
+    // Lights the marked vertices in [begin, end) seen from `eye`; returns how many. `shading`:
+    // the one prepare() had, here and in cornerColor.
+    std::size_t light(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
+                      const SceneShading& shading);
+
+    // Corner k of triangle t, whose per-corner path has the faced normals `n`
+    // (faceNormals(face normal, vertex normal, dir)): sets `color` to the bits the per-corner
+    // path gets and returns true, or returns false where that path must run instead.
+    bool cornerColor(std::uint32_t t, int k, const FacedNormals& n, const SceneShading& shading,
+                     Vec3f& color) const;
+
+private:
+    std::size_t m_lights = 0;
+    std::vector<std::uint32_t> m_corner; // 3 per scene triangle: vertex or kNoVertex
+    // Per vertex, per scene.
+    std::vector<Vec3f> m_position;
+    std::vector<Vec3f> m_normal; // unit
+    std::vector<int> m_material;
+    // Per vertex, per frame.
+    std::vector<std::uint8_t> m_marked;
+    std::vector<Vec3f> m_dir;          // zero where not lit or not shareable this frame
+    std::vector<std::uint32_t> m_kept; // bit l: side +n has light l's term, bit 16 + l: −n
+    std::vector<Vec3f> m_toLight;      // m_lights per vertex
+    std::vector<Vec3f> m_local;        // 2·m_lights per vertex: side +n, then −n
+};
+
+} // namespace sightline
