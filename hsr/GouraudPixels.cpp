@@ -168,14 +168,6 @@ int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float*
 
 #if defined(__AVX512F__)
 
-// The float at byte `offset` of the 16 lanes' records (index: record · 32 floats), 0 in the
-// lanes off `mask`.
-inline __m512 gatherField(__mmask16 mask, __m512i index, const GouraudTriangle* records,
-                          std::size_t offset) {
-    const float* base = reinterpret_cast<const float*>(records) + offset / sizeof(float);
-    return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), mask, index, base, 4);
-}
-
 inline __m512 mix16(__m512 a, __m512 b, __m512 c, __m512 u, __m512 v) {
     return _mm512_fmadd_ps(v, c, _mm512_fmadd_ps(u, b, a));
 }
@@ -215,7 +207,8 @@ inline void storeVec3(float* out, __m512 x, __m512 y, __m512 z) {
     }
 }
 
-// The row loop, 16 pixels at a time: see shadeGouraudRow.
+// The row loop, 16 pixels at a time: see shadeGouraudRow. (Masked forms of some intrinsics
+// with an all-ones or the live mask: the unmasked ones trip g++ 12's -Wmaybe-uninitialized.)
 template <bool kNormals, bool kObjects>
 int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
              const std::uint32_t* sources, const GouraudTriangle* records, const Vec3f& background,
@@ -225,12 +218,13 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
     float* zs = target.depthPlane().data() + row;
     float* normals = kNormals ? &target.normalPlane()[row].x : nullptr;
     std::uint32_t* objects = kObjects ? target.objectIdPlane().data() + row : nullptr;
-    const __m512i none = _mm512_set1_epi32(int(VisibilityBuffer::kNone));
-    const __m512i exact = _mm512_set1_epi32(int(GouraudTriangle::kExact));
     const __m512i constantNormal = _mm512_set1_epi32(int(GouraudTriangle::kConstantNormal));
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    // Records are 32 floats: a gather's signed 32-bit float offset holds 2^26 of them.
-    const __m512i maxRecord = _mm512_set1_epi32((1 << 26) - 1);
+    // The record's floats the loop reads: up to colorC, or up to normalC.
+    constexpr int kFields =
+        int((kNormals ? offsetof(GouraudTriangle, normalC) : offsetof(GouraudTriangle, colorC)) /
+            sizeof(float)) +
+        3;
     const __m512 missR = _mm512_set1_ps(background.x), missG = _mm512_set1_ps(background.y),
                  missB = _mm512_set1_ps(background.z);
     const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
@@ -239,19 +233,42 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
     int x = x0;
     for (; x + 16 <= x1; x += 16) {
         const __m512i id = _mm512_loadu_si512(ids + x);
-        const __mmask16 some = _mm512_cmpneq_epu32_mask(id, none);
-        const __m512i source =
-            _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), some, id, sources, 4);
-        if (_mm512_mask_cmpgt_epu32_mask(some, source, maxRecord) != 0) {
-            break; // the scalar loop takes the rest of the row
+        // The lanes' record fields, one run of equal ids at a time (a run starts where a
+        // pixel's id differs from its left neighbour's): broadcast loads into the run's lanes,
+        // far cheaper than gathers, since a block holds a few runs.
+        const __m512i previous =
+            _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[x])), 15);
+        std::uint32_t starts = std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u;
+        __m512 f[kFields];
+        for (int k = 0; k < kFields; ++k) {
+            f[k] = zero;
         }
-        const __m512i index = _mm512_maskz_slli_epi32(__mmask16(0xFFFF), source, 5);
-        const __m512i objectId = _mm512_castps_si512(
-            gatherField(some, index, records, offsetof(GouraudTriangle, objectId)));
-        const __mmask16 hit = _mm512_mask_test_epi32_mask(some, objectId, objectId);
-        const __m512i flags =
-            _mm512_castps_si512(gatherField(hit, index, records, offsetof(GouraudTriangle, flags)));
-        if (_mm512_mask_test_epi32_mask(hit, flags, exact) != 0) {
+        __mmask16 hit = 0;
+        bool exactRecord = false;
+        while (starts != 0) {
+            const int first = __builtin_ctz(starts);
+            starts &= starts - 1;
+            const int end = starts != 0 ? __builtin_ctz(starts) : 16;
+            const std::uint32_t t = ids[x + first];
+            if (t == VisibilityBuffer::kNone) {
+                continue;
+            }
+            const GouraudTriangle& g = records[sources[t]];
+            if (g.objectId == 0) {
+                continue;
+            }
+            if (g.flags & GouraudTriangle::kExact) {
+                exactRecord = true;
+                break;
+            }
+            const __mmask16 run = __mmask16(((1u << end) - 1u) & ~((1u << first) - 1u));
+            hit |= run;
+            const float* r = reinterpret_cast<const float*>(&g);
+            for (int k = 0; k < kFields; ++k) {
+                f[k] = _mm512_mask_mov_ps(f[k], run, _mm512_set1_ps(r[k]));
+            }
+        }
+        if (exactRecord) {
             // The scalar loop up to the kExact pixel, which it hands back.
             const int end = shadeRowScalar<kNormals, kObjects>(y, x, x + 16, ids, depths, sources,
                                                                records, background, target);
@@ -260,22 +277,20 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
             }
             continue;
         }
+        const auto field = [&](std::size_t offset) { return f[offset / sizeof(float)]; };
+        const __m512i objectId = _mm512_castps_si512(field(offsetof(GouraudTriangle, objectId)));
+        const __m512i flags = _mm512_castps_si512(field(offsetof(GouraudTriangle, flags)));
         const __m512 z = _mm512_loadu_ps(depths + x);
         const __m512 fx = _mm512_maskz_cvtepi32_ps(__mmask16(0xFFFF),
                                                    _mm512_add_epi32(_mm512_set1_epi32(x), lane));
-        const __m512 u =
-            _mm512_sub_ps(fx, gatherField(hit, index, records, offsetof(GouraudTriangle, refX)));
-        const __m512 v =
-            _mm512_sub_ps(fy, gatherField(hit, index, records, offsetof(GouraudTriangle, refY)));
+        const __m512 u = _mm512_sub_ps(fx, field(offsetof(GouraudTriangle, refX)));
+        const __m512 v = _mm512_sub_ps(fy, field(offsetof(GouraudTriangle, refY)));
         __m512 channel[3];
         for (int c = 0; c < 3; ++c) {
             const std::size_t at = sizeof(float) * std::size_t(c);
-            const __m512 a =
-                gatherField(hit, index, records, offsetof(GouraudTriangle, colorA) + at);
-            const __m512 b =
-                gatherField(hit, index, records, offsetof(GouraudTriangle, colorB) + at);
-            const __m512 cc =
-                gatherField(hit, index, records, offsetof(GouraudTriangle, colorC) + at);
+            const __m512 a = field(offsetof(GouraudTriangle, colorA) + at);
+            const __m512 b = field(offsetof(GouraudTriangle, colorB) + at);
+            const __m512 cc = field(offsetof(GouraudTriangle, colorC) + at);
             channel[c] = _mm512_mul_ps(z, mix16(a, b, cc, u, v));
         }
         storeRgba(rgba + 4 * x, _mm512_mask_blend_ps(hit, missR, channel[0]),
@@ -287,8 +302,6 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
             _mm512_storeu_si512(objects + x, _mm512_maskz_mov_epi32(hit, objectId));
         }
         if constexpr (kNormals) {
-            // (The masked intrinsics here and above: the unmasked ones trip g++ 12's
-            // -Wmaybe-uninitialized.)
             // gouraudNormal per lane: normalA where it is constant; else the mix, normalised
             // and faced, or the geometric normal where its length is 0 or not finite.
             const __mmask16 constant = _mm512_mask_test_epi32_mask(hit, flags, constantNormal);
@@ -296,14 +309,11 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
             __m512 n[3], g[3] = {zero, zero, zero};
             for (int c = 0; c < 3; ++c) {
                 const std::size_t at = sizeof(float) * std::size_t(c);
-                n[c] = gatherField(hit, index, records, offsetof(GouraudTriangle, normalA) + at);
+                n[c] = field(offsetof(GouraudTriangle, normalA) + at);
                 if (smooth != 0) {
-                    const __m512 b = gatherField(smooth, index, records,
-                                                 offsetof(GouraudTriangle, normalB) + at);
-                    const __m512 cc = gatherField(smooth, index, records,
-                                                  offsetof(GouraudTriangle, normalC) + at);
-                    g[c] = gatherField(smooth, index, records,
-                                       offsetof(GouraudTriangle, geometric) + at);
+                    const __m512 b = field(offsetof(GouraudTriangle, normalB) + at);
+                    const __m512 cc = field(offsetof(GouraudTriangle, normalC) + at);
+                    g[c] = field(offsetof(GouraudTriangle, geometric) + at);
                     n[c] = _mm512_mask_mov_ps(n[c], smooth, mix16(n[c], b, cc, u, v));
                 }
             }

@@ -251,13 +251,14 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
             const ShadingMaterial& m = m_shading.materials()[std::size_t(tri.material)];
             Vec3f color[3];
             for (int k = 0; k < 3; ++k) {
+                if (shared && m_sharedColors.cornerColor(std::uint32_t(t), k, tri.faceNormal,
+                                                         m_shading, color[k])) {
+                    continue;
+                }
                 const Vec3d p(tri.position[k]);
                 const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
                 const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
-                if (!shared ||
-                    !m_sharedColors.cornerColor(std::uint32_t(t), k, n, m_shading, color[k])) {
-                    color[k] = illuminate(m, p, n, -dir, tileLookups, tileBlocked);
-                }
+                color[k] = illuminate(m, p, n, -dir, tileLookups, tileBlocked);
             }
             // The gradients again rather than read from m_frames: in a large scene the
             // 160-byte frames are cache misses, the arithmetic is not.

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <new>
 #include <unordered_map>
 
 namespace sightline {
@@ -49,23 +50,28 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
     m_lights = shading.lights().size();
     m_corner.clear();
     m_position.clear();
-    m_normal.clear();
-    m_material.clear();
+    m_records.clear();
     if (!enabled || m_lights > kMaxLights || triangles.empty()) {
         return;
     }
     std::unordered_map<CornerKey, std::uint32_t, CornerHash> vertices;
     std::vector<std::uint32_t> corner(3 * triangles.size(), kNoVertex);
+    std::vector<Vec3f> normals;
+    std::vector<int> materials;
     std::size_t seen = 0;
     bool probed = false;
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         const SceneTriangle& tri = triangles[t];
         const ShadingMaterial& m = shading.materials()[std::size_t(tri.material)];
+        // No face normal: the geometric normal falls back to the view direction, per corner.
+        if (m.checker || normalizedOr(tri.faceNormal, Vec3f(0)) == Vec3f(0)) {
+            continue;
+        }
         for (int k = 0; k < 3; ++k) {
             // The checker takes the geometric normal, a zero normal the geometric one: per
             // corner.
             const Vec3f unit = normalizedOr(tri.normal[k], Vec3f(0));
-            if (m.checker || unit == Vec3f(0)) {
+            if (unit == Vec3f(0)) {
                 continue;
             }
             ++seen;
@@ -73,8 +79,8 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
                 vertices.try_emplace(cornerKey(tri, k), std::uint32_t(m_position.size()));
             if (added) {
                 m_position.push_back(tri.position[k]);
-                m_normal.push_back(unit);
-                m_material.push_back(tri.material);
+                normals.push_back(unit);
+                materials.push_back(tri.material);
             }
             corner[3 * t + std::size_t(k)] = at->second;
         }
@@ -88,25 +94,24 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
     // Sharing pays where a vertex has two corners or more on average.
     if (2 * m_position.size() > seen) {
         m_position.clear();
-        m_normal.clear();
-        m_material.clear();
         return;
     }
     m_corner = std::move(corner);
     const std::size_t count = m_position.size();
+    static_assert(sizeof(VertexFrame) % sizeof(float) == 0 && alignof(VertexFrame) == 4);
+    m_stride = sizeof(VertexFrame) / sizeof(float) + 9 * m_lights;
+    m_records.assign(count * m_stride, 0.0f);
+    for (std::uint32_t v = 0; v < count; ++v) {
+        VertexFrame& f = *new (m_records.data() + std::size_t(v) * m_stride) VertexFrame;
+        f.normal = normals[v];
+        f.material = materials[v];
+    }
     m_marked.assign(count, 0);
-    m_dir.assign(count, Vec3f(0));
-    m_kept.assign(count, 0);
-    m_toLight.assign(count * m_lights, Vec3f(0));
-    m_local.assign(count * m_lights * 2, Vec3f(0));
 }
 
 std::uint64_t SharedVertexColors::bytes() const {
-    return m_corner.capacity() * sizeof(std::uint32_t) +
-           (m_position.capacity() + m_normal.capacity() + m_dir.capacity()) * sizeof(Vec3f) +
-           m_material.capacity() * sizeof(int) + m_marked.capacity() +
-           m_kept.capacity() * sizeof(std::uint32_t) +
-           (m_toLight.capacity() + m_local.capacity()) * sizeof(Vec3f);
+    return m_corner.capacity() * sizeof(std::uint32_t) + m_position.capacity() * sizeof(Vec3f) +
+           m_marked.capacity() + m_records.capacity() * sizeof(float);
 }
 
 void SharedVertexColors::beginFrame() {
@@ -132,27 +137,28 @@ std::size_t SharedVertexColors::light(std::uint32_t begin, std::uint32_t end, co
             continue;
         }
         ++lit;
+        VertexFrame& f = frame(v);
+        Vec3f* toLight = reinterpret_cast<Vec3f*>(&f + 1);
+        Vec3f* local = toLight + m_lights;
         // The per-corner path's operations: ShadingPass::shadeVertices and illuminate.
         const Vec3d p(m_position[v]);
         const Vec3f pf(p);
         Vec3f dir = normalizedOr(Vec3f(p - eye), Vec3f(0)); // zero: the fallback, per corner
-        Vec3f* toLight = m_toLight.data() + std::size_t(v) * m_lights;
         for (std::size_t l = 0; l < m_lights && dir != Vec3f(0); ++l) {
             toLight[l] = normalizedOr(lights[l].position - pf, Vec3f(0));
             if (toLight[l] == Vec3f(0)) {
                 dir = Vec3f(0); // p at the light: the fallback takes the geometric normal
             }
         }
-        m_dir[v] = dir;
+        f.dir = dir;
         if (dir == Vec3f(0)) {
             continue;
         }
-        const ShadingMaterial& m = shading.materials()[std::size_t(m_material[v])];
+        const ShadingMaterial& m = shading.materials()[std::size_t(f.material)];
         const Vec3f view = -dir;
         std::uint32_t kept = 0;
-        Vec3f* local = m_local.data() + std::size_t(v) * m_lights * 2;
         for (std::size_t side = 0; side < 2; ++side) {
-            const Vec3f normal = side == 0 ? m_normal[v] : -m_normal[v];
+            const Vec3f normal = side == 0 ? f.normal : -f.normal;
             for (std::size_t l = 0; l < m_lights; ++l) {
                 // The geometric normal's test is the corner's: here n·L > 0 twice.
                 const std::optional<Vec3f> term =
@@ -163,28 +169,34 @@ std::size_t SharedVertexColors::light(std::uint32_t begin, std::uint32_t end, co
                 }
             }
         }
-        m_kept[v] = kept;
+        f.kept = kept;
     }
     return lit;
 }
 
-bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const FacedNormals& n,
+bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal,
                                      const SceneShading& shading, Vec3f& color) const {
     const std::uint32_t v = m_corner[3 * std::size_t(t) + std::size_t(k)];
-    if (v == kNoVertex || m_dir[v] == Vec3f(0)) {
+    if (v == kNoVertex) {
         return false;
     }
-    // n.normal is ±m_normal[v] (the same normalisation, turned to the geometric normal's side).
-    const std::size_t side = n.normal == m_normal[v] ? 0 : 1;
-    const ShadingMaterial& m = shading.materials()[std::size_t(m_material[v])];
+    const VertexFrame& f = frame(v);
+    if (f.dir == Vec3f(0)) {
+        return false;
+    }
+    // faceNormals(faceNormal, vertex normal, dir) as the per-corner path has it: the geometric
+    // normal turned to the eye, the (already normalised) shading normal turned to its side.
+    const Vec3f geometric = faceNormals(faceNormal, f.dir).geometricNormal;
+    const std::size_t side = glm::dot(f.normal, geometric) < 0.0f ? 1 : 0;
+    const ShadingMaterial& m = shading.materials()[std::size_t(f.material)];
     const std::vector<ShadingLight>& lights = shading.lights();
-    const Vec3f* toLight = m_toLight.data() + std::size_t(v) * m_lights;
-    const Vec3f* local = m_local.data() + std::size_t(v) * m_lights * 2 + side * m_lights;
+    const Vec3f* toLight = reinterpret_cast<const Vec3f*>(&f + 1);
+    const Vec3f* local = toLight + m_lights + side * m_lights;
     Vec3f rgb = ambientTerm(shading.ambient(), m, m.color);
-    const std::uint32_t kept = m_kept[v] >> (16 * side);
+    const std::uint32_t kept = f.kept >> (16 * side);
     for (std::size_t l = 0; l < m_lights; ++l) {
         // localTerm's second test, in its form (a build contracts both alike).
-        if ((kept >> l & 1) == 0 || glm::dot(n.geometricNormal, toLight[l]) <= 0.0f) {
+        if ((kept >> l & 1) == 0 || glm::dot(geometric, toLight[l]) <= 0.0f) {
             continue;
         }
         // Written as illuminate's sum is, so that a build contracts (fuses) both alike.

@@ -50,25 +50,35 @@ public:
     std::size_t light(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
                       const SceneShading& shading);
 
-    // Corner k of triangle t, whose per-corner path has the faced normals `n`
-    // (faceNormals(face normal, vertex normal, dir)): sets `color` to the bits the per-corner
-    // path gets and returns true, or returns false where that path must run instead.
-    bool cornerColor(std::uint32_t t, int k, const FacedNormals& n, const SceneShading& shading,
+    // Corner k of triangle t (face normal `faceNormal`): sets `color` to the bits the
+    // per-corner path gets and returns true, or returns false where that path must run instead.
+    bool cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal, const SceneShading& shading,
                      Vec3f& color) const;
 
 private:
+    // One vertex's frame values, in one record so a corner reads one or two cache lines:
+    // kept bit l: side +n has light l's term, bit 16 + l: side −n has it.
+    struct VertexFrame {
+        Vec3f dir{0}; // zero where not lit, or not shareable this frame
+        std::uint32_t kept = 0;
+        Vec3f normal{0};  // unit (per scene)
+        int material = 0; // (per scene)
+    };
+    // The record of vertex v: a VertexFrame, then toLight[m_lights], then local[2·m_lights]
+    // (side +n, then −n), as floats.
+    VertexFrame& frame(std::uint32_t v) {
+        return *reinterpret_cast<VertexFrame*>(m_records.data() + std::size_t(v) * m_stride);
+    }
+    const VertexFrame& frame(std::uint32_t v) const {
+        return *reinterpret_cast<const VertexFrame*>(m_records.data() + std::size_t(v) * m_stride);
+    }
+
     std::size_t m_lights = 0;
+    std::size_t m_stride = 0;            // floats per vertex record
     std::vector<std::uint32_t> m_corner; // 3 per scene triangle: vertex or kNoVertex
-    // Per vertex, per scene.
-    std::vector<Vec3f> m_position;
-    std::vector<Vec3f> m_normal; // unit
-    std::vector<int> m_material;
-    // Per vertex, per frame.
-    std::vector<std::uint8_t> m_marked;
-    std::vector<Vec3f> m_dir;          // zero where not lit or not shareable this frame
-    std::vector<std::uint32_t> m_kept; // bit l: side +n has light l's term, bit 16 + l: −n
-    std::vector<Vec3f> m_toLight;      // m_lights per vertex
-    std::vector<Vec3f> m_local;        // 2·m_lights per vertex: side +n, then −n
+    std::vector<Vec3f> m_position;       // per vertex, per scene
+    std::vector<std::uint8_t> m_marked;  // per vertex, per frame
+    std::vector<float> m_records;        // per vertex: see frame()
 };
 
 } // namespace sightline
