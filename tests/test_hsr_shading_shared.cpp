@@ -37,7 +37,10 @@ std::string randomScene(std::mt19937& rng, int special) {
     s.precision(17);
     Vec3d eye(6 * u(rng), 1.5 + 2 * pos(rng), -7 - 3 * pos(rng));
     Vec3d look(u(rng), 0.8, u(rng));
-    if (special == 2) {
+    if (special == 1) { // looking at the heightfield's corner sample where a light is
+        eye = Vec3d(5, 3, -3);
+        look = Vec3d(3, 0, 3);
+    } else if (special == 2) {
         eye = Vec3d(-3, 0, -3); // the heightfield's corner sample (y = 0 there)
         look = Vec3d(0, 0.5, 0);
     } else if (special == 3) {
