@@ -70,32 +70,12 @@ bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, st
     const __m256i ids = _mm256_set1_epi32(int(t));
     std::uint64_t tested = 0, written = 0;
     for (int j = y0; j < y1; ++j) {
-        const double py = double(TriangleCoverage::centre(j));
-        double row[3];
-        // The row's span, widened by a pixel, as the AVX-512 row kernel narrows it.
-        int from = x0, to = x1;
-        for (int k = 0; k < 3; ++k) {
-            row[k] = double(e.b[k]) * py + double(e.c[k]); // exact: an integer below 2^53
-            if (narrow) {
-                continue;
-            }
-            if (e.a[k] == 0) {
-                if (row[k] < 0) {
-                    to = from;
-                }
-                continue;
-            }
-            const double at = std::clamp((-row[k] * inverseA[k] - 0.5 * kGrid) / kGrid, -1e9, 1e9);
-            const int edgePixel = int(std::floor(at));
-            if (e.a[k] > 0) {
-                from = std::max(from, edgePixel);
-            } else {
-                to = std::min(to, edgePixel + 2);
-            }
-        }
-        if (from >= to) {
+        zfast::RowSpan span;
+        if (!zfast::rowSpan(e, inverseA, narrow, j, x0, x1, span)) {
             continue;
         }
+        const int from = span.from, to = span.to;
+        const double* row = span.row;
         const __m256d by = _mm256_set1_pd(invZ.b * (j + 0.5));
         const std::size_t rowStart = std::size_t(j) * tile.stride;
         for (int i = from; i < to; i += 8) {

@@ -40,34 +40,12 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
     const __m256i ids = _mm256_set1_epi32(int(t));
     std::uint64_t tested = 0, written = 0;
     for (int j = y0; j < y1; ++j) {
-        const double py = double(TriangleCoverage::centre(j));
-        double row[3];
-        // The row's span, widened by a pixel: the edge functions decide the pixels exactly
-        // below, this only skips whole groups of eight that cannot be covered.
-        int from = x0, to = x1;
-        for (int k = 0; k < 3; ++k) {
-            row[k] = double(e.b[k]) * py + double(e.c[k]); // exact: an integer below 2^53
-            if (narrow) {
-                continue; // one group of eight covers the box's row anyway
-            }
-            if (e.a[k] == 0) {
-                if (row[k] < 0) {
-                    to = from;
-                }
-                continue;
-            }
-            // E = a·px + row = 0 at px*, pixel i* = (px* − 128) / 256.
-            const double at = std::clamp((-row[k] * inverseA[k] - 0.5 * kGrid) / kGrid, -1e9, 1e9);
-            const int edgePixel = int(std::floor(at));
-            if (e.a[k] > 0) {
-                from = std::max(from, edgePixel);
-            } else {
-                to = std::min(to, edgePixel + 2);
-            }
-        }
-        if (from >= to) {
+        zfast::RowSpan span;
+        if (!zfast::rowSpan(e, inverseA, narrow, j, x0, x1, span)) {
             continue;
         }
+        const int from = span.from, to = span.to;
+        const double* row = span.row;
         const __m512d row0 = _mm512_set1_pd(row[0]), row1 = _mm512_set1_pd(row[1]),
                       row2 = _mm512_set1_pd(row[2]);
         const __m512d by = _mm512_set1_pd(invZ.b * (j + 0.5));
