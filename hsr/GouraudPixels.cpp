@@ -5,6 +5,7 @@
 #include "hsr/VisibilityBuffer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 
@@ -225,11 +226,27 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
         int((kNormals ? offsetof(GouraudTriangle, normalC) : offsetof(GouraudTriangle, colorC)) /
             sizeof(float)) +
         3;
+    // Above this many runs in a block the scalar loop is cheaper: the break-even falls with the
+    // number of fields each run broadcasts (docs/performance.md, "#10: the shading pass").
+    constexpr int kMaxRuns = kNormals ? 4 : 8;
     const __m512 missR = _mm512_set1_ps(background.x), missG = _mm512_set1_ps(background.y),
                  missB = _mm512_set1_ps(background.z);
     const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
     const __m512 infinity = _mm512_set1_ps(kInfinity);
     const __m512 fy = _mm512_set1_ps(float(y));
+    // A row made mostly of short runs (a soup of one- or two-pixel triangles) goes to the scalar
+    // loop whole: it is cheaper there, and it prefetches the records ahead along the row.
+    int runs = 0, blocks = 0;
+    for (int b = x0; b + 16 <= x1; b += 16, ++blocks) {
+        const __m512i id = _mm512_loadu_si512(ids + b);
+        const __m512i previous =
+            _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[b])), 15);
+        runs += std::popcount(std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u);
+    }
+    if (runs > kMaxRuns * blocks) {
+        return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, sources, records,
+                                                  background, target);
+    }
     int x = x0;
     for (; x + 16 <= x1; x += 16) {
         const __m512i id = _mm512_loadu_si512(ids + x);
@@ -239,6 +256,16 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
         const __m512i previous =
             _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[x])), 15);
         std::uint32_t starts = std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u;
+        if (std::popcount(starts) > kMaxRuns) {
+            // Many short runs (triangles of a pixel or two): broadcasting every run's fields
+            // costs more than the scalar loop, which gives the same bits.
+            const int end = shadeRowScalar<kNormals, kObjects>(y, x, x + 16, ids, depths, sources,
+                                                               records, background, target);
+            if (end < x + 16) {
+                return end;
+            }
+            continue;
+        }
         __m512 f[kFields];
         for (int k = 0; k < kFields; ++k) {
             f[k] = zero;
