@@ -269,8 +269,9 @@ TEST(HsrGouraudPixels, TheRowLoopEqualsTheScalarLoopBitForBit) {
         }
         // Every plane, bit for bit (std::memcmp: −0 against +0 and NaN payloads count).
         const auto same = [](const auto& p, const auto& q) {
+            // (An absent plane is empty, its data() null: memcmp must not see it.)
             return p.size() == q.size() &&
-                   std::memcmp(p.data(), q.data(), p.size() * sizeof(p[0])) == 0;
+                   (p.empty() || std::memcmp(p.data(), q.data(), p.size() * sizeof(p[0])) == 0);
         };
         EXPECT_TRUE(same(simd.rgbaPlane(), scalar.rgbaPlane()));
         EXPECT_TRUE(same(simd.depthPlane(), scalar.depthPlane()));

@@ -107,7 +107,9 @@ test::MethodRun renderGouraud(const Scene& scene, bool shared, int threads,
 
 template <class Plane>
 bool sameBits(const Plane& a, const Plane& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+    // (An absent plane is empty, its data() null: memcmp must not see it.)
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
 }
 
 TEST(HsrShadingShared, SharedVertexColoursGiveThePerCornerImageBitForBit) {
