@@ -6,6 +6,7 @@
 #include "hsr/Coverage.h"
 #include "hsr/PolygonPipeline.h"
 #include "raster/FillAlgorithms.h"
+#include "tests/PipelineTriangles.h"
 
 #include <gtest/gtest.h>
 
@@ -255,25 +256,6 @@ TEST(HsrPipeline, ParallelStagesGiveTheSerialTrianglesInOrder) {
         }
     }
     EXPECT_EQ(cases, 6);
-}
-
-void expectSameTriangles(const PolygonPipeline& expected, const PolygonPipeline& got,
-                         const std::string& what) {
-    ASSERT_EQ(got.triangles().size(), expected.triangles().size()) << what;
-    for (std::size_t i = 0; i < got.triangles().size(); ++i) {
-        const ProjectedTriangle& e = expected.triangles()[i];
-        const ProjectedTriangle& g = got.triangles()[i];
-        ASSERT_EQ(g.source, e.source) << what << " " << i;
-        ASSERT_EQ(got.sources()[i], e.source) << what << " " << i;
-        for (int k = 0; k < 3; ++k) {
-            ASSERT_EQ(g.raster[k], e.raster[k]) << what << " " << i;
-        }
-        ASSERT_EQ(g.invZ.a, e.invZ.a) << what << " " << i;
-        ASSERT_EQ(g.invZ.b, e.invZ.b) << what << " " << i;
-        ASSERT_EQ(g.invZ.c, e.invZ.c) << what << " " << i;
-        ASSERT_EQ(g.objectId, e.objectId) << what << " " << i;
-        ASSERT_EQ(g.material, e.material) << what << " " << i;
-    }
 }
 
 // A mesh's triangles (vertices shared: transformed once per vertex) and the same triangles as a
