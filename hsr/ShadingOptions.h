@@ -27,6 +27,9 @@ struct ShadingOptions {
     // gouraud: light each mesh vertex once per frame for all its triangles (the same image;
     // hsr/SharedVertexColors.h); false: once per triangle corner (for tests and timing).
     bool sharedVertexColors = true;
+    // gouraud: light the corners that are not shared 16 at a time (the same image;
+    // hsr/CornerLighting.h); false: one at a time (for tests and timing).
+    bool simdVertexColors = true;
 };
 
 // "flat", "gouraud", "phong"; nullopt for anything else.

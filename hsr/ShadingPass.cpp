@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <functional>
 
@@ -243,43 +244,122 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
         m_vertexTiles->run(int(m_sharedColors.vertexCount()), 1, std::cref(light));
         stats.addCount("shared vertices lit", lit);
     }
+    // Corners lit in SIMD lanes (hsr/CornerLighting.h): not with shadows (each light's term
+    // needs its shadow look-up), not for checker materials (per corner below).
+    const bool lanes = m_options.simdVertexColors && !m_options.shadows && cornerLanesAvailable();
+    std::atomic<std::uint64_t> inLanes{0};
     // std::cref: a std::function holding a reference_wrapper does not allocate.
     const auto body = [&](const Tile& tile) {
-        std::uint64_t tileLookups = 0, tileBlocked = 0;
-        const auto one = [&](int t) {
-            const SceneTriangle& tri = triangles[std::size_t(t)];
+        std::uint64_t tileLookups = 0, tileBlocked = 0, tileLanes = 0;
+        const auto perCorner = [&](const SceneTriangle& tri, int k) {
             const ShadingMaterial& m = m_shading.materials()[std::size_t(tri.material)];
-            Vec3f color[3];
-            for (int k = 0; k < 3; ++k) {
-                if (shared && m_sharedColors.cornerColor(std::uint32_t(t), k, tri.faceNormal,
-                                                         m_shading, color[k])) {
-                    continue;
-                }
-                const Vec3d p(tri.position[k]);
-                const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
-                const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
-                color[k] = illuminate(m, p, n, -dir, tileLookups, tileBlocked);
-            }
-            // The gradients again rather than read from m_frames: in a large scene the
-            // 160-byte frames are cache misses, the arithmetic is not.
-            Vec3d origin, g1, g2;
-            barycentricGradients(tri, origin, g1, g2);
-            const GouraudTriangle g =
-                gouraudTriangle(tri, origin, g1, g2, color, film, pipeline.nearDistance());
-            // The frame's colours are read only by the general path: pixels of kExact records
-            // and, with transparent pieces, every pixel.
-            if ((g.flags & GouraudTriangle::kExact) != 0 || m_anyTransparent) {
-                std::copy(color, color + 3, m_frames[std::size_t(t)].color);
-            }
-            m_gouraud[std::size_t(t)] = g;
+            const Vec3d p(tri.position[k]);
+            const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
+            const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
+            return illuminate(m, p, n, -dir, tileLookups, tileBlocked);
         };
-        forEachShown(shown, tile.x0, tile.x1, one);
+        // The shown triangles 16 at a time: first their corners' colours (shared, in lanes of
+        // one material, or per corner), then their records.
+        constexpr int kChunk = 16;
+        int chunk[kChunk];
+        Vec3f colors[kChunk][3];
+        CornerBatch batch;
+        std::uint8_t laneCorner[CornerBatch::kLanes]; // chunk slot · 3 + corner
+        int batchMaterial = -1;
+        const auto lightBatch = [&]() {
+            if (batch.count == 0) {
+                return;
+            }
+            const ShadingMaterial& m = m_shading.materials()[std::size_t(batchMaterial)];
+            const std::uint32_t left = lightCorners(batch, m, m_shading, eye);
+            for (int lane = 0; lane < batch.count; ++lane) {
+                const int slot = laneCorner[lane] / 3, k = laneCorner[lane] % 3;
+                colors[slot][k] = (left >> lane & 1) != 0
+                                      ? perCorner(triangles[std::size_t(chunk[slot])], k)
+                                      : batch.colorAt(lane);
+            }
+            tileLanes += std::uint64_t(batch.count - std::popcount(left));
+            batch.count = 0;
+        };
+        const auto records = [&](int n) {
+            for (int i = 0; i < n; ++i) {
+                const int t = chunk[i];
+                const SceneTriangle& tri = triangles[std::size_t(t)];
+                const bool laneMaterial =
+                    lanes && !m_shading.materials()[std::size_t(tri.material)].checker;
+                for (int k = 0; k < 3; ++k) {
+                    if (shared && m_sharedColors.cornerColor(std::uint32_t(t), k, tri.faceNormal,
+                                                             m_shading, colors[i][k])) {
+                        continue;
+                    }
+                    if (!laneMaterial) {
+                        colors[i][k] = perCorner(tri, k);
+                        continue;
+                    }
+                    if (tri.material != batchMaterial) {
+                        lightBatch();
+                        batchMaterial = tri.material;
+                    }
+                    laneCorner[batch.count] = std::uint8_t(3 * i + k);
+                    batch.add(tri.position[k], tri.faceNormal, tri.normal[k]);
+                    if (batch.count == CornerBatch::kLanes) {
+                        lightBatch();
+                    }
+                }
+            }
+            lightBatch();
+            for (int i = 0; i < n; ++i) {
+                const int t = chunk[i];
+                const SceneTriangle& tri = triangles[std::size_t(t)];
+                // The gradients again rather than read from m_frames: in a large scene the
+                // 160-byte frames are cache misses, the arithmetic is not.
+                Vec3d origin, g1, g2;
+                barycentricGradients(tri, origin, g1, g2);
+                const GouraudTriangle g =
+                    gouraudTriangle(tri, origin, g1, g2, colors[i], film, pipeline.nearDistance());
+                // The frame's colours are read only by the general path: pixels of kExact
+                // records and, with transparent pieces, every pixel.
+                if ((g.flags & GouraudTriangle::kExact) != 0 || m_anyTransparent) {
+                    std::copy(colors[i], colors[i] + 3, m_frames[std::size_t(t)].color);
+                }
+                m_gouraud[std::size_t(t)] = g;
+            }
+        };
+        // The tile's shown triangles, listed first so that the scene triangles and the records
+        // of the next chunk can be fetched while this one is lit: in a soup they are scattered
+        // cache misses, which the lighting arithmetic cannot hide by itself.
+        constexpr int kList = 1024;
+        int list[kList];
+        for (int x0 = tile.x0; x0 < tile.x1; x0 += kList) {
+            int count = 0;
+            forEachShown(shown, x0, std::min(x0 + kList, tile.x1),
+                         [&](int t) { list[count++] = t; });
+            for (int first = 0; first < count; first += kChunk) {
+                const int n = std::min(kChunk, count - first);
+                for (int i = first + kChunk; i < std::min(first + 2 * kChunk, count); ++i) {
+                    const char* tri =
+                        reinterpret_cast<const char*>(&triangles[std::size_t(list[i])]);
+                    __builtin_prefetch(tri);
+                    __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
+                    const char* record =
+                        reinterpret_cast<const char*>(&m_gouraud[std::size_t(list[i])]);
+                    __builtin_prefetch(record, 1);
+                    __builtin_prefetch(record + 64, 1);
+                }
+                std::copy(list + first, list + first + n, chunk);
+                records(n);
+            }
+        }
         lookups += tileLookups;
         blocked += tileBlocked;
+        inLanes += tileLanes;
     };
     // Tiles of 1024 triangles: the tile scheduler's own (pixel) tile size is too fine a grain
     // for a list of triangles most of which are skipped.
     m_vertexTiles->run(count, 1, std::cref(body));
+    if (lanes) {
+        stats.addCount("corners lit in lanes", inLanes);
+    }
     if (m_options.shadows) {
         stats.addCount("shadow lookups", lookups);
         stats.addCount("shadow lookups blocked", blocked);

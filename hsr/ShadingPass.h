@@ -36,13 +36,15 @@
 // for any thread count and tile size. Stages "shadow map" (the first frame after setScene, with
 // shadows), "shading" (with the collection of transparent pieces); counters "shadow map
 // texels", "shadow lookups", "shadow lookups blocked" (with shadows), "transparent fragments",
-// "shared vertices lit" (gouraud where the vertices are shared: hsr/SharedVertexColors.h).
+// "shared vertices lit" (gouraud where the vertices are shared: hsr/SharedVertexColors.h),
+// "corners lit in lanes" (gouraud: the corners lit 16 at a time, hsr/CornerLighting.h).
 #pragma once
 
 #include "core/image/Framebuffer.h"
 #include "core/render/Renderer.h"
 #include "core/render/TileScheduler.h"
 #include "core/shading/Shading.h"
+#include "hsr/CornerLighting.h"
 #include "hsr/GouraudPixels.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/ShadingOptions.h"
