@@ -8,24 +8,6 @@
 
 namespace sightline {
 
-namespace {
-
-// The face of the box [lo, hi] that p lies on (or nearest to), relative to the half-extents:
-// its axis, and whether it is the low (min) face.
-int boxFace(const Vec3f& lo, const Vec3f& hi, const Vec3f& p, bool& low) {
-    const Vec3f rel = (p - 0.5f * (lo + hi)) / (0.5f * (hi - lo));
-    int axis = 0;
-    for (int a = 1; a < 3; ++a) {
-        if (std::abs(rel[a]) > std::abs(rel[axis])) {
-            axis = a;
-        }
-    }
-    low = rel[axis] < 0;
-    return axis;
-}
-
-} // namespace
-
 void MeshAccel::build(const TriangleMesh& mesh) {
     std::vector<BoxF> boxes(mesh.triangles.size());
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
@@ -162,36 +144,6 @@ std::size_t SceneGeometry::polyhedronPlane(const Object& o, const Vec3f& p,
 
 Vec3f SceneGeometry::refineOnSurface(const Object& o, Vec3f p, std::int32_t triangle) const {
     switch (o.kind) {
-    case ShapeKind::Sphere: {
-        const Vec3f rel = p - o.a;
-        const float len = glm::length(rel);
-        return len > 0.0f ? o.a + rel * (o.b.x / len) : p;
-    }
-    case ShapeKind::Box: {
-        // Snap the coordinate of the face that was hit onto the face's plane.
-        bool low;
-        const int axis = boxFace(o.a, o.b, p, low);
-        p[axis] = low ? o.a[axis] : o.b[axis];
-        return p;
-    }
-    case ShapeKind::Quadric: {
-        // Two Newton steps along the gradient: p ← p − Q(p)·∇Q / |∇Q|².
-        const float* q = o.q;
-        for (int step = 0; step < 2; ++step) {
-            const float value = q[0] * p.x * p.x + q[1] * p.y * p.y + q[2] * p.z * p.z +
-                                q[3] * p.y * p.z + q[4] * p.x * p.z + q[5] * p.x * p.y +
-                                q[6] * p.x + q[7] * p.y + q[8] * p.z + q[9];
-            const Vec3f g{2 * q[0] * p.x + q[4] * p.z + q[5] * p.y + q[6],
-                          2 * q[1] * p.y + q[3] * p.z + q[5] * p.x + q[7],
-                          2 * q[2] * p.z + q[3] * p.y + q[4] * p.x + q[8]};
-            const float g2 = glm::dot(g, g);
-            if (!(g2 > 0.0f)) {
-                break; // a cone's apex: no direction to move in
-            }
-            p -= (value / g2) * g;
-        }
-        return p;
-    }
     case ShapeKind::Polyhedron: {
         // Onto the plane that was hit: p − (n·p + w) n (unit n).
         const Vec4f& plane = m_planes[polyhedronPlane(o, p, triangle)];
@@ -205,6 +157,9 @@ Vec3f SceneGeometry::refineOnSurface(const Object& o, Vec3f p, std::int32_t tria
         const float n2 = glm::dot(n, n);
         return n2 > 0.0f ? p - (glm::dot(p - tri.p0, n) / n2) * n : p;
     }
+    case ShapeKind::Sphere: // placedLane and surfaceLane (SceneGeometryLanes.cpp)
+    case ShapeKind::Box:
+    case ShapeKind::Quadric:
     case ShapeKind::Plane:
         break;
     }
@@ -214,24 +169,6 @@ Vec3f SceneGeometry::refineOnSurface(const Object& o, Vec3f p, std::int32_t tria
 void SceneGeometry::objectNormals(const Object& o, const Vec3f& p, std::int32_t triangle,
                                   const Ray& objectRay, Vec3f& shading, Vec3f& geometric) const {
     switch (o.kind) {
-    case ShapeKind::Sphere:
-        shading = geometric = p - o.a;
-        return;
-    case ShapeKind::Box: {
-        bool low;
-        const int axis = boxFace(o.a, o.b, p, low);
-        Vec3f n(0.0f);
-        n[axis] = low ? -1.0f : 1.0f;
-        shading = geometric = n;
-        return;
-    }
-    case ShapeKind::Quadric: {
-        const float* q = o.q;
-        shading = geometric = {2 * q[0] * p.x + q[4] * p.z + q[5] * p.y + q[6],
-                               2 * q[1] * p.y + q[3] * p.z + q[5] * p.x + q[7],
-                               2 * q[2] * p.z + q[3] * p.y + q[4] * p.x + q[8]};
-        return;
-    }
     case ShapeKind::Polyhedron:
         shading = geometric = Vec3f(m_planes[polyhedronPlane(o, p, triangle)]);
         return;
@@ -250,6 +187,9 @@ void SceneGeometry::objectNormals(const Object& o, const Vec3f& p, std::int32_t 
         }
         return;
     }
+    case ShapeKind::Sphere: // placedLane and surfaceLane (SceneGeometryLanes.cpp)
+    case ShapeKind::Box:
+    case ShapeKind::Quadric:
     case ShapeKind::Plane:
         break;
     }
@@ -260,6 +200,9 @@ HitRecord SceneGeometry::hitRecord(const Ray& ray, const NearestHit& hit) const 
     const Object& o = m_objects[std::size_t(hit.object)];
     if (takesSurfaceLane(o)) {
         return surfaceRecord(o, ray, hit);
+    }
+    if (takesPlacedLane(o)) {
+        return placedRecord(o, ray, hit);
     }
     HitRecord rec;
     rec.t = hit.t;

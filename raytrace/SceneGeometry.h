@@ -108,9 +108,10 @@ public:
                              const float* tMax, float* tHit, std::int32_t* triangle) const;
     HitRecord hitRecord(const Ray& ray, const NearestHit& hit) const;
     // hitRecord for lanes [0, lanes) of a block (lanes ≤ kHitLanes): lane i's ray and hits[i].
-    // Untransformed spheres and planes, most hits of the shipped scenes, are computed for all
-    // lanes at once in vector code, the other shapes lane by lane by hitRecord; every lane
-    // from its own inputs only, equal to hitRecord's answer to float rounding.
+    // Spheres, planes, boxes and clipped quadrics (placed or not), every hit of the shipped
+    // whitted-class scenes, are computed for all lanes at once in vector code, polyhedra,
+    // meshes and heightfields lane by lane by hitRecord; every lane from its own inputs only,
+    // equal to hitRecord's answer bit for bit (the same lane functions).
     void hitRecordLanes(const RayLanes& rays, const NearestHit* hits, int lanes,
                         HitLanes& out) const;
     // NearestHit::triangle for a mesh object's triangle given by its index in the TriangleMesh
@@ -163,6 +164,15 @@ private:
         return o.kind == ShapeKind::Plane || (o.kind == ShapeKind::Sphere && o.identity);
     }
     HitRecord surfaceRecord(const Object& o, const Ray& ray, const NearestHit& hit) const;
+    // Transformed spheres, boxes and clipped quadrics: likewise one lane-wise function of the
+    // object's affine maps and constants (SceneGeometryLanes.cpp).
+    static bool takesPlacedLane(const Object& o) {
+        return o.kind == ShapeKind::Box || o.kind == ShapeKind::Quadric ||
+               (o.kind == ShapeKind::Sphere && !o.identity);
+    }
+    HitRecord placedRecord(const Object& o, const Ray& ray, const NearestHit& hit) const;
+    template <typename Inputs>
+    static void setPlacedLane(const Object& o, int lane, Inputs& in);
     // The object-space point moved onto the analytic surface.
     Vec3f refineOnSurface(const Object& o, Vec3f p, std::int32_t triangle) const;
     // Unnormalised object-space normals at p: shading (smooth for meshes) and geometric.

@@ -5,7 +5,8 @@
 // record bit for bit (both come from the same operations, none contracted: the vector loop's
 // records must round as the scalar ones do), and the untransformed spheres' and planes' records
 // equal to the analytic point and normal in double precision; and a lane's record the same bit
-// for bit whatever lanes share its block.
+// for bit whatever lanes share its block; and the placed spheres', boxes' and quadrics' records
+// equal to the analytic ones in double precision.
 #include "core/math/Camera.h"
 #include "core/math/RandomDirection.h"
 #include "core/scene/SceneLoader.h"
@@ -110,6 +111,73 @@ bool checkAnalytic(const Scene& scene, const TracedHit& h, const HitRecord& got)
     return true;
 }
 
+// The analytic record of a hit on a placed sphere, a box or a clipped quadric, in double
+// precision from the float ray and t: the ray into object space by the inverse transform,
+// o + t·d there moved onto the surface (onto the sphere's radius, the face plane of the box,
+// two Newton steps onto the quadric), back into world space, the normal by the inverse
+// transpose, faced to the ray. Checks `got` within 1e-5 of the point's magnitude (1e-4 for the
+// normals); returns the shape (0 sphere, 1 box, 2 quadric), or -1 for other objects.
+int checkPlacedAnalytic(const Scene& scene, const TracedHit& h, const HitRecord& got) {
+    const SceneObject& object = scene.objects[std::size_t(h.hit.object)];
+    const auto* sphere = std::get_if<SphereShape>(&object.shape);
+    const auto* box = std::get_if<BoxShape>(&object.shape);
+    const auto* quadric = std::get_if<QuadricShape>(&object.shape);
+    if ((sphere && object.renderFromObject.isIdentity()) || (!sphere && !box && !quadric)) {
+        return -1;
+    }
+    const Transform& toWorld = object.renderFromObject;
+    const Mat4d inverse = toWorld.inverseMatrix();
+    const Vec3d o(h.ray.origin), d(h.ray.direction);
+    const Vec3d oo = Vec3d(inverse * Vec4d(o, 1.0)), od = Mat3d(inverse) * d;
+    Vec3d p = oo + double(h.hit.t) * od, n;
+    if (sphere) {
+        p = sphere->center + glm::normalize(p - sphere->center) * sphere->radius;
+        n = p - sphere->center;
+    } else if (box) {
+        const Vec3d c = 0.5 * (box->box.min + box->box.max),
+                    half = 0.5 * (box->box.max - box->box.min);
+        const Vec3d rel = (p - c) / half;
+        int axis = 0;
+        for (int a = 1; a < 3; ++a) {
+            axis = std::abs(rel[a]) > std::abs(rel[axis]) ? a : axis;
+        }
+        p[axis] = rel[axis] < 0 ? box->box.min[axis] : box->box.max[axis];
+        n = Vec3d(0.0);
+        n[axis] = rel[axis] < 0 ? -1.0 : 1.0;
+    } else {
+        const auto& q = quadric->coefficients;
+        const auto gradient = [&](const Vec3d& x) {
+            return Vec3d(2 * q[0] * x.x + q[4] * x.z + q[5] * x.y + q[6],
+                         2 * q[1] * x.y + q[3] * x.z + q[5] * x.x + q[7],
+                         2 * q[2] * x.z + q[3] * x.y + q[4] * x.x + q[8]);
+        };
+        for (int step = 0; step < 2; ++step) {
+            const double value = q[0] * p.x * p.x + q[1] * p.y * p.y + q[2] * p.z * p.z +
+                                 q[3] * p.y * p.z + q[4] * p.x * p.z + q[5] * p.x * p.y +
+                                 q[6] * p.x + q[7] * p.y + q[8] * p.z + q[9];
+            const Vec3d g = gradient(p);
+            if (glm::dot(g, g) > 0.0) {
+                p -= (value / glm::dot(g, g)) * g;
+            }
+        }
+        n = gradient(p);
+    }
+    const Vec3d world = toWorld.point(p);
+    Vec3d normal = glm::normalize(toWorld.normal(n));
+    if (glm::dot(normal, d) > 0.0) {
+        normal = -normal;
+    }
+    const double scale = std::max(
+        1.0, std::max({std::abs(o.x), std::abs(o.y), std::abs(o.z)}) +
+                 double(h.hit.t) * std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}));
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(got.position[a], world[a], 1e-5 * scale) << "object " << h.hit.object;
+        EXPECT_NEAR(got.normal[a], normal[a], 1e-4) << "object " << h.hit.object;
+        EXPECT_NEAR(got.geometricNormal[a], normal[a], 1e-4) << "object " << h.hit.object;
+    }
+    return sphere ? 0 : (box ? 1 : 2);
+}
+
 // Every block of `hits` (lengths 1..kHitLanes in turn) against hitRecord lane by lane; returns
 // the number of lanes compared and counts the lanes taken by the vector code's shapes.
 int compareBlocks(const Scene& scene, const SceneGeometry& geometry,
@@ -187,6 +255,43 @@ TEST(HitLanes, LanesMatchHitRecordOnRandomScenes) {
     EXPECT_GT(vectorShapes, compared / 4);
     EXPECT_GT(compared - vectorShapes, compared / 20);
     EXPECT_GT(analytic, compared / 5);
+}
+
+// The placed spheres', boxes' and quadrics' lanes (placedLane, vector code in blocks) against
+// the analytic record in double precision, on the random scenes of the first test; each shape
+// in numbers.
+TEST(HitLanes, PlacedShapesMatchTheAnalyticRecord) {
+    std::mt19937 rng(20261217);
+    int shapes[3] = {0, 0, 0}, scenes = 0;
+    for (int n = 0; n < 60; ++n) {
+        const Scene scene = randomScene(rng, 2 + n % 12);
+        SceneGeometry geometry;
+        geometry.build(scene);
+        FastIntersector path;
+        path.build(scene, geometry);
+        const std::vector<TracedHit> hits = traceRandom(scene, path, rng, 400);
+        for (std::size_t next = 0; next < hits.size(); next += kHitLanes) {
+            const int lanes = int(std::min<std::size_t>(kHitLanes, hits.size() - next));
+            RayLanes rays;
+            NearestHit nearest[kHitLanes];
+            for (int i = 0; i < lanes; ++i) {
+                rays.set(i, hits[next + std::size_t(i)].ray);
+                nearest[i] = hits[next + std::size_t(i)].hit;
+            }
+            HitLanes out{};
+            geometry.hitRecordLanes(rays, nearest, lanes, out);
+            for (int i = 0; i < lanes; ++i) {
+                const int shape =
+                    checkPlacedAnalytic(scene, hits[next + std::size_t(i)], out.record(i));
+                shapes[std::max(shape, 0)] += shape >= 0;
+            }
+        }
+        ++scenes;
+    }
+    EXPECT_EQ(scenes, 60);
+    EXPECT_GT(shapes[0], 300) << "placed spheres";
+    EXPECT_GT(shapes[1], 500) << "boxes";
+    EXPECT_GT(shapes[2], 500) << "quadrics";
 }
 
 // The shipped scenes (meshes, heightfields and polyhedra among them) by their camera rays.
