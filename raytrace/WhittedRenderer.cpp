@@ -4,6 +4,7 @@
 #include "raytrace/EmbreeIntersector.h"
 #include "raytrace/FastIntersector.h"
 #include "raytrace/PacketShading.h"
+#include "raytrace/SecondaryLanes.h"
 #include "raytrace/SeedIntersector.h"
 #include "raytrace/SpawnOffset.h"
 
@@ -62,7 +63,8 @@ struct WhittedRenderer::TileScratch {
     // feed the visibility packets as they are; passed likewise, kShadeLanes per block and light.
     std::vector<ShadowBlock> shadowBlocks;
     std::vector<LightLanes> shadowLanes;
-    HitLanes hitLanes{}; // one block's hit records
+    HitLanes hitLanes{};        // one block's hit records
+    SecondaryLanes secondary{}; // and their secondary rays
     // Per tile pixel: the radiance summed so far, and what the primary hit leaves in the AOVs.
     std::vector<Vec3f> radiance;
     std::vector<float> depth;
@@ -206,45 +208,37 @@ void WhittedRenderer::shade(const Path& path, const RayTask& task, const HitReco
         scratch.shadows.push_back(
             {{shadowOrigin, toLight}, distance, task.weight * light.color * *local, task.pixel});
     }
-    spawnSecondary(path, task, hit, counts, [&](const RayTask& t) { scratch.next.push_back(t); });
+    if (task.depth < m_maxDepth) {
+        spawnSecondary(task, hit.object,
+                       secondaryRay(ray.direction, hit, margin, m.ior, m_spawnScale), counts,
+                       [&](const RayTask& t) { scratch.next.push_back(t); });
+    }
 }
 
-template <typename Path, typename Emit>
+template <typename Emit>
 __attribute__((always_inline)) inline void
-WhittedRenderer::spawnSecondary(const Path& path, const RayTask& task, const HitRecord& hit,
+WhittedRenderer::spawnSecondary(const RayTask& task, std::uint32_t object, const SecondaryRay& next,
                                 RayCounts& counts, Emit&& emit) const {
-    if (task.depth >= m_maxDepth) {
-        return;
-    }
-    const Ray& ray = task.ray;
-    const ShadingMaterial& m = m_shading.objectMaterial(hit.object);
-    const Vec3f& n = hit.normal;
-    const float margin = path.surfaceTolerance(hit.object);
-    const auto spawnAt = [&](float side) {
-        return spawnOrigin(hit.position, side * hit.geometricNormal, margin, m_spawnScale);
-    };
-
+    const ShadingMaterial& m = m_shading.objectMaterial(object);
     // Recursive terms (#36, #42). Total internal reflection sends the transmitted share into
-    // the reflected ray.
+    // the reflected ray. Spawned rays start off the surface on the side they leave by (see
+    // SpawnOffset.h), beyond any tolerance of the path's own geometry.
     float reflectWeight = m.reflect;
     if (m.transmit > 0.0f && m.transmit * task.weight >= kMinRayWeight) {
-        // Entering: from the outside medium (ior 1) into the object; leaving: back out.
-        const float eta = hit.entering ? 1.0f / m.ior : m.ior;
-        Vec3f dir;
-        if (refract(ray.direction, n, eta, dir)) {
+        if (next.refracts) {
             ++counts.refraction;
-            emit(RayTask{
-                {spawnAt(-1.0f), dir}, task.weight * m.transmit, task.pixel, task.depth + 1});
+            emit(RayTask{{next.inner, next.refracted},
+                         task.weight * m.transmit,
+                         task.pixel,
+                         task.depth + 1});
         } else {
             reflectWeight += m.transmit;
         }
     }
     if (reflectWeight > 0.0f && reflectWeight * task.weight >= kMinRayWeight) {
         ++counts.reflection;
-        emit(RayTask{{spawnAt(1.0f), reflect(ray.direction, n)},
-                     task.weight * reflectWeight,
-                     task.pixel,
-                     task.depth + 1});
+        emit(RayTask{
+            {next.outer, next.reflected}, task.weight * reflectWeight, task.pixel, task.depth + 1});
     }
 }
 
@@ -285,7 +279,7 @@ std::size_t WhittedRenderer::shadePackets(const Path& path, const Vec3f& forward
         ShadowBlock& block = s.shadowBlocks[blocks];
         block.lanes = lanes;
         ShadeBlock& shade = block.shade;
-        alignas(64) float margin[kShadeLanes] = {};
+        alignas(64) float margin[kShadeLanes] = {}, ior[kShadeLanes] = {};
         for (int k = 0; k < lanes; ++k) {
             const RayTask& task = s.rays[rayOf[k]];
             const std::uint32_t object = hits.object[k];
@@ -301,6 +295,7 @@ std::size_t WhittedRenderer::shadePackets(const Path& path, const Vec3f& forward
             block.weight[k] = task.weight;
             block.pixel[k] = task.pixel;
             margin[k] = path.surfaceTolerance(object);
+            ior[k] = m.ior;
         }
         // Lane-wise over the whole block (lanes past `lanes` are unused): the normals and view
         // as they lie, and the shadow rays' origins off the surface on the outer side (see
@@ -325,10 +320,14 @@ std::size_t WhittedRenderer::shadePackets(const Path& path, const Vec3f& forward
         }
         // At most two secondary rays per hit, gathered here and appended once per block.
         if (s.rays[rayOf[0]].depth < m_maxDepth) {
+            // Directions and origins for every lane at once (SecondaryLanes.h), then the
+            // weights' decisions lane by lane.
+            SecondaryLanes& secondary = s.secondary;
+            secondaryLanes(rays, hits, margin, ior, scale, secondary);
             RayTask spawned[2 * kShadeLanes];
             int count = 0;
             for (int k = 0; k < lanes; ++k) {
-                spawnSecondary(path, s.rays[rayOf[k]], hits.record(k), counts,
+                spawnSecondary(s.rays[rayOf[k]], hits.object[k], secondary.ray(k), counts,
                                [&](const RayTask& t) { spawned[count++] = t; });
             }
             s.next.insert(s.next.end(), spawned, spawned + count);

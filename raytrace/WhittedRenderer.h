@@ -8,6 +8,7 @@
 #include "core/render/TileScheduler.h"
 #include "core/shading/Shading.h"
 #include "raytrace/Intersector.h"
+#include "raytrace/SecondaryLanes.h"
 
 #include <tbb/enumerable_thread_specific.h>
 
@@ -76,10 +77,10 @@ private:
     template <typename Path>
     void shade(const Path& path, const RayTask& task, const HitRecord& hit, Vec3f& radiance,
                TileScratch& scratch, RayCounts& counts) const;
-    // The recursive terms (#36, #42) of one hit: its refracted, then its reflected ray go to
-    // `emit` (at most two).
-    template <typename Path, typename Emit>
-    void spawnSecondary(const Path& path, const RayTask& task, const HitRecord& hit,
+    // The recursive terms (#36, #42) of one hit on `object`, below max_depth: its refracted,
+    // then its reflected ray (directions and origins in `next`) go to `emit` (at most two).
+    template <typename Emit>
+    void spawnSecondary(const RayTask& task, std::uint32_t object, const SecondaryRay& next,
                         RayCounts& counts, Emit&& emit) const;
     // A generation's hits shaded kShadeLanes at a time (PacketShading.h): the same terms as
     // `shade` hit by hit, the secondary rays in the same order, the shadow rays kept in SoA per
