@@ -18,6 +18,15 @@
 
 namespace sightline {
 
+namespace {
+// Whether classifySimd and projectEight are compiled in.
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+constexpr bool kSimdStages = true;
+#else
+constexpr bool kSimdStages = false;
+#endif
+} // namespace
+
 FilmMapping::FilmMapping(const Camera& camera)
     : eye(camera.eye()), forward(camera.forward()), right(camera.right()), up(camera.up()) {
     // The camera's own ray through the film corner (W, 0) gives tan(fov/2)·aspect and
@@ -90,11 +99,20 @@ void PolygonPipeline::prepare(const Scene& scene) {
     for (std::size_t i = 0; m_inOrder && i < m_triangleIndex.size(); ++i) {
         m_inOrder = m_triangleIndex[i] == i;
     }
+    // The SIMD stages' corners in triangle order (see PolygonPipeline.h): a mesh's 72,476
+    // triangles (the bunny) take 2.6 MB here against 0.4 MB of shared vertices, but eight
+    // triangles' corners then load without a gather (slow on this AMD CPU).
+    m_cornerPositions.clear();
+    m_cornerPositions.shrink_to_fit();
+    if (kSimdStages && !m_inOrder) {
+        m_cornerPositions.resize(m_triangleIndex.size());
+        for (std::size_t i = 0; i < m_triangleIndex.size(); ++i) {
+            m_cornerPositions[i] = m_worldPositions[m_triangleIndex[i]];
+        }
+    }
+    // The per-vertex camera array is sized by the first frame that uses it (setSimd(false)).
     m_cameraPositions.clear();
     m_cameraPositions.shrink_to_fit();
-    if (m_sharedVertices) {
-        m_cameraPositions.reserve(m_worldPositions.size());
-    }
     // Room for a frame where every triangle passes unclipped, so the first frame does not grow
     // the arrays step by step (clipping can still need more: up to 8 vertices a triangle).
     m_projected.reserve(m_triangles.size());
@@ -169,8 +187,15 @@ void PolygonPipeline::parallelFor(std::size_t count, const Body& body) {
 }
 
 void PolygonPipeline::corners(std::uint32_t t, Vec3d c[3]) const {
+    if (m_corners == Corners::kCornerArray) {
+        const Vec3f* world = cornersInOrder() + 3 * std::size_t(t);
+        for (int k = 0; k < 3; ++k) {
+            c[k] = toCameraSpace(world[k], m_eye, m_right, m_up, m_forward);
+        }
+        return;
+    }
     const std::uint32_t* index = &m_triangleIndex[3 * std::size_t(t)];
-    if (m_sharedVertices) {
+    if (m_corners == Corners::kCameraArray) {
         for (int k = 0; k < 3; ++k) {
             c[k] = m_cameraPositions[index[k]];
         }
@@ -224,35 +249,13 @@ void toCameraEight(const CameraLanes& lanes, const __m256 w[3], __m512d c[3]) {
     }
 }
 
-// Where a triangle's corners come from: the per-vertex camera array (meshes), or its world
-// vertices transformed where used, through the index (kWorldIndexed) or, where every
-// triangle t owns vertices 3t, 3t + 1, 3t + 2 (a generated or BSP soup), without it.
-enum class CornerSource { kCameraArray, kWorldIndexed, kWorldInOrder };
-
-CornerSource cornerSourceOf(bool shared, bool inOrder) {
-    return shared ? CornerSource::kCameraArray
-                  : (inOrder ? CornerSource::kWorldInOrder : CornerSource::kWorldIndexed);
-}
-
-// The camera-space corners c[corner][axis] of the eight triangles whose first index entries
-// are `first` (3·t per lane): gathered from the per-vertex array, or transformed as
-// toCameraSpace does (the same fused multiply-adds, so the same bits).
-void gatherCorners(const int* index, const float* world, const double* camera, CornerSource source,
-                   const CameraLanes& lanes, __m256i first, __m512d c[3][3]) {
-    const __m512d zero = _mm512_setzero_pd();
+// The camera-space corners c[corner][axis] of the eight triangles t (one per lane) of the
+// corner array in triangle order, gathered (corner k's axis a at 9·t + 3·k + a) and
+// transformed as toCameraSpace does (the same fused multiply-adds, so the same bits).
+void gatherCorners(const float* world, const CameraLanes& lanes, __m256i t, __m512d c[3][3]) {
+    const __m256i first = _mm256_mullo_epi32(t, _mm256_set1_epi32(9));
     for (int k = 0; k < 3; ++k) {
-        const __m256i entry = _mm256_add_epi32(first, _mm256_set1_epi32(k));
-        const __m256i vertex =
-            source == CornerSource::kWorldInOrder ? entry : _mm256_i32gather_epi32(index, entry, 4);
-        const __m256i at = _mm256_mullo_epi32(vertex, _mm256_set1_epi32(3));
-        if (source == CornerSource::kCameraArray) {
-            for (int a = 0; a < 3; ++a) {
-                // The masked forms: GCC 12's plain ones warn (an undefined source).
-                c[k][a] = _mm512_mask_i32gather_pd(
-                    zero, 0xFF, _mm256_add_epi32(at, _mm256_set1_epi32(a)), camera, 8);
-            }
-            continue;
-        }
+        const __m256i at = _mm256_add_epi32(first, _mm256_set1_epi32(3 * k));
         __m256 w[3];
         for (int a = 0; a < 3; ++a) {
             w[a] = _mm256_i32gather_ps(world, _mm256_add_epi32(at, _mm256_set1_epi32(a)), 4);
@@ -285,8 +288,8 @@ struct InOrderPermutes {
 };
 constexpr InOrderPermutes kInOrderPermutes{};
 
-// gatherCorners for triangles t .. t + 7 whose vertices are 3t .. 3t + 23 in order: the same
-// floats, so the same bits, from plain loads and permutations.
+// gatherCorners for triangles t .. t + 7 of the corner array: the same floats, so the same
+// bits, from plain loads and permutations.
 void loadCornersInOrder(const float* world, std::uint32_t t, const CameraLanes& lanes,
                         __m512d c[3][3]) {
     const float* p = world + 9 * std::size_t(t);
@@ -339,21 +342,12 @@ std::uint32_t PolygonPipeline::classifySimd(Chunk& chunk, std::uint32_t begin,
     const __m512d sideX = _mm512_set1_pd(m_sideX), sideY = _mm512_set1_pd(m_sideY);
     const __m512d largest = _mm512_set1_pd(std::numeric_limits<double>::max());
     const CameraLanes lanes(m_eye, m_right, m_up, m_forward);
-    const __m256i stride3 = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
-    const auto* index = reinterpret_cast<const int*>(m_triangleIndex.data());
-    const auto* world = reinterpret_cast<const float*>(m_worldPositions.data());
-    const auto* camera = reinterpret_cast<const double*>(m_cameraPositions.data());
-    static_assert(sizeof(Vec3f) == 3 * sizeof(float) && sizeof(Vec3d) == 3 * sizeof(double));
+    const auto* world = reinterpret_cast<const float*>(cornersInOrder());
+    static_assert(sizeof(Vec3f) == 3 * sizeof(float));
     std::uint32_t t = begin;
     for (; t + 8 <= end; t += 8) {
-        const __m256i first = _mm256_add_epi32(_mm256_set1_epi32(int(3 * t)), stride3);
         __m512d c[3][3]; // [corner][x, y, z]
-        if (m_inOrder) {
-            loadCornersInOrder(world, t, lanes, c);
-        } else {
-            gatherCorners(index, world, camera, cornerSourceOf(m_sharedVertices, m_inOrder), lanes,
-                          first, c);
-        }
+        loadCornersInOrder(world, t, lanes, c);
         // Outcodes: inside every plane, or outside one.
         __mmask8 inside = 0xFF, outside = 0;
         for (int plane = 0; plane < 5; ++plane) {
@@ -392,10 +386,26 @@ std::uint32_t PolygonPipeline::classifySimd(Chunk& chunk, std::uint32_t begin,
         const __mmask8 facing = _mm512_cmp_pd_mask(size, zero, _CMP_GT_OQ) &
                                 _mm512_cmp_pd_mask(size, largest, _CMP_LE_OQ);
         unsigned kept = unsigned(facing & __mmask8(~outside));
+        // The straddling triangles' corners, kept for "clip" and "project" (see classifyChunk).
+        alignas(64) double straddling[3][3][8];
+        if ((kept & ~unsigned(inside)) != 0) {
+            for (int k = 0; k < 3; ++k) {
+                for (int a = 0; a < 3; ++a) {
+                    _mm512_store_pd(straddling[k][a], c[k][a]);
+                }
+            }
+        }
         while (kept != 0) {
             const int lane = std::countr_zero(kept);
             kept &= kept - 1;
-            keep(chunk, t + std::uint32_t(lane), ((inside >> lane) & 1) != 0);
+            const bool wholly = ((inside >> lane) & 1) != 0;
+            keep(chunk, t + std::uint32_t(lane), wholly);
+            if (!wholly) {
+                for (int k = 0; k < 3; ++k) {
+                    chunk.vertices.emplace_back(straddling[k][0][lane], straddling[k][1][lane],
+                                                straddling[k][2][lane]);
+                }
+            }
         }
     }
     return t;
@@ -432,14 +442,21 @@ void PolygonPipeline::classifyChunk(Chunk& chunk, std::uint32_t begin, std::uint
             continue; // the plane passes through the eye: edge-on, no area on screen
         }
         keep(chunk, t, inside);
+        if (!inside) {
+            // A straddling triangle's camera-space corners, while they are at hand: "clip" and
+            // "project" read them here (3 per pending triangle, in order, before the clipped
+            // polygons) instead of loading and transforming its world corners twice more.
+            chunk.vertices.insert(chunk.vertices.end(), c, c + 3);
+        }
     }
 }
 
 void PolygonPipeline::clipChunk(Chunk& chunk) const {
-    for (const std::uint32_t k : chunk.pending) {
-        KeptTriangle& kept = chunk.kept[k];
+    for (std::size_t j = 0; j < chunk.pending.size(); ++j) {
+        KeptTriangle& kept = chunk.kept[chunk.pending[j]];
+        // Its corners from "transform" (copied: the polygons below are appended to the array).
         Vec3d c[3];
-        corners(kept.source, c);
+        std::copy_n(&chunk.vertices[3 * j], 3, c);
         // Sutherland–Hodgman (#18) against each plane in turn; each plane adds at most one
         // vertex, so 3 + 5 is room enough (no heap).
         std::array<Vec3d, 8> bufferA, bufferB;
@@ -494,11 +511,17 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
         return Vec3d(std::fma(p.x * inverse, m_toRasterX, halfW),
                      std::fma(-(p.y * inverse), m_toRasterY, halfH), p.z);
     };
-    const auto project = [&](const KeptTriangle& kept) {
+    // `straddling`: a clipped triangle's corners kept by "transform"; null for a wholly inside
+    // one, whose corners are computed here.
+    const auto project = [&](const KeptTriangle& kept, const Vec3d* straddling) {
         const std::uint32_t t = kept.source;
         const TriangleTag tag = m_tags[t];
         Vec3d c[3];
-        corners(t, c);
+        if (straddling != nullptr) {
+            std::copy_n(straddling, 3, c);
+        } else {
+            corners(t, c);
+        }
         // The plane n·P = d of the whole source triangle, in camera space; with
         // P = z·(x', y', 1) it gives 1/z = (n.x·x' + n.y·y' + n.z) / d, affine in (x, y).
         Vec3d n;
@@ -568,32 +591,45 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
             return;
         }
         for (int i = 0; i < pending; ++i) {
-            project(*batchKept[i]);
+            project(*batchKept[i], nullptr);
         }
         pending = 0;
     };
-    // A soup's corners are read from the world positions again here, long after "transform"
-    // read them (every chunk was classified since): out of cache, and the gathers wait on
-    // them. The kept triangles a few ahead are known, so their vertices are asked for early.
-    const bool prefetch = !m_sharedVertices;
+    // The world corners are read again here, long after "transform" read them (every chunk
+    // was classified since): out of cache for a large scene, and the gathers wait on them. The
+    // kept triangles a few ahead are known, so their corners are asked for early: the 36 bytes
+    // of the corner array (two cache lines at most), or the three vertices through the index.
+    const bool prefetch = m_corners != Corners::kCameraArray;
     const float* world = reinterpret_cast<const float*>(m_worldPositions.data());
+    const float* inOrder = reinterpret_cast<const float*>(cornersInOrder());
     const std::uint32_t* index = m_triangleIndex.data();
     const std::size_t keptCount = chunk.kept.size();
+    std::size_t straddlers = 0; // pending triangles seen: their corners lead chunk.vertices
     for (std::size_t i = 0; i < keptCount; ++i) {
         const KeptTriangle& kept = chunk.kept[i];
         if (prefetch && i + kPrefetchAhead < keptCount) {
-            const std::uint32_t* ahead =
-                index + 3 * std::size_t(chunk.kept[i + kPrefetchAhead].source);
-            for (int k = 0; k < 3; ++k) {
-                __builtin_prefetch(world + 3 * std::size_t(ahead[k]));
+            const std::size_t ahead = chunk.kept[i + kPrefetchAhead].source;
+            if (m_corners == Corners::kCornerArray) {
+                __builtin_prefetch(inOrder + 9 * ahead);
+                __builtin_prefetch(inOrder + 9 * ahead + 8);
+            } else {
+                for (int k = 0; k < 3; ++k) {
+                    __builtin_prefetch(world + 3 * std::size_t(index[3 * ahead + std::size_t(k)]));
+                }
             }
         }
-        if (kept.count == 0) {
-            continue; // clipped away
-        }
-        if (kept.first != kUnclipped || !m_simd) {
+        if (kept.first != kUnclipped) {
+            const Vec3d* straddling = &chunk.vertices[3 * straddlers++];
+            if (kept.count == 0) {
+                continue; // clipped away
+            }
             flush();
-            project(kept);
+            project(kept, straddling);
+            continue;
+        }
+        if (!m_simd) {
+            flush();
+            project(kept, nullptr);
             continue;
         }
         batch[pending] = kept.source;
@@ -614,11 +650,13 @@ bool PolygonPipeline::projectEight(const std::uint32_t* source, int count, Proje
     const __m256i t = _mm256_mask_loadu_epi32(_mm256_set1_epi32(int(source[count - 1])),
                                               __mmask8((1u << count) - 1), source);
     __m512d c[3][3];
-    gatherCorners(reinterpret_cast<const int*>(m_triangleIndex.data()),
-                  reinterpret_cast<const float*>(m_worldPositions.data()),
-                  reinterpret_cast<const double*>(m_cameraPositions.data()),
-                  cornerSourceOf(m_sharedVertices, m_inOrder), lanes,
-                  _mm256_mullo_epi32(t, _mm256_set1_epi32(3)), c);
+    const auto* world = reinterpret_cast<const float*>(cornersInOrder());
+    if (count == 8 && source[7] == source[0] + 7) {
+        // Eight consecutive triangles (a mesh in view, a run of a soup): 288 consecutive bytes.
+        loadCornersInOrder(world, source[0], lanes, c);
+    } else {
+        gatherCorners(world, lanes, t, c);
+    }
     __m512d n[3];
     const __m512d one = _mm512_set1_pd(1.0);
     const __m512d inverseD = _mm512_div_pd(one, planeOfEight(c, n));
@@ -690,7 +728,12 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats, ProjectedSink
     const std::size_t chunks = (triangleCount + kChunkTriangles - 1) / kChunkTriangles;
     {
         StageTimer timer(stats, "transform");
-        if (m_sharedVertices) {
+        // The scalar stages of a mesh read its vertices transformed once each; the SIMD stages
+        // (and their scalar tails) the corner array, transformed where used.
+        m_corners = m_simd && kSimdStages ? Corners::kCornerArray
+                    : m_sharedVertices    ? Corners::kCameraArray
+                                          : Corners::kIndexed;
+        if (m_corners == Corners::kCameraArray) {
             const std::size_t vertices = m_worldPositions.size();
             m_cameraPositions.resize(vertices);
             constexpr std::size_t kChunkVertices = 8192;

@@ -9,11 +9,15 @@
 //     y along u, z along f, the depth the Z channel stores), in double, and its trivial
 //     accept/reject against the view volume (below) by outcodes: most triangles are wholly
 //     inside (kept as they are) or wholly outside one plane (dropped); a triangle whose plane
-//     passes through the eye (seen edge-on: no area on screen) is dropped too. Where the
-//     scene's triangles share vertices (meshes) each vertex is transformed once into an array
-//     first; where they share none (a soup) the corners are transformed where they are used,
-//     and again in "project", so no camera-space array is written and read back. Either way a
-//     corner is computed by the same code from the same world vertex: the same bits.
+//     passes through the eye (seen edge-on: no area on screen) is dropped too. The SIMD stages
+//     read every triangle's world corners from one per-scene array in triangle order (a soup
+//     whose triangle t owns vertices 3t, 3t + 1, 3t + 2 is that array already; a mesh's corners
+//     are copied into it once per scene) and transform them where they are used, here and
+//     again in "project": eight triangles' corners are then 288 consecutive bytes, loaded
+//     without gathers, and no camera-space array is written and read back. The scalar stages
+//     (setSimd(false)) transform a mesh's shared vertices once each into an array first and
+//     read a soup's corners through its index. Either way a corner is computed by the same
+//     code from the same world vertex: the same bits.
 //  2. "clip": the triangles that straddle a plane of the view volume (Sutherland–Hodgman,
 //     #18, in 3D): the near plane z = near, and the four side planes widened by a one-pixel
 //     guard band (raster x in [−1, W+1], y in [−1, H+1]); no far plane (Z is +inf where nothing
@@ -142,9 +146,11 @@ public:
     // triangles()[i].source for every i, packed: what a per-pixel look-up needs.
     const std::vector<std::uint32_t>& sources() const { return m_sources; }
     double nearDistance() const { return m_near; }
-    // Whether the scene is a soup whose triangle t has vertices 3t, 3t + 1, 3t + 2 (the SIMD
-    // stages then load eight triangles' corners without gathers).
+    // Whether the scene is a soup whose triangle t has vertices 3t, 3t + 1, 3t + 2 (its vertex
+    // array is then also the SIMD stages' corner array: no copy).
     bool soupInOrder() const { return m_inOrder; }
+    // The bytes of the per-scene corner array in triangle order (0 for a soup in order).
+    std::uint64_t cornerBytes() const { return m_cornerPositions.capacity() * sizeof(Vec3f); }
     // The bytes the per-frame arrays hold (for FrameStats::peakBytes).
     std::uint64_t frameBytes() const;
 
@@ -162,9 +168,11 @@ private:
     struct Chunk {
         std::vector<KeptTriangle> kept;
         std::vector<std::uint32_t> pending; // indices into kept of the straddling triangles
-        std::vector<Vec3d> vertices;        // of the clipped polygons
-        std::size_t triangles = 0;          // projected triangles this chunk emits
-        std::size_t offset = 0;             // where they start in m_projected
+        // The straddling triangles' camera-space corners (3 each, in the order of `pending`),
+        // then the clipped polygons.
+        std::vector<Vec3d> vertices;
+        std::size_t triangles = 0; // projected triangles this chunk emits
+        std::size_t offset = 0;    // where they start in m_projected
     };
     // Chunks of this many triangles: the unit of parallel work (the output does not depend on
     // it).
@@ -197,6 +205,13 @@ private:
 
     std::vector<Vec3f> m_worldPositions;        // all vertices of all objects
     std::vector<std::uint32_t> m_triangleIndex; // 3 per triangle, into m_worldPositions
+    // m_worldPositions[m_triangleIndex[i]] for every i, where the two differ (not a soup in
+    // order): the SIMD stages' corners, triangle after triangle.
+    std::vector<Vec3f> m_cornerPositions;
+    // The corners in triangle order: m_worldPositions for a soup in order, else the copy.
+    const Vec3f* cornersInOrder() const {
+        return m_inOrder ? m_worldPositions.data() : m_cornerPositions.data();
+    }
     std::vector<SceneTriangle> m_triangles;
     // Per scene triangle, packed: what "project" copies (a SceneTriangle is 92 bytes).
     struct TriangleTag {
@@ -204,7 +219,9 @@ private:
         int material;
     };
     std::vector<TriangleTag> m_tags;
-    bool m_sharedVertices = false; // transform per vertex into m_cameraPositions first
+    // Vertices shared (a mesh): the scalar stages transform per vertex into m_cameraPositions
+    // first.
+    bool m_sharedVertices = false;
     // Triangle t's vertices are 3t, 3t + 1, 3t + 2 (a soup in order): the SIMD stages load the
     // corners of eight consecutive triangles without gathers.
     bool m_inOrder = false;
@@ -212,7 +229,12 @@ private:
     double m_near = 1e-5;
 
     // Per frame, reused.
-    std::vector<Vec3d> m_cameraPositions; // only with m_sharedVertices
+    std::vector<Vec3d> m_cameraPositions; // only where this frame's corners come from it
+    // Where this frame's corners() come from: the SIMD stages (and their scalar tails) read
+    // the corner array in triangle order; the scalar stages (setSimd(false), or a build without
+    // AVX-512) a mesh's per-vertex camera array, a soup's vertices through its index.
+    enum class Corners { kCornerArray, kCameraArray, kIndexed };
+    Corners m_corners = Corners::kCornerArray;
     std::vector<Chunk> m_chunks;
     std::vector<ProjectedTriangle> m_projected;
     std::vector<std::uint32_t> m_sources;
