@@ -114,8 +114,10 @@ void PolygonPipeline::prepare(const Scene& scene) {
     m_cameraPositions.clear();
     m_cameraPositions.shrink_to_fit();
     // Room for a frame where every triangle passes unclipped, so the first frame does not grow
-    // the arrays step by step (clipping can still need more: up to 8 vertices a triangle).
-    m_projected.reserve(m_triangles.size());
+    // the arrays step by step (clipping can still need more: up to 8 vertices a triangle);
+    // the projected triangles' room is made by the first run that stores them.
+    m_projected.clear();
+    m_projected.shrink_to_fit();
     m_sources.reserve(m_triangles.size());
     Box3d around = scene.boundedExtent();
     around.expand(scene.camera.eye);
@@ -499,9 +501,32 @@ void PolygonPipeline::clipChunk(Chunk& chunk) const {
 }
 
 void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
-    ProjectedTriangle* const base = m_projected.data() + chunk.offset;
+    // Where the triangles are not stored (setStoreTriangles), they are made in a window on the
+    // stack, which the sink empties whenever fewer than 8 places (one batch, or the fan of one
+    // clipped triangle: at most 6) are left: triangle `windowStart` of the chunk is base[0].
+    constexpr std::ptrdiff_t kWindow = 64;
+    ProjectedTriangle window[kWindow + 8];
+    ProjectedTriangle* const base = m_store ? m_projected.data() + chunk.offset : window;
+    std::size_t windowStart = 0;
     ProjectedTriangle* out = base;
     std::uint32_t* source = m_sources.data() + chunk.offset;
+    // The sink gets a batch's lanes where it takes them, the triangles before it (from `given`
+    // on) first, so each triangle goes to it once.
+    std::size_t given = 0;
+    const auto giveUpTo = [&](std::size_t end) {
+        if (sink && end > given) {
+            sink->chunk(base + (given - windowStart), chunk.offset + given, end - given);
+        }
+        given = end;
+    };
+    const auto makeRoom = [&] {
+        if (!m_store && out - base > kWindow) {
+            const std::size_t at = windowStart + std::size_t(out - base);
+            giveUpTo(at);
+            windowStart = at;
+            out = base;
+        }
+    };
     // The film offset (Camera::setFilmOffset) moves the raster origin by −offset.
     const double halfW = 0.5 * m_width - m_filmShift.x, halfH = 0.5 * m_height - m_filmShift.y;
     // Camera::cameraToRaster with one division: X = x·(W/2)/(z·tan·aspect) + W/2,
@@ -514,6 +539,7 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
     // `straddling`: a clipped triangle's corners kept by "transform"; null for a wholly inside
     // one, whose corners are computed here.
     const auto project = [&](const KeptTriangle& kept, const Vec3d* straddling) {
+        makeRoom();
         const std::uint32_t t = kept.source;
         const TriangleTag tag = m_tags[t];
         Vec3d c[3];
@@ -561,21 +587,13 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
     std::uint32_t batch[8];
     const KeptTriangle* batchKept[8];
     int pending = 0;
-    // The sink gets a batch's lanes where it takes them, the triangles before it (from `given`
-    // on) first, so each triangle goes to it once.
-    std::size_t given = 0;
-    const auto giveUpTo = [&](std::size_t end) {
-        if (sink && end > given) {
-            sink->chunk(base + given, chunk.offset + given, end - given);
-        }
-        given = end;
-    };
     alignas(64) double lanes[12][8];
     const auto eight = [&](int count) {
+        makeRoom();
         if (!projectEight(batch, count, out, lanes)) {
             return false;
         }
-        const auto at = std::size_t(out - base);
+        const std::size_t at = windowStart + std::size_t(out - base);
         if (sink && sink->lanes(out, chunk.offset + at, count, lanes)) {
             giveUpTo(at);
             given = at + std::size_t(count);
@@ -768,14 +786,23 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats, ProjectedSink
             chunk.offset = total;
             total += chunk.triangles;
         }
-        m_projected.resize(total);
+        if (m_store) {
+            // Room for a frame where every triangle passes unclipped, made once, so later
+            // frames do not grow the array step by step.
+            if (m_projected.capacity() < total) {
+                m_projected.reserve(std::max(total, m_triangles.size()));
+            }
+            m_projected.resize(total);
+        } else {
+            m_projected.clear();
+        }
         m_sources.resize(total);
         if (sink) {
             sink->begin(total);
         }
         parallelFor(chunks, [&](std::size_t c) { projectChunk(m_chunks[c], sink); });
     }
-    stats.addCount("polygons after clip", m_projected.size());
+    stats.addCount("polygons after clip", m_sources.size());
 }
 
 std::uint64_t PolygonPipeline::frameBytes() const {

@@ -99,7 +99,9 @@ struct ProjectedTriangle {
 // cache, so a method's per-triangle set-up does not read the whole array back from memory (the
 // fast Z-buffer snaps and records them there: hsr/TileBins.h). begin() is called once per frame
 // with the frame's total before any chunk; chunk() and lanes() run concurrently for disjoint
-// ranges [first, first + count) of triangles(), covering them all, each triangle once.
+// ranges [first, first + count) of triangles(), covering them all, each triangle once. The
+// triangles passed are valid during the call only (with setStoreTriangles(false) they lie in a
+// small scratch window that is reused).
 class ProjectedSink {
 public:
     virtual ~ProjectedSink() = default;
@@ -135,6 +137,11 @@ public:
     // false: classify triangles one at a time even where the SIMD loop is compiled in (the
     // same result; for tests and timing).
     void setSimd(bool simd) { m_simd = simd; }
+    // false: run() does not write triangles() (it stays empty: 112 bytes a triangle neither
+    // written nor held), for a method that reads only sources(), triangleCount() and what its
+    // sink took during "project"; the sink gets the same triangles. true (the default) keeps
+    // them.
+    void setStoreTriangles(bool store) { m_store = store; }
 
     // The three stages for one frame; the result stays valid until the next run/setScene.
     // `sink`, when given, receives every projected triangle during "project".
@@ -145,6 +152,8 @@ public:
     const std::vector<ProjectedTriangle>& triangles() const { return m_projected; }
     // triangles()[i].source for every i, packed: what a per-pixel look-up needs.
     const std::vector<std::uint32_t>& sources() const { return m_sources; }
+    // The frame's projected triangles (triangles().size() where they are stored).
+    std::size_t triangleCount() const { return m_sources.size(); }
     double nearDistance() const { return m_near; }
     // Whether the scene is a soup whose triangle t has vertices 3t, 3t + 1, 3t + 2 (its vertex
     // array is then also the SIMD stages' corner array: no copy).
@@ -226,6 +235,7 @@ private:
     // corners of eight consecutive triangles without gathers.
     bool m_inOrder = false;
     bool m_simd = true;
+    bool m_store = true; // setStoreTriangles
     double m_near = 1e-5;
 
     // Per frame, reused.
