@@ -431,7 +431,10 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
         shadeVertices(pipeline, stats);
     }
     target.resize(visible.width(), visible.height());
+    // Projected triangles only where transparent pieces are drawn (readsProjectedTriangles);
+    // the visible triangle's scene triangle is in sources() either way.
     const std::vector<ProjectedTriangle>& projected = pipeline.triangles();
+    const std::uint32_t* sources = pipeline.sources().data();
     const Vec3f forward(film.forward);
     // One surface at pixel (x, y): triangle `s` of the scene at depth z. Returns its colour,
     // sets its shading normal.
@@ -476,7 +479,7 @@ void ShadingPass::shade(const Camera& camera, const PolygonPipeline& pipeline,
                 float z = visible.depth(x, y);
                 std::uint32_t id = 0;
                 if (t != VisibilityBuffer::kNone) {
-                    const std::uint32_t s = projected[t].source;
+                    const std::uint32_t s = sources[t];
                     rgb = surface(x, y, s, z, normal, tileLookups, tileBlocked);
                     id = triangles[s].objectId;
                 }

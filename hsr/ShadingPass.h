@@ -53,6 +53,7 @@
 #include "hsr/Transparency.h"
 #include "hsr/VisibilityBuffer.h"
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <optional>
@@ -78,6 +79,13 @@ public:
     // leaves those out of its visibility buffer, and shade() composites them (#42).
     bool transparent(int material) const {
         return m_transparentMaterial[std::size_t(material)] != 0;
+    }
+    // Whether shade() reads the pipeline's projected triangles (PolygonPipeline::triangles()):
+    // only the #42 pieces do, which the pass rasterises itself. Without transparent materials a
+    // method may run its pipeline with setStoreTriangles(false).
+    bool readsProjectedTriangles() const {
+        return std::find(m_transparentMaterial.begin(), m_transparentMaterial.end(),
+                         std::uint8_t(1)) != m_transparentMaterial.end();
     }
     std::uint64_t bytes() const;
 

@@ -21,12 +21,16 @@ void ZBufferFastRenderer::setScene(const Scene& scene, const RenderSettings& set
     m_pipeline.setScene(scene, m_options.tessellation);
     m_pipeline.setThreads(settings.threads); // the same triangles, in the same order, for any
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
+    // The bins take every triangle during "project", so the projected array is needed only by
+    // the shading pass's transparent pieces: without them the pipeline does not write it
+    // (peak_bytes: the 1M soup's frame 211 -> 99 MB).
+    m_pipeline.setStoreTriangles(m_shading.readsProjectedTriangles());
     m_threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
     m_arena = std::make_unique<tbb::task_arena>(m_threads);
 }
 
 void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
-    const std::vector<ProjectedTriangle>& triangles = m_pipeline.triangles();
+    const std::size_t triangles = m_pipeline.triangleCount();
     m_visible.resize(width, height);
     {
         // The records were made in "project" (renderFrame); here the lists.
@@ -34,7 +38,7 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
         m_bins.bin(*m_arena);
     }
     StageTimer timer(stats, "visibility");
-    m_drawn.assign(triangles.size(), 0);
+    m_drawn.assign(triangles, 0);
     const int tiles = m_bins.tileCount();
     m_tileCounts.assign(3 * std::size_t(tiles), 0);
     // The SIMD kernels are exact for images up to 2^16 pixels a side (ZBufferFastKernel.h).

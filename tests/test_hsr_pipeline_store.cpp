@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <atomic>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -40,8 +41,8 @@ public:
         }
         for (int l = 0; l < count; ++l) {
             for (int k = 0; k < 3; ++k) {
-                laneMismatches += raster[3 * k][l] != t[l].raster[k].x ? 1 : 0;
-                laneMismatches += raster[3 * k + 1][l] != t[l].raster[k].y ? 1 : 0;
+                laneMismatches += raster[3 * k][l] != t[l].raster[k].x ? 1u : 0u;
+                laneMismatches += raster[3 * k + 1][l] != t[l].raster[k].y ? 1u : 0u;
             }
             take(t[l], first + std::size_t(l));
             ++laneTriangles;
@@ -51,7 +52,8 @@ public:
 
     std::vector<ProjectedTriangle> triangles;
     std::vector<int> given;
-    std::size_t laneTriangles = 0, laneMismatches = 0;
+    // lanes() runs on every pipeline thread at once: the counts are atomic.
+    std::atomic<std::size_t> laneTriangles = 0, laneMismatches = 0;
 
 private:
     void take(const ProjectedTriangle& t, std::size_t at) {

@@ -12,6 +12,7 @@
 // oracle within tolerances; this one pins the rule itself, ties included.
 #include "core/scene/Scene.h"
 #include "hsr/Coverage.h"
+#include "hsr/PolygonPipeline.h"
 #include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferRenderer.h"
 
@@ -111,7 +112,15 @@ void expectEqualsBruteForce(R& renderer, const Scene& scene, const std::string& 
     Framebuffer image(scene.width, scene.height);
     FrameStats stats;
     renderer.renderFrame(camera, image, stats);
-    const std::vector<ProjectedTriangle>& triangles = renderer.pipeline().triangles();
+    // The projected triangles the renderer drew, from a pipeline of its own: the same triangles
+    // in the same order for any thread count, and the fast path does not keep them.
+    PolygonPipeline pipeline;
+    pipeline.setScene(scene, {});
+    pipeline.setThreads(settings.threads);
+    FrameStats pipelineStats;
+    pipeline.run(camera, pipelineStats);
+    ASSERT_EQ(pipeline.sources(), renderer.pipeline().sources()) << what;
+    const std::vector<ProjectedTriangle>& triangles = pipeline.triangles();
     const Buffer expected = bruteForce(triangles, scene.width, scene.height);
     const VisibilityBuffer& v = renderer.visibility();
     ASSERT_EQ(v.trianglePlane().size(), expected.ids.size()) << what;
