@@ -2,6 +2,7 @@
 // path: lane by lane against lightCorner (the scalar calls of #37/#38) on random corners, bit
 // for bit; and whole Gouraud images with and without the lanes (ShadingOptions::
 // simdVertexColors), where the per-corner path is ShadingPass::illuminate itself, bit for bit.
+#include "GouraudImages.h"
 #include "HsrOracle.h"
 
 #include "core/scene/SceneLoader.h"
@@ -115,12 +116,7 @@ TEST(HsrCornerLighting, LanesEqualThePerCornerPathBitForBit) {
     EXPECT_GT(left, planted / 2);
 }
 
-std::string vec(double x, double y, double z) {
-    std::ostringstream s;
-    s.precision(17);
-    s << "[" << x << ", " << y << ", " << z << "]";
-    return s.str();
-}
+using test::jsonVec;
 
 // Spheres, boxes, a flat and a smooth bunny, a checker floor (left to the per-corner path), two
 // to four lights, specular and matte materials, the eye at a random place in front.
@@ -129,32 +125,33 @@ std::string randomScene(std::mt19937& rng) {
     std::ostringstream s;
     s.precision(17);
     s << R"({ "format": "sightline-scene/1", "image": { "width": 176, "height": 112 },)";
-    s << R"( "camera": { "eye": )" << vec(5 * u(rng), 1.5 + 2 * pos(rng), -7 - 3 * pos(rng))
-      << R"(, "look_at": )" << vec(u(rng), 0.8, u(rng)) << R"(, "up": [0, 1, 0], "fov_y": 55 },)";
+    s << R"( "camera": { "eye": )" << jsonVec(5 * u(rng), 1.5 + 2 * pos(rng), -7 - 3 * pos(rng))
+      << R"(, "look_at": )" << jsonVec(u(rng), 0.8, u(rng))
+      << R"(, "up": [0, 1, 0], "fov_y": 55 },)";
     s << R"( "ambient": [0.3, 0.35, 0.4], "background": [0.1, 0.2, 0.3], "lights": [)";
     const int lights = 2 + int(pos(rng) * 3);
     for (int l = 0; l < lights; ++l) {
         s << (l ? ", " : "") << R"({ "type": "point", "position": )"
-          << vec(8 * u(rng), 8 * u(rng), 8 * u(rng)) << R"(, "color": )"
-          << vec(0.2 + pos(rng), 0.2 + pos(rng), 0.2 + pos(rng)) << "}";
+          << jsonVec(8 * u(rng), 8 * u(rng), 8 * u(rng)) << R"(, "color": )"
+          << jsonVec(0.2 + pos(rng), 0.2 + pos(rng), 0.2 + pos(rng)) << "}";
     }
     s << R"(], "materials": {)";
-    s << R"( "shiny": { "color": )" << vec(pos(rng), pos(rng), pos(rng))
+    s << R"( "shiny": { "color": )" << jsonVec(pos(rng), pos(rng), pos(rng))
       << R"(, "ka": 0.2, "kd": 0.7, "ks": )" << 0.2 + 0.5 * pos(rng) << R"(, "shininess": )"
       << 2 + 200 * pos(rng) << "},";
-    s << R"( "matte": { "color": )" << vec(pos(rng), pos(rng), pos(rng))
+    s << R"( "matte": { "color": )" << jsonVec(pos(rng), pos(rng), pos(rng))
       << R"(, "ka": 0.15, "kd": 0.9 },)";
     s << R"( "check": { "pattern": { "type": "checker", "colors": [[0.9, 0.9, 0.9],)"
       << R"( [0.1, 0.2, 0.1]], "size": 0.7 }, "ka": 0.1, "kd": 0.8, "ks": 0.3, "shininess": 20 })";
     s << R"( }, "objects": [)";
     s << R"({ "type": "plane", "normal": [0, 1, 0], "offset": -0.5, "material": "check" },)";
     s << R"({ "type": "sphere", "center": [0, 1, 0], "radius": 1.2, "material": "shiny" },)";
-    s << R"({ "type": "box", "min": )" << vec(1.5, -0.5, -1 + u(rng))
+    s << R"({ "type": "box", "min": )" << jsonVec(1.5, -0.5, -1 + u(rng))
       << R"(, "max": [2.5, 0.8, 1],)"
       << R"( "material": "matte" },)";
     s << R"({ "type": "mesh", "file": "/usr/share/glmark2/models/bunny.obj", "smooth": )"
       << (pos(rng) < 0.5 ? "true" : "false")
-      << R"(, "transform": [ { "scale": 1.2 }, { "translate": )" << vec(-2 + u(rng), 0.2, 0)
+      << R"(, "transform": [ { "scale": 1.2 }, { "translate": )" << jsonVec(-2 + u(rng), 0.2, 0)
       << R"( } ], "material": ")" << (pos(rng) < 0.5 ? "matte" : "shiny") << R"(" })";
     s << "] }";
     return s.str();
@@ -162,28 +159,10 @@ std::string randomScene(std::mt19937& rng) {
 
 test::MethodRun renderGouraud(const Scene& scene, bool lanes, int threads,
                               FramebufferPlanes planes) {
-    ZBufferFastOptions options;
-    options.shading.mode = ShadingMode::Gouraud;
-    options.shading.sharedVertexColors = false; // every corner lit per corner or in lanes
-    options.shading.simdVertexColors = lanes;
-    ZBufferFastRenderer renderer(options);
-    RenderSettings settings;
-    settings.threads = threads;
-    settings.tileSize = 32;
-    renderer.setScene(scene, settings);
-    const Camera camera(scene.camera, scene.width, scene.height);
-    test::MethodRun run{Framebuffer(), {}};
-    run.image.setPlanes(planes);
-    run.image.resize(scene.width, scene.height);
-    renderer.renderFrame(camera, run.image, run.stats);
-    return run;
-}
-
-template <class Plane>
-bool samePlane(const Plane& a, const Plane& b) {
-    // (An absent plane is empty, its data() null: memcmp must not see it.)
-    return a.size() == b.size() &&
-           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
+    ShadingOptions shading;
+    shading.sharedVertexColors = false; // every corner lit per corner or in lanes
+    shading.simdVertexColors = lanes;
+    return test::renderGouraudImage(scene, shading, threads, 32, planes);
 }
 
 TEST(HsrCornerLighting, ImagesWithTheLanesEqualThePerCornerImagesBitForBit) {
@@ -199,10 +178,15 @@ TEST(HsrCornerLighting, ImagesWithTheLanesEqualThePerCornerImagesBitForBit) {
         for (int threads : {1, 2}) {
             const test::MethodRun simd = renderGouraud(scene, true, threads, planes);
             lanes += simd.stats.count("corners lit in lanes");
-            EXPECT_TRUE(samePlane(simd.image.rgbaPlane(), perCorner.image.rgbaPlane())) << s;
-            EXPECT_TRUE(samePlane(simd.image.depthPlane(), perCorner.image.depthPlane())) << s;
-            EXPECT_TRUE(samePlane(simd.image.normalPlane(), perCorner.image.normalPlane())) << s;
-            EXPECT_TRUE(samePlane(simd.image.objectIdPlane(), perCorner.image.objectIdPlane()))
+            EXPECT_TRUE(test::samePlaneBits(simd.image.rgbaPlane(), perCorner.image.rgbaPlane()))
+                << s;
+            EXPECT_TRUE(test::samePlaneBits(simd.image.depthPlane(), perCorner.image.depthPlane()))
+                << s;
+            EXPECT_TRUE(
+                test::samePlaneBits(simd.image.normalPlane(), perCorner.image.normalPlane()))
+                << s;
+            EXPECT_TRUE(
+                test::samePlaneBits(simd.image.objectIdPlane(), perCorner.image.objectIdPlane()))
                 << s;
             ++cases;
         }

@@ -7,6 +7,7 @@
 // inner sides: the shading normal turned the other way), and a light and the eye exactly at
 // vertices of the heightfield's grid (where the per-corner normalisations take their
 // fallbacks).
+#include "GouraudImages.h"
 #include "HsrOracle.h"
 
 #include "core/scene/SceneLoader.h"
@@ -22,12 +23,7 @@
 namespace sightline {
 namespace {
 
-std::string vec(double x, double y, double z) {
-    std::ostringstream s;
-    s.precision(17);
-    s << "[" << x << ", " << y << ", " << z << "]";
-    return s.str();
-}
+using test::jsonVec;
 
 // A random scene; `special`: 0 none, 1 a light at a heightfield grid vertex, 2 the eye at one,
 // 3 the eye inside the big sphere.
@@ -48,8 +44,8 @@ std::string randomScene(std::mt19937& rng, int special) {
         look = Vec3d(1, 0.5, 2);
     }
     s << R"({ "format": "sightline-scene/1", "image": { "width": 160, "height": 96 },)";
-    s << R"( "camera": { "eye": )" << vec(eye.x, eye.y, eye.z) << R"(, "look_at": )"
-      << vec(look.x, look.y, look.z) << R"(, "up": [0, 1, 0], "fov_y": 55 },)";
+    s << R"( "camera": { "eye": )" << jsonVec(eye.x, eye.y, eye.z) << R"(, "look_at": )"
+      << jsonVec(look.x, look.y, look.z) << R"(, "up": [0, 1, 0], "fov_y": 55 },)";
     s << R"( "ambient": [0.3, 0.35, 0.4], "background": [0.1, 0.2, 0.3], "lights": [)";
     const int lights = 1 + int(pos(rng) * 4);
     for (int l = 0; l < lights; ++l) {
@@ -60,14 +56,14 @@ std::string randomScene(std::mt19937& rng, int special) {
         if (special == 1 && l == 0) {
             p = Vec3d(3, 0, 3); // the heightfield's corner sample (y = 0 there)
         }
-        s << (l ? ", " : "") << R"({ "type": "point", "position": )" << vec(p.x, p.y, p.z)
-          << R"(, "color": )" << vec(0.2 + pos(rng), 0.2 + pos(rng), 0.2 + pos(rng)) << "}";
+        s << (l ? ", " : "") << R"({ "type": "point", "position": )" << jsonVec(p.x, p.y, p.z)
+          << R"(, "color": )" << jsonVec(0.2 + pos(rng), 0.2 + pos(rng), 0.2 + pos(rng)) << "}";
     }
     s << R"(], "materials": {)";
-    s << R"( "shiny": { "color": )" << vec(pos(rng), pos(rng), pos(rng))
+    s << R"( "shiny": { "color": )" << jsonVec(pos(rng), pos(rng), pos(rng))
       << R"(, "ka": 0.2, "kd": 0.7, "ks": )" << 0.2 + 0.5 * pos(rng) << R"(, "shininess": )"
       << 2 + 200 * pos(rng) << "},";
-    s << R"( "matte": { "color": )" << vec(pos(rng), pos(rng), pos(rng))
+    s << R"( "matte": { "color": )" << jsonVec(pos(rng), pos(rng), pos(rng))
       << R"(, "ka": 0.15, "kd": 0.9 },)";
     s << R"( "check": { "pattern": { "type": "checker", "colors": [[0.9, 0.9, 0.9],)"
       << R"( [0.1, 0.2, 0.1]], "size": 0.7 }, "ka": 0.1, "kd": 0.8, "ks": 0.3, "shininess": 20 })";
@@ -78,10 +74,10 @@ std::string randomScene(std::mt19937& rng, int special) {
       << R"( "samples": [25, 19], "material": ")" << (pos(rng) < 0.5 ? "matte" : "shiny")
       << R"(" },)";
     s << R"({ "type": "sphere", "center": [0, 1, 0], "radius": 1.6, "material": "shiny" },)";
-    s << R"({ "type": "sphere", "center": )" << vec(2 + u(rng), 1, 1 + u(rng))
+    s << R"({ "type": "sphere", "center": )" << jsonVec(2 + u(rng), 1, 1 + u(rng))
       << R"(, "radius": 0.7, "material": "check" },)";
     s << R"({ "type": "mesh", "file": "/usr/share/glmark2/models/bunny.obj", "smooth": true,)"
-      << R"( "transform": [ { "scale": 1.2 }, { "translate": )" << vec(-2 + u(rng), 1.2, 2)
+      << R"( "transform": [ { "scale": 1.2 }, { "translate": )" << jsonVec(-2 + u(rng), 1.2, 2)
       << R"( } ], "material": "matte" })";
     s << "] }";
     return s.str();
@@ -89,27 +85,9 @@ std::string randomScene(std::mt19937& rng, int special) {
 
 test::MethodRun renderGouraud(const Scene& scene, bool shared, int threads,
                               FramebufferPlanes planes) {
-    ZBufferFastOptions options;
-    options.shading.mode = ShadingMode::Gouraud;
-    options.shading.sharedVertexColors = shared;
-    ZBufferFastRenderer renderer(options);
-    RenderSettings settings;
-    settings.threads = threads;
-    settings.tileSize = 64;
-    renderer.setScene(scene, settings);
-    const Camera camera(scene.camera, scene.width, scene.height);
-    test::MethodRun run{Framebuffer(), {}};
-    run.image.setPlanes(planes);
-    run.image.resize(scene.width, scene.height);
-    renderer.renderFrame(camera, run.image, run.stats);
-    return run;
-}
-
-template <class Plane>
-bool sameBits(const Plane& a, const Plane& b) {
-    // (An absent plane is empty, its data() null: memcmp must not see it.)
-    return a.size() == b.size() &&
-           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
+    ShadingOptions shading;
+    shading.sharedVertexColors = shared;
+    return test::renderGouraudImage(scene, shading, threads, 64, planes);
 }
 
 TEST(HsrShadingShared, SharedVertexColoursGiveThePerCornerImageBitForBit) {
@@ -128,10 +106,16 @@ TEST(HsrShadingShared, SharedVertexColoursGiveThePerCornerImageBitForBit) {
             const std::uint64_t n = shared.stats.count("shared vertices lit");
             EXPECT_GT(n, 150u) << s; // the shared path ran (the eye inside a sphere: ~200)
             lit += n;
-            EXPECT_TRUE(sameBits(shared.image.rgbaPlane(), perCorner.image.rgbaPlane())) << s;
-            EXPECT_TRUE(sameBits(shared.image.depthPlane(), perCorner.image.depthPlane())) << s;
-            EXPECT_TRUE(sameBits(shared.image.normalPlane(), perCorner.image.normalPlane())) << s;
-            EXPECT_TRUE(sameBits(shared.image.objectIdPlane(), perCorner.image.objectIdPlane()))
+            EXPECT_TRUE(test::samePlaneBits(shared.image.rgbaPlane(), perCorner.image.rgbaPlane()))
+                << s;
+            EXPECT_TRUE(
+                test::samePlaneBits(shared.image.depthPlane(), perCorner.image.depthPlane()))
+                << s;
+            EXPECT_TRUE(
+                test::samePlaneBits(shared.image.normalPlane(), perCorner.image.normalPlane()))
+                << s;
+            EXPECT_TRUE(
+                test::samePlaneBits(shared.image.objectIdPlane(), perCorner.image.objectIdPlane()))
                 << s;
             ++cases;
         }
