@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include <malloc.h>
 #include <time.h>
 
 namespace sightline {
@@ -127,6 +128,21 @@ void fixThreadCount(int threads) {
             std::to_string(g_processThreads) + " threads, not " + std::to_string(threads) +
             " (run each thread count in its own process)");
     }
+}
+
+// Fixes glibc's malloc thresholds for the rest of the process, before llvmpipe's first frame.
+// llvmpipe allocates and frees megabytes per frame; with glibc's dynamic thresholds whether
+// those come back from the heap or from fresh pages (a page fault each, every frame) depends
+// on what this process allocated and freed before: after some histories of sightline's frames
+// llvmpipe's bunny frame took 58-64 ms instead of 20-21 ms, with 2,700 more page faults a
+// frame. Fixed thresholds (a block of up to 32 MiB from the heap, the heap trimmed only beyond
+// 256 MiB free) give llvmpipe its steady state, that of a process of its own, whatever ran
+// before it.
+void fixMallocThresholds() {
+#if defined(__GLIBC__)
+    ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
 }
 
 struct ContextGuard {
@@ -338,6 +354,7 @@ LlvmpipeResult runLlvmpipe(const Scene& scene, int width, int height, int thread
     }
     std::lock_guard<std::mutex> lock(g_processMutex);
     fixThreadCount(threads);
+    fixMallocThresholds();
 
     // The colour buffer outlives the context: OSMesaDestroyContext may still write to it.
     std::vector<std::uint8_t> colour(std::size_t(width) * std::size_t(height) * 4);
