@@ -2,6 +2,8 @@
 // setStoreTriangles(false)): the sink gets, from a reused scratch window, every triangle the
 // storing pipeline writes into triangles(), bit for bit, each once, with the same sources(); and
 // the fast Z-buffer's bins filled that way equal the bins filled from the storing pipeline.
+#include "PipelineTriangles.h"
+
 #include "bench/Sweep.h"
 #include "core/scene/SceneLoader.h"
 #include "hsr/PolygonPipeline.h"
@@ -63,24 +65,6 @@ private:
     bool m_takeLanes;
 };
 
-void expectSameAsStored(const std::vector<ProjectedTriangle>& expected,
-                        const std::vector<ProjectedTriangle>& got, const std::string& what) {
-    ASSERT_EQ(got.size(), expected.size()) << what;
-    for (std::size_t i = 0; i < got.size(); ++i) {
-        const ProjectedTriangle& e = expected[i];
-        const ProjectedTriangle& g = got[i];
-        ASSERT_EQ(g.source, e.source) << what << " " << i;
-        for (int k = 0; k < 3; ++k) {
-            ASSERT_EQ(g.raster[k], e.raster[k]) << what << " " << i;
-        }
-        ASSERT_EQ(g.invZ.a, e.invZ.a) << what << " " << i;
-        ASSERT_EQ(g.invZ.b, e.invZ.b) << what << " " << i;
-        ASSERT_EQ(g.invZ.c, e.invZ.c) << what << " " << i;
-        ASSERT_EQ(g.objectId, e.objectId) << what << " " << i;
-        ASSERT_EQ(g.material, e.material) << what << " " << i;
-    }
-}
-
 struct View {
     Scene scene;
     double closeness;
@@ -129,7 +113,7 @@ TEST(HsrPipelineStore, SinkGetsTheStoredTrianglesWithoutTheArray) {
                     EXPECT_TRUE(streamed.triangles().empty()) << what;
                     EXPECT_EQ(streamed.triangleCount(), expected.size()) << what;
                     EXPECT_EQ(streamed.sources(), stored.sources()) << what;
-                    expectSameAsStored(expected, streamedSink.triangles, what);
+                    expectSameProjected(expected, streamedSink.triangles, what);
                     for (std::size_t i = 0; i < expected.size(); ++i) {
                         ASSERT_EQ(streamedSink.given[i], 1) << what << " " << i;
                     }

@@ -10,6 +10,8 @@
 // all covering triangles (nearest to within float rounding) and its Z against the long-double
 // 1/w. The existing tests hold the fast path to the notes path and the notes path to the Embree
 // oracle within tolerances; this one pins the rule itself, ties included.
+#include "TriangleSoup.h"
+
 #include "core/scene/Scene.h"
 #include "hsr/Coverage.h"
 #include "hsr/PolygonPipeline.h"
@@ -37,32 +39,7 @@ constexpr long double kRoundings = 1.2e-7L;
 // A soup of `count` random triangles (centres in [−1, 1]³, vertices up to `spread` away) seen
 // from (0, 0, −4); every fourth triangle is followed by its exact twin.
 Scene soupWithTwins(int count, double spread, int width, int height, std::uint32_t seed) {
-    Scene s;
-    s.width = width;
-    s.height = height;
-    s.camera.eye = {0, 0, -4};
-    s.camera.lookAt = {0, 0, 0};
-    s.camera.fovY = 50;
-    s.lights.push_back({Vec3d(-3, 5, -6), Vec3d(1)});
-    s.materials.push_back(Material{});
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> pos(-1, 1);
-    auto mesh = std::make_shared<TriangleMesh>();
-    for (int i = 0; i < count; ++i) {
-        const Vec3d c(pos(rng), pos(rng), pos(rng));
-        const auto base = std::uint32_t(mesh->positions.size());
-        for (int v = 0; v < 3; ++v) {
-            mesh->positions.push_back(Vec3f(c + spread * Vec3d(pos(rng), pos(rng), pos(rng))));
-        }
-        mesh->triangles.push_back({base, base + 1, base + 2});
-        if (i % 4 == 0) {
-            mesh->triangles.push_back({base, base + 1, base + 2});
-        }
-    }
-    SceneObject o;
-    o.shape = MeshShape{mesh, "soup", false};
-    s.objects.push_back(std::move(o));
-    return s;
+    return test::triangleSoup(count, spread, 4, width, height, seed, 4);
 }
 
 struct Buffer {

@@ -8,6 +8,7 @@
 // coverage rule of hsr/Coverage.h on triangles whose edges run through pixel centres.
 #include "CliRunner.h"
 #include "HsrOracle.h"
+#include "TriangleSoup.h"
 
 #include "bench/Sweep.h"
 #include "core/scene/SceneLoader.h"
@@ -100,35 +101,7 @@ Scene loadSized(const std::string& relative, int width, int height) {
     return scene;
 }
 
-// A soup of `count` random triangles: centres in [−1, 1]³, vertices up to `spread` from the
-// centre, seen from (0, 0, −eyeDistance). With a spread larger than eyeDistance many
-// triangles pass through the near plane and around the eye.
-Scene triangleSoup(int count, double spread, double eyeDistance, int width, int height,
-                   std::uint32_t seed) {
-    Scene s;
-    s.width = width;
-    s.height = height;
-    s.camera.eye = {0, 0, -eyeDistance};
-    s.camera.lookAt = {0, 0, 0};
-    s.camera.fovY = 50;
-    s.lights.push_back({Vec3d(-3, 5, -6), Vec3d(1)});
-    s.materials.push_back(Material{});
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> pos(-1, 1);
-    auto mesh = std::make_shared<TriangleMesh>();
-    for (int i = 0; i < count; ++i) {
-        const Vec3d c(pos(rng), pos(rng), pos(rng));
-        const auto base = std::uint32_t(mesh->positions.size());
-        for (int v = 0; v < 3; ++v) {
-            mesh->positions.push_back(Vec3f(c + spread * Vec3d(pos(rng), pos(rng), pos(rng))));
-        }
-        mesh->triangles.push_back({base, base + 1, base + 2});
-    }
-    SceneObject o;
-    o.shape = MeshShape{mesh, "soup", false};
-    s.objects.push_back(std::move(o));
-    return s;
-}
+using test::triangleSoup;
 
 // Slivers: long triangles thinner than a pixel, in every direction.
 Scene sliverSoup(int count, int width, int height, std::uint32_t seed) {
