@@ -93,6 +93,30 @@ GouraudTriangle gouraudTriangle(const SceneTriangle& t, const Vec3d& origin, con
     return g;
 }
 
+[[gnu::noinline]] void barycentricGradients(const SceneTriangle& t, Vec3d& origin, Vec3d& g1,
+                                            Vec3d& g2) {
+    const Vec3d v0(t.position[0]);
+    const Vec3d e1 = Vec3d(t.position[1]) - v0;
+    const Vec3d e2 = Vec3d(t.position[2]) - v0;
+    const Vec3d n = glm::cross(e1, e2);
+    const double n2 = glm::dot(n, n);
+    const double inv = n2 > 0 ? 1.0 / n2 : 0.0;
+    origin = v0;
+    g1 = glm::cross(e2, n) * inv;
+    g2 = glm::cross(n, e1) * inv;
+}
+
+void gouraudTriangles(const SceneTriangle* const* triangles, const Vec3f (*colors)[3], int count,
+                      const FilmMapping& film, double nearDistance, GouraudTriangle* out) {
+    for (int i = 0; i < count; ++i) {
+        // The gradients again rather than read from a per-scene array: in a large scene those
+        // are cache misses, the arithmetic is not.
+        Vec3d origin, g1, g2;
+        barycentricGradients(*triangles[i], origin, g1, g2);
+        out[i] = gouraudTriangle(*triangles[i], origin, g1, g2, colors[i], film, nearDistance);
+    }
+}
+
 namespace {
 
 // One pixel of the row loop. Returns false (writing nothing) where the record is kExact.

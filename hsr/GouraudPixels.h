@@ -61,6 +61,16 @@ GouraudTriangle gouraudTriangle(const SceneTriangle& t, const Vec3d& origin, con
                                 const Vec3d& g2, const Vec3f colors[3], const FilmMapping& film,
                                 double nearDistance);
 
+// The barycentric gradients of scene triangle t: b1 = g1·(p − origin), b2 = g2·(p − origin),
+// origin its first vertex (zero gradients for a degenerate one). Out of line: every caller
+// (the shading pass's per-scene frames, the records below) gets the same bits.
+void barycentricGradients(const SceneTriangle& t, Vec3d& origin, Vec3d& g1, Vec3d& g2);
+
+// A batch of records for one frame: out[i] = gouraudTriangle(*triangles[i], its
+// barycentricGradients, colors[i], film, nearDistance), the same bits, for i < count.
+void gouraudTriangles(const SceneTriangle* const* triangles, const Vec3f (*colors)[3], int count,
+                      const FilmMapping& film, double nearDistance, GouraudTriangle* out);
+
 // The operations of the pixel loop, written with explicit fused multiply-adds where g++
 // contracted the plain expressions before (read from the disassembly of the Release build), so
 // the scalar loop, the AVX-512 loop and a build without contraction all get the same bits.

@@ -42,25 +42,6 @@ std::uint64_t ShadingPass::bytes() const {
            (m_options.shadows ? m_shadowMap.bytes() : 0);
 }
 
-namespace {
-
-// The barycentric gradients of triangle t: b1 = g1·(p − origin), b2 = g2·(p − origin) (zero for
-// a degenerate one). Not inlined: prepareScene and shadeVertices must get the same bits.
-[[gnu::noinline]] void barycentricGradients(const SceneTriangle& t, Vec3d& origin, Vec3d& g1,
-                                            Vec3d& g2) {
-    const Vec3d v0(t.position[0]);
-    const Vec3d e1 = Vec3d(t.position[1]) - v0;
-    const Vec3d e2 = Vec3d(t.position[2]) - v0;
-    const Vec3d n = glm::cross(e1, e2);
-    const double n2 = glm::dot(n, n);
-    const double inv = n2 > 0 ? 1.0 / n2 : 0.0;
-    origin = v0;
-    g1 = glm::cross(e2, n) * inv;
-    g2 = glm::cross(n, e1) * inv;
-}
-
-} // namespace
-
 void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
     // Per scene: the barycentric gradients of every triangle (zero for a degenerate one) and
     // which triangles are transparent.
@@ -308,21 +289,20 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                 }
             }
             lightBatch();
+            const SceneTriangle* chunkTriangles[kChunk];
+            for (int i = 0; i < n; ++i) {
+                chunkTriangles[i] = &triangles[std::size_t(chunk[i])];
+            }
+            GouraudTriangle made[kChunk];
+            gouraudTriangles(chunkTriangles, colors, n, film, pipeline.nearDistance(), made);
             for (int i = 0; i < n; ++i) {
                 const int t = chunk[i];
-                const SceneTriangle& tri = triangles[std::size_t(t)];
-                // The gradients again rather than read from m_frames: in a large scene the
-                // 160-byte frames are cache misses, the arithmetic is not.
-                Vec3d origin, g1, g2;
-                barycentricGradients(tri, origin, g1, g2);
-                const GouraudTriangle g =
-                    gouraudTriangle(tri, origin, g1, g2, colors[i], film, pipeline.nearDistance());
                 // The frame's colours are read only by the general path: pixels of kExact
                 // records and, with transparent pieces, every pixel.
-                if ((g.flags & GouraudTriangle::kExact) != 0 || m_anyTransparent) {
+                if ((made[i].flags & GouraudTriangle::kExact) != 0 || m_anyTransparent) {
                     std::copy(colors[i], colors[i] + 3, m_frames[std::size_t(t)].color);
                 }
-                m_gouraud[std::size_t(t)] = g;
+                m_gouraud[std::size_t(t)] = made[i];
             }
         };
         // The tile's shown triangles, listed first so that the scene triangles and the records
