@@ -6,10 +6,12 @@ target_link_libraries(sightline_tests PRIVATE sightline::core sightline::raytrac
                       sightline::hsr OpenEXR::OpenEXR PkgConfig::STB nlohmann_json::nlohmann_json
                       Boost::headers GTest::gtest_main sightline_warnings)
 # Boost 1.74's Geometry includes Boost's own deprecated headers, whose #pragma message is noise.
-target_compile_definitions(sightline_tests PRIVATE
-  BOOST_ALLOW_DEPRECATED_HEADERS
-  SIGHTLINE_EXE="$<TARGET_FILE:sightline>"
-  SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(sightline_tests PRIVATE BOOST_ALLOW_DEPRECATED_HEADERS)
+# The executable's and the source tree's paths only in TestPaths.cpp (tests/TestPaths.h says
+# why); every test source sees the header's SIGHTLINE_EXE and SIGHTLINE_SOURCE_DIR.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/TestPaths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SIGHTLINE_TEST_EXE=\"$<TARGET_FILE:sightline>\";SIGHTLINE_TEST_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+target_compile_options(sightline_tests PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/TestPaths.h)
 add_dependencies(sightline_tests sightline)
 if(SIGHTLINE_SANITIZE)
   # Mesa (the llvmpipe peer) keeps allocations for the life of the process: not our leaks.
