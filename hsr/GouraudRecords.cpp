@@ -453,8 +453,9 @@ void recordLanes(const SceneTriangle* const (&tri)[8], const Vec3f* const (&col)
 
 void gouraudTriangles(const SceneTriangle* const* triangles, const Vec3f (*colors)[3], int count,
                       const FilmMapping& film, double nearDistance, GouraudTriangle* out) {
-    // Fewer than this many left: one at a time (a padded batch of 8 costs about that many).
-    constexpr int kMinLanes = 3;
+    // A single triangle left goes one at a time: a padded batch of 8 costs about 1.4 scalar
+    // records (micro-benchmark GouraudRecords, docs/performance.md).
+    constexpr int kMinLanes = 2;
     const FilmLanes lanes(film);
     const D near = _mm512_set1_pd(nearDistance);
     int first = 0;

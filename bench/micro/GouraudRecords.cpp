@@ -1,11 +1,12 @@
 // The Gouraud records of shown triangles (hsr/GouraudRecords.h), 16 per call as the shading
 // pass asks for them, one thread: the batch (8 triangles a pass in AVX-512 lanes where compiled
-// in) against the one-at-a-time scalar builder. items/s is records per second.
-//   GouraudRecords_Batch/0, _Scalar/0   bunny-like: small triangles of a smooth mesh (three
-//                                       different vertex normals), in memory order
-//   GouraudRecords_Batch/1, _Scalar/1   soup-like: small flat triangles (one normal), read in
-//                                       a shuffled order (a soup's shown triangles are
-//                                       scattered)
+// in) against the one-at-a-time scalar builder. items/s is records per second. Args: kind, then
+// the records per call (16 as the shading pass asks; fewer for a batch's remainder).
+//   GouraudRecords_Batch/0/N, _Scalar/0/N   bunny-like: small triangles of a smooth mesh (three
+//                                           different vertex normals), in memory order
+//   GouraudRecords_Batch/1/N, _Scalar/1/N   soup-like: small flat triangles (one normal), read
+//                                           in a shuffled order (a soup's shown triangles are
+//                                           scattered)
 // 65,536 triangles (6 MB of scene triangles, 8 MB of records: out of L2, as in a frame) at
 // 1280 × 720; every record is a plain one (neither kExact nor off screen).
 //
@@ -24,7 +25,7 @@
 namespace sightline {
 namespace {
 
-constexpr int kTriangles = 1 << 16, kBatch = 16;
+constexpr int kTriangles = 1 << 16;
 
 struct RecordInputs {
     FilmMapping film;
@@ -77,22 +78,24 @@ template <bool kScalar>
 void records(benchmark::State& state) {
     const RecordInputs in = makeInputs(state.range(0) == 1);
     std::vector<GouraudTriangle> out(kTriangles);
+    const int batch = int(state.range(1));
+    const int calls = kTriangles / batch;
     for (auto _ : state) {
-        for (int first = 0; first < kTriangles; first += kBatch) {
+        for (int first = 0; first + batch <= kTriangles; first += batch) {
             const auto* colors =
                 reinterpret_cast<const Vec3f(*)[3]>(in.colors[std::size_t(first)].data());
             if constexpr (kScalar) {
-                gouraudTrianglesScalar(&in.order[std::size_t(first)], colors, kBatch, in.film, 1e-3,
+                gouraudTrianglesScalar(&in.order[std::size_t(first)], colors, batch, in.film, 1e-3,
                                        &out[std::size_t(first)]);
             } else {
-                gouraudTriangles(&in.order[std::size_t(first)], colors, kBatch, in.film, 1e-3,
+                gouraudTriangles(&in.order[std::size_t(first)], colors, batch, in.film, 1e-3,
                                  &out[std::size_t(first)]);
             }
         }
         benchmark::DoNotOptimize(out.data());
         benchmark::ClobberMemory();
     }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * kTriangles);
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * calls * batch);
 }
 
 void GouraudRecords_Batch(benchmark::State& state) {
@@ -101,8 +104,10 @@ void GouraudRecords_Batch(benchmark::State& state) {
 void GouraudRecords_Scalar(benchmark::State& state) {
     records<true>(state);
 }
-BENCHMARK(GouraudRecords_Batch)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
-BENCHMARK(GouraudRecords_Scalar)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+#define SIGHTLINE_RECORD_ARGS                                                                      \
+    Args({0, 16})->Args({1, 16})->Args({0, 1})->Args({0, 2})->Args({0, 3})->Args({0, 4})
+BENCHMARK(GouraudRecords_Batch)->SIGHTLINE_RECORD_ARGS->Unit(benchmark::kMicrosecond);
+BENCHMARK(GouraudRecords_Scalar)->SIGHTLINE_RECORD_ARGS->Unit(benchmark::kMicrosecond);
 
 } // namespace
 } // namespace sightline
