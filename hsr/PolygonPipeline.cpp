@@ -19,7 +19,7 @@
 namespace sightline {
 
 namespace {
-// Whether classifySimd and projectEight are compiled in.
+// Whether classifySimd and projectRows are compiled in.
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
 constexpr bool kSimdStages = true;
 #else
@@ -530,7 +530,7 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
     // The film offset (Camera::setFilmOffset) moves the raster origin by −offset.
     const double halfW = 0.5 * m_width - m_filmShift.x, halfH = 0.5 * m_height - m_filmShift.y;
     // Camera::cameraToRaster with one division: X = x·(W/2)/(z·tan·aspect) + W/2,
-    // Y = H/2 − y·(H/2)/(z·tan), each with one fused multiply-add (as projectEight).
+    // Y = H/2 − y·(H/2)/(z·tan), each with one fused multiply-add (as projectRows).
     const auto toRaster = [&](const Vec3d& p) {
         const double inverse = 1.0 / p.z;
         return Vec3d(std::fma(p.x * inverse, m_toRasterX, halfW),
@@ -581,7 +581,7 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
             previous = current;
         }
     };
-    // Runs of wholly inside triangles go through projectEight, eight at a time, and what is
+    // Runs of wholly inside triangles go through projectRows, eight at a time, and what is
     // left of a run before a clipped triangle (so the order stays) too where it is three or
     // more (the lanes beyond it not written); the rest one at a time.
     std::uint32_t batch[8];
@@ -590,10 +590,30 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
     alignas(64) double lanes[12][8];
     const auto eight = [&](int count) {
         makeRoom();
-        if (!projectEight(batch, count, out, lanes)) {
+        if (!projectRows(batch, count, lanes)) {
             return false;
         }
         const std::size_t at = windowStart + std::size_t(out - base);
+        if (!m_store && sink) {
+            // Offered as rows before they are written out: where the sink takes them, the
+            // window's triangles before the batch go to it first and the window starts anew
+            // after the batch.
+            int materials[8];
+            for (int l = 0; l < count; ++l) {
+                materials[l] = m_tags[batch[l]].material;
+            }
+            if (sink->laneRows(chunk.offset + at, count, lanes, batch, materials)) {
+                giveUpTo(at);
+                given = at + std::size_t(count);
+                windowStart = given;
+                out = base;
+                std::copy(batch, batch + count, source);
+                source += count;
+                pending = 0;
+                return true;
+            }
+        }
+        writeLanes(batch, count, lanes, out);
         if (sink && sink->lanes(out, chunk.offset + at, count, lanes)) {
             giveUpTo(at);
             given = at + std::size_t(count);
@@ -660,8 +680,7 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
     giveUpTo(chunk.triangles);
 }
 
-bool PolygonPipeline::projectEight(const std::uint32_t* source, int count, ProjectedTriangle* out,
-                                   double (*rows)[8]) const {
+bool PolygonPipeline::projectRows(const std::uint32_t* source, int count, double (*rows)[8]) const {
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
     const CameraLanes lanes(m_eye, m_right, m_up, m_forward);
     // Lanes beyond `count` repeat the last triangle (computed, not written).
@@ -699,6 +718,18 @@ bool PolygonPipeline::projectEight(const std::uint32_t* source, int count, Proje
                         _mm512_fnmadd_pd(_mm512_mul_pd(c[k][1], inverse), toY, halfH));
         _mm512_store_pd(v[3 * k + 2], c[k][2]);
     }
+    return true;
+#else
+    (void)source;
+    (void)count;
+    (void)rows;
+    return false;
+#endif
+}
+
+void PolygonPipeline::writeLanes(const std::uint32_t* source, int count, const double (*rows)[8],
+                                 ProjectedTriangle* out) const {
+    const double(*const v)[8] = rows;
     for (int lane = 0; lane < count; ++lane) {
         ProjectedTriangle& p = out[lane];
         for (int k = 0; k < 3; ++k) {
@@ -710,14 +741,6 @@ bool PolygonPipeline::projectEight(const std::uint32_t* source, int count, Proje
         p.objectId = tag.objectId;
         p.material = tag.material;
     }
-    return true;
-#else
-    (void)source;
-    (void)count;
-    (void)out;
-    (void)rows;
-    return false;
-#endif
 }
 
 void PolygonPipeline::setThreads(int threads) {

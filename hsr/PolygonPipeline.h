@@ -109,16 +109,31 @@ public:
     virtual void chunk(const ProjectedTriangle* triangles, std::size_t first,
                        std::size_t count) = 0;
     // Offered `count` (1..8) triangles just projected eight at a time, [first, first + count),
-    // with their raster coordinates also lane by lane (raster[3k][l] and raster[3k + 1][l]: x
-    // and y of corner k of the l-th triangle; lanes from count on hold a copy of the last), so
-    // a SIMD sink need not gather them. true: taken (not given to chunk() again); the default
-    // takes none.
+    // with their raster coordinates also lane by lane (raster[3k][l], raster[3k + 1][l] and
+    // raster[3k + 2][l]: x, y and z of corner k of the l-th triangle; raster[9..11][l] its
+    // invZ's a, b and c; lanes from count on hold a copy of the last), so a SIMD sink need not
+    // gather them. true: taken (not given to chunk() again); the default takes none.
     virtual bool lanes(const ProjectedTriangle* triangles, std::size_t first, int count,
                        const double (*raster)[8]) {
         (void)triangles;
         (void)first;
         (void)count;
         (void)raster;
+        return false;
+    }
+    // Where the triangles are not stored (PolygonPipeline::setStoreTriangles(false)), offered
+    // before lanes() and before the batch is written out as ProjectedTriangles: the same
+    // `count` triangles as rows only (lanes()' layout), with their sources and materials
+    // (count of each). true: taken (neither lanes() nor chunk() gets them, and the pipeline
+    // does not write them out: the eight 112-byte triangles a SIMD sink would only read its
+    // rows and materials back from); the default takes none.
+    virtual bool laneRows(std::size_t first, int count, const double (*rows)[8],
+                          const std::uint32_t* sources, const int* materials) {
+        (void)first;
+        (void)count;
+        (void)rows;
+        (void)sources;
+        (void)materials;
         return false;
     }
 };
@@ -197,13 +212,15 @@ private:
     void clipChunk(Chunk& chunk) const;
     // Projects the chunk's triangles into its place in triangles() and hands them to `sink`.
     void projectChunk(const Chunk& chunk, ProjectedSink* sink);
-    // projectChunk for `count` (1..8) wholly inside triangles `source[0..count)` with AVX-512:
-    // the same bits as one at a time, the lanes' raster coordinates also in `rows` (rows 3k,
-    // 3k + 1, 3k + 2: x, y, z of corner k); false where the build has no AVX-512: nothing
-    // written.
-    bool projectEight(const std::uint32_t* source, int count, ProjectedTriangle* out,
-                      double (*rows)[8]) const;
-    // The shortest run of wholly inside triangles projectEight takes (shorter ones go one at a
+    // projectChunk for `count` (1..8) wholly inside triangles `source[0..count)` with AVX-512,
+    // the same bits as one at a time, in two halves: the lanes' values into `rows` (rows 3k,
+    // 3k + 1, 3k + 2: x, y, z of corner k; 9, 10, 11: a, b, c of the plane; false where the
+    // build has no AVX-512: nothing written), and the first `count` lanes of `rows` written out
+    // as triangles (not where the sink takes the rows: ProjectedSink::laneRows).
+    bool projectRows(const std::uint32_t* source, int count, double (*rows)[8]) const;
+    void writeLanes(const std::uint32_t* source, int count, const double (*rows)[8],
+                    ProjectedTriangle* out) const;
+    // The shortest run of wholly inside triangles projectRows takes (shorter ones go one at a
     // time).
     static constexpr int kFewestInBatch = 3;
     // How many kept triangles ahead "project" prefetches a soup's world vertices.

@@ -85,11 +85,17 @@ namespace {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
-// snapTriangle for triangles t[0..8) with AVX-512, the same integers: out[lane] and whether
-// the lane has area and a candidate pixel (bit lane of the result). The raster coordinates are
+// The snapped triangles of eight lanes, lane by lane: rows 0–2 x[k], 3–5 y[k], then x0, y0,
+// x1, y1 (SnappedTriangle's fields in its order).
+struct SnappedRows {
+    alignas(32) std::int32_t v[10][8];
+};
+
+// snapTriangle for triangles t[0..8) with AVX-512, the same integers: `rows` and whether the
+// lane has area and a candidate pixel (bit lane of the result). The raster coordinates are
 // gathered from t, or, where `lanes` is given, loaded from it (ProjectedSink::lanes' layout).
 unsigned snapEight(const ProjectedTriangle* t, const double (*lanes)[8], int width, int height,
-                   SnappedTriangle out[8]) {
+                   SnappedRows& rows) {
     static_assert(sizeof(ProjectedTriangle) % sizeof(double) == 0);
     constexpr long long kStride = sizeof(ProjectedTriangle) / sizeof(double);
     const __m512i lane =
@@ -142,7 +148,7 @@ unsigned snapEight(const ProjectedTriangle* t, const double (*lanes)[8], int wid
                                               _mm512_set1_epi64(1))));
     const __mmask8 ok = _mm512_cmpneq_epi64_mask(area, zeroI) & _mm512_cmplt_epi64_mask(x0, x1) &
                         _mm512_cmplt_epi64_mask(y0, y1);
-    alignas(32) std::int32_t v[10][8];
+    std::int32_t(*const v)[8] = rows.v;
     for (int k = 0; k < 3; ++k) {
         _mm256_store_si256(reinterpret_cast<__m256i*>(v[k]), _mm512_cvtepi64_epi32(x[k]));
         _mm256_store_si256(reinterpret_cast<__m256i*>(v[3 + k]), _mm512_cvtepi64_epi32(y[k]));
@@ -151,18 +157,19 @@ unsigned snapEight(const ProjectedTriangle* t, const double (*lanes)[8], int wid
     _mm256_store_si256(reinterpret_cast<__m256i*>(v[7]), _mm512_cvtepi64_epi32(y0));
     _mm256_store_si256(reinterpret_cast<__m256i*>(v[8]), _mm512_cvtepi64_epi32(x1));
     _mm256_store_si256(reinterpret_cast<__m256i*>(v[9]), _mm512_cvtepi64_epi32(y1));
-    for (int l = 0; l < 8; ++l) {
-        SnappedTriangle& s = out[l];
-        for (int k = 0; k < 3; ++k) {
-            s.x[k] = v[k][l];
-            s.y[k] = v[3 + k][l];
-        }
-        s.x0 = v[6][l];
-        s.y0 = v[7][l];
-        s.x1 = v[8][l];
-        s.y1 = v[9][l];
-    }
     return unsigned(ok);
+}
+
+// Lane l of `rows` as a SnappedTriangle.
+void snappedLane(const SnappedRows& rows, int l, SnappedTriangle& s) {
+    for (int k = 0; k < 3; ++k) {
+        s.x[k] = rows.v[k][l];
+        s.y[k] = rows.v[3 + k][l];
+    }
+    s.x0 = rows.v[6][l];
+    s.y0 = rows.v[7][l];
+    s.x1 = rows.v[8][l];
+    s.y1 = rows.v[9][l];
 }
 #pragma GCC diagnostic pop
 #endif
@@ -191,11 +198,13 @@ void TileBins::chunk(const ProjectedTriangle* triangles, std::size_t first, std:
     std::size_t i = 0;
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
     for (; m_simd && i + 8 <= count; i += 8) {
-        SnappedTriangle snapped[8];
-        const unsigned ok = snapEight(triangles + i, nullptr, m_width, m_height, snapped);
+        SnappedRows rows;
+        const unsigned ok = snapEight(triangles + i, nullptr, m_width, m_height, rows);
         for (int l = 0; l < 8; ++l) {
+            SnappedTriangle snapped;
+            snappedLane(rows, l, snapped);
             record(triangles[i + std::size_t(l)], first + i + std::size_t(l),
-                   (ok >> l) & 1 ? &snapped[l] : nullptr);
+                   (ok >> l) & 1 ? &snapped : nullptr);
         }
     }
 #endif
@@ -212,11 +221,11 @@ bool TileBins::lanes(const ProjectedTriangle* triangles, std::size_t first, int 
     if (!m_simd) {
         return false;
     }
-    SnappedTriangle snapped[8];
-    const unsigned ok = snapEight(triangles, raster, m_width, m_height, snapped);
+    int materials[8];
     for (int l = 0; l < count; ++l) {
-        record(triangles[l], first + std::size_t(l), (ok >> l) & 1 ? &snapped[l] : nullptr);
+        materials[l] = triangles[l].material;
     }
+    recordLanes(first, count, raster, materials);
     return true;
 #else
     (void)triangles;
@@ -224,6 +233,78 @@ bool TileBins::lanes(const ProjectedTriangle* triangles, std::size_t first, int 
     (void)count;
     (void)raster;
     return false;
+#endif
+}
+
+bool TileBins::laneRows(std::size_t first, int count, const double (*rows)[8],
+                        const std::uint32_t* sources, const int* materials) {
+    (void)sources;
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+    if (!m_simd) {
+        return false;
+    }
+    recordLanes(first, count, rows, materials);
+    return true;
+#else
+    (void)first;
+    (void)count;
+    (void)rows;
+    (void)materials;
+    return false;
+#endif
+}
+
+void TileBins::recordLanes(std::size_t first, int count, const double (*rows)[8],
+                           const int* materials) {
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+    SnappedRows snapped;
+    unsigned ok = snapEight(nullptr, rows, m_width, m_height, snapped);
+    for (int l = 0; m_shading && l < count; ++l) {
+        ok &= m_shading->transparent(materials[l]) ? ~(1u << l) : ~0u;
+    }
+    // record()'s tile ranges, eight at a time: the box's corner pixels' tiles (a shift for
+    // power-of-two tiles, the division otherwise), {1, 0, 0, 0} (not binned) where a lane
+    // has no pixel or is transparent; TileRange's four 16-bit fields in one 64-bit lane.
+    static_assert(sizeof(TileRange) == sizeof(std::uint64_t));
+    const auto row = [&](int i) {
+        return _mm256_load_si256(reinterpret_cast<const __m256i*>(snapped.v[i]));
+    };
+    const __m256i one = _mm256_set1_epi32(1);
+    __m256i tile[4] = {row(6), row(7), _mm256_sub_epi32(row(8), one),
+                       _mm256_sub_epi32(row(9), one)};
+    for (__m256i& t : tile) {
+        if (m_tileShift >= 0) {
+            t = _mm256_srli_epi32(t, m_tileShift);
+        } else {
+            alignas(32) std::int32_t v[8];
+            _mm256_store_si256(reinterpret_cast<__m256i*>(v), t);
+            for (std::int32_t& x : v) {
+                x /= m_tileSize;
+            }
+            t = _mm256_load_si256(reinterpret_cast<const __m256i*>(v));
+        }
+    }
+    // (The masked forms: GCC 12's unmasked ones warn, as in snapEight.)
+    const auto wide = [](__m256i v, unsigned shift) {
+        return _mm512_maskz_slli_epi64(
+            0xFF, _mm512_maskz_cvtepu16_epi64(0xFF, _mm256_maskz_cvtepi32_epi16(0xFF, v)), shift);
+    };
+    __m512i ranges = _mm512_or_si512(_mm512_or_si512(wide(tile[0], 0), wide(tile[1], 16)),
+                                     _mm512_or_si512(wide(tile[2], 32), wide(tile[3], 48)));
+    ranges = _mm512_mask_mov_epi64(_mm512_set1_epi64(1), __mmask8(ok), ranges);
+    _mm512_mask_storeu_epi64(m_ranges.data() + first, __mmask8((1u << count) - 1), ranges);
+    // The records of the binned lanes (the others are not read), the plane from rows 9–11.
+    for (unsigned binned = ok & ((1u << count) - 1); binned != 0; binned &= binned - 1) {
+        const int l = std::countr_zero(binned);
+        BinRecord& r = m_records[first + std::size_t(l)];
+        snappedLane(snapped, l, r.snapped);
+        r.invZ = {rows[9][l], rows[10][l], rows[11][l]};
+    }
+#else
+    (void)first;
+    (void)count;
+    (void)rows;
+    (void)materials;
 #endif
 }
 

@@ -7,7 +7,8 @@
 //  1. per triangle, as a ProjectedSink inside the pipeline's "project" stage (the triangle is
 //     still in cache there): the vertices snapped to the 1/256-pixel grid of hsr/Coverage.h and
 //     the candidate pixel box computed exactly as setupCoverage does, into one 64-byte record
-//     per triangle (a cache line: what the kernels read), and the range of tiles the box meets;
+//     per triangle (a cache line: what the kernels read), and the range of tiles the box meets
+//     (eight at a time from the pipeline's SIMD rows: lanes(), laneRows());
 //  2. bin(): the lists, a counting sort of triangle indices by tile. The triangles are split
 //     into consecutive groups; each group counts its entries per tile (in parallel), a prefix
 //     sum over (tile, group) gives each group its place in each tile's list, and each group
@@ -73,6 +74,10 @@ public:
     // or without AVX-512).
     bool lanes(const ProjectedTriangle* triangles, std::size_t first, int count,
                const double (*raster)[8]) override;
+    // The same records from the rows alone, where the pipeline does not store its triangles:
+    // they are then not written out (false with setSimd(false) or without AVX-512).
+    bool laneRows(std::size_t first, int count, const double (*rows)[8],
+                  const std::uint32_t* sources, const int* materials) override;
     // Step 2: the lists of every tile, the groups in parallel on `arena`.
     void bin(tbb::task_arena& arena);
     // Both steps on a whole array (without a pipeline run).
@@ -111,6 +116,10 @@ private:
     // Step 1 for one triangle, the frame's triangle `at`: its record and tile range, or "not
     // binned" where `snapped` is null (no area or no candidate pixel) or it is transparent.
     void record(const ProjectedTriangle& t, std::size_t at, const SnappedTriangle* snapped);
+    // record() for the `count` triangles [first, first + count) of the pipeline's lane rows
+    // (ProjectedSink::lanes' layout) and their materials: snapped and ranged eight at a time,
+    // the same records and ranges.
+    void recordLanes(std::size_t first, int count, const double (*rows)[8], const int* materials);
 
     int m_width = 0, m_height = 0;
     int m_tileSize = 64;

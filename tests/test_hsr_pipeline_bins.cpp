@@ -80,7 +80,7 @@ TEST(HsrPipelineSoup, SimdCornerLoadsGiveTheScalarTriangles) {
 }
 
 // The bins a frame's pipeline fills (step 1 inside "project": from the SIMD lanes where
-// projectEight made the triangles, from the array elsewhere) list, for every tile, exactly the
+// projectRows made the triangles, from the array elsewhere) list, for every tile, exactly the
 // triangles whose setupCoverage box meets it, in order, with their records; the same with the
 // scalar pipeline and snapping (setSimd(false) on both), for tile sizes that are and are not a
 // power of two.

@@ -1,0 +1,147 @@
+// The fast Z-buffer's bins (hsr/TileBins.h) on triangles that come in runs of the same tile, as
+// a mesh's do (the random soups of the other bin tests almost never repeat a tile): every way a
+// run can end (the next triangle in another tile, a triangle over several tiles that include
+// the run's own, one that is not binned, a group boundary), with each tile's list checked
+// against a brute-force overlap of setupCoverage's boxes (Coverage.h) with the tile and each
+// copied record against snapTriangle. (A bin() that kept a run's count and write position in
+// a register was measured slower and dropped: docs/performance.md; this test held it.)
+#include "hsr/Coverage.h"
+#include "hsr/TileBins.h"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace sightline {
+namespace {
+
+constexpr int kWidth = 211, kHeight = 149;
+
+// A small triangle (a few pixels) around (cx, cy).
+ProjectedTriangle smallTriangle(std::mt19937& rng, double cx, double cy) {
+    std::uniform_real_distribution<double> unit(-1, 1);
+    ProjectedTriangle p{};
+    for (int k = 0; k < 3; ++k) {
+        p.raster[k] = Vec3d(cx + 2.5 * unit(rng), cy + 2.5 * unit(rng), 1);
+    }
+    p.invZ = {unit(rng), unit(rng), 2 + unit(rng)};
+    return p;
+}
+
+// Runs of 1 to 40 small triangles around one point (so mostly in one tile, some across a
+// border), each run ended by a triangle elsewhere, by a large one over the run's point (several
+// tiles, the run's among them), by one with no area or no candidate pixel (not binned), or by
+// none (the next run's point).
+std::vector<ProjectedTriangle> runsOfTriangles(std::mt19937& rng, int count) {
+    std::uniform_real_distribution<double> x(0, kWidth), y(0, kHeight), unit(-1, 1);
+    std::uniform_int_distribution<int> runLength(1, 40), ending(0, 4);
+    std::vector<ProjectedTriangle> out;
+    while (int(out.size()) < count) {
+        const double cx = x(rng), cy = y(rng);
+        for (int n = runLength(rng); n > 0; --n) {
+            out.push_back(smallTriangle(rng, cx, cy));
+        }
+        switch (ending(rng)) {
+        case 0: { // over the run's tile and its neighbours
+            ProjectedTriangle big = smallTriangle(rng, cx, cy);
+            big.raster[0] = Vec3d(cx - 70, cy - 60, 1);
+            big.raster[1] = Vec3d(cx + 80, cy - 10, 1);
+            big.raster[2] = Vec3d(cx, cy + 75, 1);
+            out.push_back(big);
+            break;
+        }
+        case 1: { // no area, in the run's tile
+            ProjectedTriangle flat = smallTriangle(rng, cx, cy);
+            flat.raster[2] = flat.raster[1];
+            out.push_back(flat);
+            break;
+        }
+        case 2: // outside the image: no candidate pixel
+            out.push_back(smallTriangle(rng, -20, cy));
+            break;
+        case 3: // elsewhere
+            out.push_back(smallTriangle(rng, x(rng), y(rng)));
+            break;
+        default:
+            break;
+        }
+    }
+    return out;
+}
+
+TEST(HsrBinsRuns, RunsOfOneTileEndedEveryWayListEveryTriangleOfEveryTile) {
+    tbb::task_arena arena(2);
+    int layouts = 0;
+    std::uint64_t entriesChecked = 0, runEntries = 0, multiTile = 0;
+    for (const unsigned seed : {3u, 11u}) {
+        std::mt19937 rng(seed);
+        const std::vector<ProjectedTriangle> triangles = runsOfTriangles(rng, 4000);
+        for (const int tileSize : {16, 50, 64}) {
+            for (const int groups : {1, 2, 5, 16}) {
+                const std::string what = "seed " + std::to_string(seed) + ", tile " +
+                                         std::to_string(tileSize) + ", groups " +
+                                         std::to_string(groups);
+                TileBins bins;
+                bins.configure(kWidth, kHeight, tileSize, groups);
+                bins.bin(triangles, arena);
+                std::vector<int> tilesOf(triangles.size(), 0);
+                std::uint64_t entries = 0;
+                for (int tile = 0; tile < bins.tileCount(); ++tile) {
+                    const int x0 = (tile % bins.tilesX()) * tileSize;
+                    const int y0 = (tile / bins.tilesX()) * tileSize;
+                    const int x1 = std::min(kWidth, x0 + tileSize);
+                    const int y1 = std::min(kHeight, y0 + tileSize);
+                    std::vector<std::uint32_t> expected;
+                    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+                        TriangleCoverage c;
+                        if (setupCoverage(triangles[t], kWidth, kHeight, c) && c.x0 < x1 &&
+                            c.x1 > x0 && c.y0 < y1 && c.y1 > y0) {
+                            expected.push_back(t);
+                        }
+                    }
+                    const std::span<const std::uint32_t> got = bins.list(tile);
+                    ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), expected)
+                        << what << ", tile " << tile;
+                    const std::span<const BinRecord> copies = bins.binned(tile);
+                    ASSERT_EQ(copies.size(), got.size()) << what;
+                    for (std::size_t k = 0; k < got.size(); ++k) {
+                        const std::uint32_t t = got[k];
+                        SnappedTriangle s;
+                        ASSERT_TRUE(snapTriangle(triangles[t], kWidth, kHeight, s)) << what;
+                        ASSERT_EQ(std::memcmp(&copies[k].snapped, &s, sizeof s), 0)
+                            << what << ", triangle " << t;
+                        ASSERT_EQ(copies[k].invZ.a, triangles[t].invZ.a) << what;
+                        ASSERT_EQ(copies[k].invZ.b, triangles[t].invZ.b) << what;
+                        ASSERT_EQ(copies[k].invZ.c, triangles[t].invZ.c) << what;
+                        // An entry whose predecessor in the frame is in this tile too: a run.
+                        runEntries += k > 0 && got[k - 1] + 1 == t ? 1 : 0;
+                        ++tilesOf[t];
+                    }
+                    entries += got.size();
+                }
+                EXPECT_EQ(bins.entries(), entries) << what;
+                std::uint64_t binned = 0;
+                for (const int n : tilesOf) {
+                    binned += n > 0 ? 1 : 0;
+                    multiTile += n > 1 ? 1 : 0;
+                }
+                EXPECT_EQ(bins.triangles(), binned) << what;
+                EXPECT_LT(binned, triangles.size()) << what; // some are left out
+                entriesChecked += entries;
+                ++layouts;
+            }
+        }
+    }
+    EXPECT_EQ(layouts, 24);
+    EXPECT_GT(entriesChecked, 100000u);
+    EXPECT_GT(runEntries, 50000u); // most entries continue a run
+    EXPECT_GT(multiTile, 5000u);   // the runs' tiles were interrupted by larger triangles
+}
+
+} // namespace
+} // namespace sightline
