@@ -397,6 +397,19 @@ std::uint32_t PolygonPipeline::classifySimd(Chunk& chunk, std::uint32_t begin,
                 }
             }
         }
+        if ((kept & ~unsigned(inside)) == 0) {
+            // Every kept lane wholly inside (nearly every batch of a mesh in view): appended
+            // at once, as keep() would one by one.
+            const auto n = std::size_t(std::popcount(kept));
+            const std::size_t at = chunk.kept.size();
+            chunk.kept.resize(at + n);
+            KeptTriangle* entry = chunk.kept.data() + at;
+            for (; kept != 0; kept &= kept - 1) {
+                *entry++ = {t + std::uint32_t(std::countr_zero(kept)), kUnclipped, 3};
+            }
+            chunk.triangles += n;
+            continue;
+        }
         while (kept != 0) {
             const int lane = std::countr_zero(kept);
             kept &= kept - 1;
@@ -794,11 +807,16 @@ void PolygonPipeline::run(const Camera& camera, FrameStats& stats, ProjectedSink
     }
     {
         StageTimer timer(stats, "clip");
-        parallelFor(chunks, [&](std::size_t c) {
-            if (!m_chunks[c].pending.empty()) {
-                clipChunk(m_chunks[c]);
-            }
-        });
+        // Nothing straddles (a mesh in view): no parallel loop to start.
+        const bool straddling = std::any_of(m_chunks.begin(), m_chunks.end(),
+                                            [](const Chunk& c) { return !c.pending.empty(); });
+        if (straddling) {
+            parallelFor(chunks, [&](std::size_t c) {
+                if (!m_chunks[c].pending.empty()) {
+                    clipChunk(m_chunks[c]);
+                }
+            });
+        }
     }
     {
         StageTimer timer(stats, "project");

@@ -185,6 +185,11 @@ private:
     // (`count` of them), kUnclipped when the triangle is wholly inside and its own three
     // corners are projected, kPending between "transform" and "clip".
     struct KeptTriangle {
+        // Not zeroed by a resize: classifySimd appends a batch's entries with one resize and
+        // writes them itself.
+        KeptTriangle() {}
+        KeptTriangle(std::uint32_t s, std::uint32_t f, std::uint32_t c)
+            : source(s), first(f), count(c) {}
         std::uint32_t source, first, count;
     };
     static constexpr std::uint32_t kUnclipped = ~std::uint32_t(0);
