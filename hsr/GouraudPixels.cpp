@@ -120,8 +120,9 @@ void gouraudTriangles(const SceneTriangle* const* triangles, const Vec3f (*color
 namespace {
 
 // One pixel of the row loop. Returns false (writing nothing) where the record is kExact.
+// `depth`: the pixel's depth (read only where it shows a triangle).
 template <bool kNormals, bool kObjects>
-inline bool shadePixel(int x, float fy, std::uint32_t t, const float* depths,
+inline bool shadePixel(int x, float fy, std::uint32_t t, const float* depth,
                        const std::uint32_t* sources, const GouraudTriangle* records,
                        const Vec4f& miss, Vec4f* rgba, float* zs, Vec3f* normals,
                        std::uint32_t* objects) {
@@ -140,7 +141,7 @@ inline bool shadePixel(int x, float fy, std::uint32_t t, const float* depths,
     if (g->flags & GouraudTriangle::kExact) {
         return false;
     }
-    const float z = depths[x];
+    const float z = *depth;
     const float u = float(x) - g->refX, v = fy - g->refY;
     rgba[x] = Vec4f(z * gouraudMix(g->colorA.x, g->colorB.x, g->colorC.x, u, v),
                     z * gouraudMix(g->colorA.y, g->colorB.y, g->colorC.y, u, v),
@@ -159,7 +160,7 @@ inline bool shadePixel(int x, float fy, std::uint32_t t, const float* depths,
 // without the normal plane the interpolated normal (a normalisation per pixel on smooth
 // surfaces) is not computed at all.
 template <bool kNormals, bool kObjects>
-int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
+int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths, int base,
                    const std::uint32_t* sources, const GouraudTriangle* records,
                    const Vec3f& background, Framebuffer& target) {
     const std::size_t row = target.index(0, y);
@@ -174,7 +175,7 @@ int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float*
     constexpr int kAhead = 16;
     for (int x = x0; x < x1; ++x) {
         if (x + kAhead < x1) {
-            const std::uint32_t ahead = ids[x + kAhead];
+            const std::uint32_t ahead = ids[x + kAhead - base];
             if (ahead != VisibilityBuffer::kNone) {
                 const GouraudTriangle* r = &records[sources[ahead]];
                 __builtin_prefetch(r);
@@ -183,8 +184,8 @@ int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float*
                 }
             }
         }
-        if (!shadePixel<kNormals, kObjects>(x, fy, ids[x], depths, sources, records, miss, rgba, zs,
-                                            normals, objects)) {
+        if (!shadePixel<kNormals, kObjects>(x, fy, ids[x - base], depths + (x - base), sources,
+                                            records, miss, rgba, zs, normals, objects)) {
             return x;
         }
     }
@@ -235,7 +236,7 @@ inline void storeVec3(float* out, __m512 x, __m512 y, __m512 z) {
 // The row loop, 16 pixels at a time: see shadeGouraudRow. (Masked forms of some intrinsics
 // with an all-ones or the live mask: the unmasked ones trip g++ 12's -Wmaybe-uninitialized.)
 template <bool kNormals, bool kObjects>
-int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
+int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths, int base,
              const std::uint32_t* sources, const GouraudTriangle* records, const Vec3f& background,
              Framebuffer& target) {
     const std::size_t row = target.index(0, y);
@@ -262,29 +263,29 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
     // loop whole: it is cheaper there, and it prefetches the records ahead along the row.
     int runs = 0, blocks = 0;
     for (int b = x0; b + 16 <= x1; b += 16, ++blocks) {
-        const __m512i id = _mm512_loadu_si512(ids + b);
-        const __m512i previous =
-            _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[b])), 15);
+        const __m512i id = _mm512_loadu_si512(ids + (b - base));
+        const __m512i previous = _mm512_mask_alignr_epi32(
+            id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[b - base])), 15);
         runs += std::popcount(std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u);
     }
     if (runs > kMaxRuns * blocks) {
-        return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, sources, records,
+        return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, base, sources, records,
                                                   background, target);
     }
     int x = x0;
     for (; x + 16 <= x1; x += 16) {
-        const __m512i id = _mm512_loadu_si512(ids + x);
+        const __m512i id = _mm512_loadu_si512(ids + (x - base));
         // The lanes' record fields, one run of equal ids at a time (a run starts where a
         // pixel's id differs from its left neighbour's): broadcast loads into the run's lanes,
         // far cheaper than gathers, since a block holds a few runs.
-        const __m512i previous =
-            _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[x])), 15);
+        const __m512i previous = _mm512_mask_alignr_epi32(
+            id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[x - base])), 15);
         std::uint32_t starts = std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u;
         if (std::popcount(starts) > kMaxRuns) {
             // Many short runs (triangles of a pixel or two): broadcasting every run's fields
             // costs more than the scalar loop, which gives the same bits.
-            const int end = shadeRowScalar<kNormals, kObjects>(y, x, x + 16, ids, depths, sources,
-                                                               records, background, target);
+            const int end = shadeRowScalar<kNormals, kObjects>(
+                y, x, x + 16, ids, depths, base, sources, records, background, target);
             if (end < x + 16) {
                 return end;
             }
@@ -300,7 +301,7 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
             const int first = __builtin_ctz(starts);
             starts &= starts - 1;
             const int end = starts != 0 ? __builtin_ctz(starts) : 16;
-            const std::uint32_t t = ids[x + first];
+            const std::uint32_t t = ids[x + first - base];
             if (t == VisibilityBuffer::kNone) {
                 continue;
             }
@@ -321,8 +322,8 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
         }
         if (exactRecord) {
             // The scalar loop up to the kExact pixel, which it hands back.
-            const int end = shadeRowScalar<kNormals, kObjects>(y, x, x + 16, ids, depths, sources,
-                                                               records, background, target);
+            const int end = shadeRowScalar<kNormals, kObjects>(
+                y, x, x + 16, ids, depths, base, sources, records, background, target);
             if (end < x + 16) {
                 return end;
             }
@@ -331,7 +332,7 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
         const auto field = [&](std::size_t offset) { return f[offset / sizeof(float)]; };
         const __m512i objectId = _mm512_castps_si512(field(offsetof(GouraudTriangle, objectId)));
         const __m512i flags = _mm512_castps_si512(field(offsetof(GouraudTriangle, flags)));
-        const __m512 z = _mm512_loadu_ps(depths + x);
+        const __m512 z = _mm512_loadu_ps(depths + (x - base));
         const __m512 fx = _mm512_maskz_cvtepi32_ps(__mmask16(0xFFFF),
                                                    _mm512_add_epi32(_mm512_set1_epi32(x), lane));
         const __m512 u = _mm512_sub_ps(fx, field(offsetof(GouraudTriangle, refX)));
@@ -392,18 +393,18 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
             storeVec3(normals + 3 * x, n[0], n[1], n[2]);
         }
     }
-    return shadeRowScalar<kNormals, kObjects>(y, x, x1, ids, depths, sources, records, background,
-                                              target);
+    return shadeRowScalar<kNormals, kObjects>(y, x, x1, ids, depths, base, sources, records,
+                                              background, target);
 }
 
 #else
 
 template <bool kNormals, bool kObjects>
-int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
+int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths, int base,
              const std::uint32_t* sources, const GouraudTriangle* records, const Vec3f& background,
              Framebuffer& target) {
-    return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, sources, records, background,
-                                              target);
+    return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, base, sources, records,
+                                              background, target);
 }
 
 #endif
@@ -412,37 +413,41 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
 
 int shadeGouraudRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
                     const std::uint32_t* sources, const GouraudTriangle* records,
-                    const Vec3f& background, Framebuffer& target) {
+                    const Vec3f& background, Framebuffer& target, int base) {
     const FramebufferPlanes& planes = target.planes();
     if (planes.normal && planes.objectId) {
-        return shadeRow<true, true>(y, x0, x1, ids, depths, sources, records, background, target);
+        return shadeRow<true, true>(y, x0, x1, ids, depths, base, sources, records, background,
+                                    target);
     }
     if (planes.normal) {
-        return shadeRow<true, false>(y, x0, x1, ids, depths, sources, records, background, target);
+        return shadeRow<true, false>(y, x0, x1, ids, depths, base, sources, records, background,
+                                     target);
     }
     if (planes.objectId) {
-        return shadeRow<false, true>(y, x0, x1, ids, depths, sources, records, background, target);
+        return shadeRow<false, true>(y, x0, x1, ids, depths, base, sources, records, background,
+                                     target);
     }
-    return shadeRow<false, false>(y, x0, x1, ids, depths, sources, records, background, target);
+    return shadeRow<false, false>(y, x0, x1, ids, depths, base, sources, records, background,
+                                  target);
 }
 
 int shadeGouraudRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
                           const std::uint32_t* sources, const GouraudTriangle* records,
-                          const Vec3f& background, Framebuffer& target) {
+                          const Vec3f& background, Framebuffer& target, int base) {
     const FramebufferPlanes& planes = target.planes();
     if (planes.normal && planes.objectId) {
-        return shadeRowScalar<true, true>(y, x0, x1, ids, depths, sources, records, background,
-                                          target);
+        return shadeRowScalar<true, true>(y, x0, x1, ids, depths, base, sources, records,
+                                          background, target);
     }
     if (planes.normal) {
-        return shadeRowScalar<true, false>(y, x0, x1, ids, depths, sources, records, background,
-                                           target);
+        return shadeRowScalar<true, false>(y, x0, x1, ids, depths, base, sources, records,
+                                           background, target);
     }
     if (planes.objectId) {
-        return shadeRowScalar<false, true>(y, x0, x1, ids, depths, sources, records, background,
-                                           target);
+        return shadeRowScalar<false, true>(y, x0, x1, ids, depths, base, sources, records,
+                                           background, target);
     }
-    return shadeRowScalar<false, false>(y, x0, x1, ids, depths, sources, records, background,
+    return shadeRowScalar<false, false>(y, x0, x1, ids, depths, base, sources, records, background,
                                         target);
 }
 

@@ -101,8 +101,10 @@ inline Vec3f gouraudNormal(const GouraudTriangle& g, float u, float v) {
     return gouraudDot(unit, g.geometric) < 0.0f ? -unit : unit;
 }
 
-// Row y, pixels [x0, x1) of the Gouraud image: `ids` and `depths` the visibility buffer's row,
-// `sources` projected → scene triangle, `records` per scene triangle (only the shown ones are
+// Row y, pixels [x0, x1) of the Gouraud image: `ids` and `depths` the visibility buffer's row
+// from pixel `base` on (pixel x is element x − base: 0 for a whole image's row, the tile's left
+// edge for a tile's buffer), `sources` id → record index (projected → scene triangle, or a
+// tile's bin position → record slot), `records` per record index (only the shown ones are
 // read). Returns the first pixel it could not shade (a kExact record) or x1; the caller
 // shades that pixel otherwise and calls again from the next one.
 // With AVX-512, 16 pixels at a time (each run of equal ids in the block broadcasts its record's
@@ -110,10 +112,10 @@ inline Vec3f gouraudNormal(const GouraudTriangle& g, float u, float v) {
 // very operations; a block with a kExact record is left to the scalar loop.
 int shadeGouraudRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
                     const std::uint32_t* sources, const GouraudTriangle* records,
-                    const Vec3f& background, Framebuffer& target);
+                    const Vec3f& background, Framebuffer& target, int base = 0);
 // The scalar loop alone, the same contract: the reference the SIMD loop must equal bit for bit.
 int shadeGouraudRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
                           const std::uint32_t* sources, const GouraudTriangle* records,
-                          const Vec3f& background, Framebuffer& target);
+                          const Vec3f& background, Framebuffer& target, int base = 0);
 
 } // namespace sightline

@@ -225,86 +225,17 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
         m_vertexTiles->run(int(m_sharedColors.vertexCount()), 1, std::cref(light));
         stats.addCount("shared vertices lit", lit);
     }
-    // Corners lit in SIMD lanes (hsr/CornerLighting.h): not with shadows (each light's term
-    // needs its shadow look-up), not for checker materials (per corner below).
-    const bool lanes = m_options.simdVertexColors && !m_options.shadows && cornerLanesAvailable();
+    const bool lanes = cornerLanes();
     std::atomic<std::uint64_t> inLanes{0};
     // std::cref: a std::function holding a reference_wrapper does not allocate.
     const auto body = [&](const Tile& tile) {
-        std::uint64_t tileLookups = 0, tileBlocked = 0, tileLanes = 0;
-        const auto perCorner = [&](const SceneTriangle& tri, int k) {
-            const ShadingMaterial& m = m_shading.materials()[std::size_t(tri.material)];
-            const Vec3d p(tri.position[k]);
-            const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
-            const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
-            return illuminate(m, p, n, -dir, tileLookups, tileBlocked);
-        };
-        // The shown triangles 16 at a time: first their corners' colours (shared, in lanes of
-        // one material, or per corner), then their records.
-        constexpr int kChunk = 16;
-        int chunk[kChunk];
-        Vec3f colors[kChunk][3];
+        CornerTally tally;
+        std::uint64_t tileLanes = 0;
         CornerBatch batch;
-        std::uint8_t laneCorner[CornerBatch::kLanes]; // chunk slot · 3 + corner
-        int batchMaterial = -1;
-        const auto lightBatch = [&]() {
-            if (batch.count == 0) {
-                return;
-            }
-            const ShadingMaterial& m = m_shading.materials()[std::size_t(batchMaterial)];
-            const std::uint32_t left = lightCorners(batch, m, m_shading, eye);
-            for (int lane = 0; lane < batch.count; ++lane) {
-                const int slot = laneCorner[lane] / 3, k = laneCorner[lane] % 3;
-                colors[slot][k] = (left >> lane & 1) != 0
-                                      ? perCorner(triangles[std::size_t(chunk[slot])], k)
-                                      : batch.colorAt(lane);
-            }
-            tileLanes += std::uint64_t(batch.count - std::popcount(left));
-            batch.count = 0;
-        };
-        const auto records = [&](int n) {
-            for (int i = 0; i < n; ++i) {
-                const int t = chunk[i];
-                const SceneTriangle& tri = triangles[std::size_t(t)];
-                const bool laneMaterial =
-                    lanes && !m_shading.materials()[std::size_t(tri.material)].checker;
-                for (int k = 0; k < 3; ++k) {
-                    if (shared && m_sharedColors.cornerColor(std::uint32_t(t), k, tri.faceNormal,
-                                                             m_shading, colors[i][k])) {
-                        continue;
-                    }
-                    if (!laneMaterial) {
-                        colors[i][k] = perCorner(tri, k);
-                        continue;
-                    }
-                    if (tri.material != batchMaterial) {
-                        lightBatch();
-                        batchMaterial = tri.material;
-                    }
-                    laneCorner[batch.count] = std::uint8_t(3 * i + k);
-                    batch.add(tri.position[k], tri.faceNormal, tri.normal[k]);
-                    if (batch.count == CornerBatch::kLanes) {
-                        lightBatch();
-                    }
-                }
-            }
-            lightBatch();
-            const SceneTriangle* chunkTriangles[kChunk];
-            for (int i = 0; i < n; ++i) {
-                chunkTriangles[i] = &triangles[std::size_t(chunk[i])];
-            }
-            GouraudTriangle made[kChunk];
-            gouraudTriangles(chunkTriangles, colors, n, film, pipeline.nearDistance(), made);
-            for (int i = 0; i < n; ++i) {
-                const int t = chunk[i];
-                // The frame's colours are read only by the general path: pixels of kExact
-                // records and, with transparent pieces, every pixel.
-                if ((made[i].flags & GouraudTriangle::kExact) != 0 || m_anyTransparent) {
-                    std::copy(colors[i], colors[i] + 3, m_frames[std::size_t(t)].color);
-                }
-                m_gouraud[std::size_t(t)] = made[i];
-            }
-        };
+        std::uint32_t chunk[kRecordChunk];
+        Vec3f colors[kRecordChunk][3];
+        GouraudTriangle made[kRecordChunk];
+        std::uint8_t laneCorners[kRecordChunk];
         // The tile's shown triangles, listed first so that the scene triangles and the records
         // of the next chunk can be fetched while this one is lit: in a soup they are scattered
         // cache misses, which the lighting arithmetic cannot hide by itself.
@@ -314,9 +245,10 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
             int count = 0;
             forEachShown(shown, x0, std::min(x0 + kList, tile.x1),
                          [&](int t) { list[count++] = t; });
-            for (int first = 0; first < count; first += kChunk) {
-                const int n = std::min(kChunk, count - first);
-                for (int i = first + kChunk; i < std::min(first + 2 * kChunk, count); ++i) {
+            for (int first = 0; first < count; first += kRecordChunk) {
+                const int n = std::min(kRecordChunk, count - first);
+                for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count);
+                     ++i) {
                     const char* tri =
                         reinterpret_cast<const char*>(&triangles[std::size_t(list[i])]);
                     __builtin_prefetch(tri);
@@ -326,12 +258,24 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                     __builtin_prefetch(record, 1);
                     __builtin_prefetch(record + 64, 1);
                 }
-                std::copy(list + first, list + first + n, chunk);
-                records(n);
+                for (int i = 0; i < n; ++i) {
+                    chunk[i] = std::uint32_t(list[first + i]);
+                }
+                chunkRecords(chunk, n, pipeline, false, batch, colors, made, laneCorners, tally);
+                for (int i = 0; i < n; ++i) {
+                    const std::uint32_t t = chunk[i];
+                    // The frame's colours are read only by the general path: pixels of kExact
+                    // records and, with transparent pieces, every pixel.
+                    if ((made[i].flags & GouraudTriangle::kExact) != 0 || m_anyTransparent) {
+                        std::copy(colors[i], colors[i] + 3, m_frames[std::size_t(t)].color);
+                    }
+                    m_gouraud[std::size_t(t)] = made[i];
+                    tileLanes += laneCorners[i];
+                }
             }
         }
-        lookups += tileLookups;
-        blocked += tileBlocked;
+        lookups += tally.lookups;
+        blocked += tally.blocked;
         inLanes += tileLanes;
     };
     // Tiles of 1024 triangles: the tile scheduler's own (pixel) tile size is too fine a grain
@@ -344,6 +288,82 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
         stats.addCount("shadow lookups", lookups);
         stats.addCount("shadow lookups blocked", blocked);
     }
+}
+
+void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline,
+                               bool lazy, CornerBatch& batch, Vec3f (*colors)[3],
+                               GouraudTriangle* made, std::uint8_t* laneCorners,
+                               CornerTally& tally) {
+    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    const FilmMapping& film = pipeline.film();
+    const Vec3d& eye = film.eye;
+    const bool shared = m_sharedColors.active();
+    // Corners lit in SIMD lanes (hsr/CornerLighting.h): not with shadows (each light's term
+    // needs its shadow look-up), not for checker materials (per corner below).
+    const bool lanes = cornerLanes();
+    const auto perCorner = [&](const SceneTriangle& tri, int k) {
+        const ShadingMaterial& m = m_shading.materials()[std::size_t(tri.material)];
+        const Vec3d p(tri.position[k]);
+        const Vec3f dir = normalizedOr(Vec3f(p - eye), -tri.faceNormal);
+        const FacedNormals n = faceNormals(tri.faceNormal, tri.normal[k], dir);
+        return illuminate(m, p, n, -dir, tally.lookups, tally.blocked);
+    };
+    // First the corners' colours (shared, in lanes of one material, or per corner), then the
+    // records.
+    std::uint8_t laneCorner[CornerBatch::kLanes]; // chunk slot · 3 + corner
+    int batchMaterial = -1;
+    batch.count = 0;
+    const auto lightBatch = [&]() {
+        if (batch.count == 0) {
+            return;
+        }
+        const ShadingMaterial& m = m_shading.materials()[std::size_t(batchMaterial)];
+        const std::uint32_t left = lightCorners(batch, m, m_shading, eye);
+        for (int lane = 0; lane < batch.count; ++lane) {
+            const int slot = laneCorner[lane] / 3, k = laneCorner[lane] % 3;
+            if ((left >> lane & 1) != 0) {
+                colors[slot][k] = perCorner(triangles[std::size_t(chunk[slot])], k);
+            } else {
+                colors[slot][k] = batch.colorAt(lane);
+                ++laneCorners[slot];
+            }
+        }
+        batch.count = 0;
+    };
+    for (int i = 0; i < n; ++i) {
+        laneCorners[i] = 0;
+        const std::uint32_t t = chunk[i];
+        const SceneTriangle& tri = triangles[std::size_t(t)];
+        const bool laneMaterial =
+            lanes && !m_shading.materials()[std::size_t(tri.material)].checker;
+        for (int k = 0; k < 3; ++k) {
+            if (shared && (lazy ? m_sharedColors.cornerColorLit(t, k, tri.faceNormal, eye,
+                                                                m_shading, colors[i][k], tally.lit)
+                                : m_sharedColors.cornerColor(t, k, tri.faceNormal, m_shading,
+                                                             colors[i][k]))) {
+                continue;
+            }
+            if (!laneMaterial) {
+                colors[i][k] = perCorner(tri, k);
+                continue;
+            }
+            if (tri.material != batchMaterial) {
+                lightBatch();
+                batchMaterial = tri.material;
+            }
+            laneCorner[batch.count] = std::uint8_t(3 * i + k);
+            batch.add(tri.position[k], tri.faceNormal, tri.normal[k]);
+            if (batch.count == CornerBatch::kLanes) {
+                lightBatch();
+            }
+        }
+    }
+    lightBatch();
+    const SceneTriangle* chunkTriangles[kRecordChunk];
+    for (int i = 0; i < n; ++i) {
+        chunkTriangles[i] = &triangles[std::size_t(chunk[i])];
+    }
+    gouraudTriangles(chunkTriangles, colors, n, film, pipeline.nearDistance(), made);
 }
 
 void ShadingPass::shadeGouraudPixel(int x, int y, const BarycentricFrame& f, float z,

@@ -46,6 +46,7 @@
 #include "core/shading/Shading.h"
 #include "hsr/CornerLighting.h"
 #include "hsr/GouraudPixels.h"
+#include "hsr/GouraudTile.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/ShadingOptions.h"
 #include "hsr/ShadowMap.h"
@@ -89,6 +90,27 @@ public:
     }
     std::uint64_t bytes() const;
 
+    // The fused path of the fast Z-buffer (hsr/ZBufferFast.h; hsr/ShadingPassTiles.cpp):
+    // whether its frames may be shaded tile by tile, each tile from its own visibility buffer,
+    // instead of by shade(): Gouraud without shadows and without transparent materials. The
+    // same image and counters as shade().
+    bool shadesTiles() const {
+        return m_options.mode == ShadingMode::Gouraud && !m_options.shadows &&
+               !readsProjectedTriangles();
+    }
+    // Per frame, before the tiles (one thread): the per-scene preparation at a scene's first
+    // frame (which shade() does not time either), then beginTiles (the caller's "shading"):
+    // sizes `target`, starts the frame's lazy vertex lighting.
+    void prepareTiles(const PolygonPipeline& pipeline);
+    void beginTiles(const PolygonPipeline& pipeline, int width, int height, Framebuffer& target);
+    // One tile (any threads, each tile once, each thread its own scratch): #38 for the tile's
+    // shown triangles and its pixels (GouraudTile in hsr/GouraudTile.h).
+    void shadeTile(const GouraudTile& tile, const PolygonPipeline& pipeline,
+                   GouraudTileScratch& scratch, Framebuffer& target);
+    // After the tiles (one thread): the counters shade() reports; `sharedLit`: the sum of the
+    // scratches' `lit`.
+    void endTiles(std::uint64_t sharedLit, FrameStats& stats);
+
 private:
     // Barycentrics of a world point p in scene triangle t: b1 = g1·(p − v0), b2 = g2·(p − v0);
     // with what the Gouraud pixel loop reads of the triangle, so a pixel touches one record.
@@ -109,6 +131,23 @@ private:
     void shadeGouraudTile(const Tile& tile, const PolygonPipeline& pipeline,
                           const VisibilityBuffer& visible, Framebuffer& target) const;
     void markShown(const PolygonPipeline& pipeline, const VisibilityBuffer& visible);
+    // The vertex colours and records of a chunk of shown scene triangles.
+    static constexpr int kRecordChunk = 16;
+    struct CornerTally {
+        std::uint64_t lookups = 0, blocked = 0; // shadow look-ups
+        std::uint64_t lit = 0;                  // shared vertices lit (lazy)
+    };
+    // Whether corners are lit in SIMD lanes (hsr/CornerLighting.h).
+    bool cornerLanes() const {
+        return m_options.simdVertexColors && !m_options.shadows && cornerLanesAvailable();
+    }
+    // For the n ≤ kRecordChunk scene triangles chunk[i]: colors[i] their vertex colours (shared,
+    // in lanes, or per corner), made[i] their GouraudTriangle, laneCorners[i] how many of their
+    // corners the lanes lit. `lazy`: shared vertices through cornerColorLit (the fused tiles),
+    // else lit beforehand (shadeVertices). `batch`: scratch.
+    void chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline, bool lazy,
+                      CornerBatch& batch, Vec3f (*colors)[3], GouraudTriangle* made,
+                      std::uint8_t* laneCorners, CornerTally& tally);
     // Also the frame's GouraudTriangle of each shown triangle.
     void shadeVertices(const PolygonPipeline& pipeline, FrameStats& stats);
     void prepareScene(const PolygonPipeline& pipeline);
@@ -124,6 +163,9 @@ private:
     std::vector<std::uint8_t> m_transparentMaterial; // per scene material
     std::vector<std::uint8_t> m_transparentTriangle; // per scene triangle
     std::vector<std::uint8_t> m_shown; // gouraud: per scene triangle, whether a pixel shows it
+    // Fused tiles: per scene triangle, its corners lit in lanes this frame (0 where it is not
+    // shown), so a triangle shown in several tiles counts once, as in shade().
+    std::vector<std::uint8_t> m_laneCorners;
     bool m_anyTransparent = false;
     TransparencyBuffer m_transparency;
     std::optional<std::array<double, 4>> m_section;

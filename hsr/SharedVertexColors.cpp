@@ -48,6 +48,7 @@ constexpr std::size_t kProbeCorners = 12288;
 void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
                                  const SceneShading& shading, bool enabled) {
     m_lights = shading.lights().size();
+    m_stamp.reset();
     m_corner.clear();
     m_position.clear();
     m_records.clear();
@@ -107,11 +108,14 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
         f.material = materials[v];
     }
     m_marked.assign(count, 0);
+    m_stamp = std::make_unique<std::atomic<std::uint32_t>[]>(count); // value-initialised: 0
+    m_lazyFrame = 0;
 }
 
 std::uint64_t SharedVertexColors::bytes() const {
     return m_corner.capacity() * sizeof(std::uint32_t) + m_position.capacity() * sizeof(Vec3f) +
-           m_marked.capacity() + m_records.capacity() * sizeof(float);
+           m_marked.capacity() + m_records.capacity() * sizeof(float) +
+           (m_stamp ? m_position.size() * sizeof(std::uint32_t) : 0);
 }
 
 void SharedVertexColors::beginFrame() {
@@ -130,48 +134,94 @@ void SharedVertexColors::mark(std::uint32_t triangle) {
 
 std::size_t SharedVertexColors::light(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
                                       const SceneShading& shading) {
-    const std::vector<ShadingLight>& lights = shading.lights();
     std::size_t lit = 0;
     for (std::uint32_t v = begin; v < end; ++v) {
         if (m_marked[v] == 0) {
             continue;
         }
         ++lit;
-        VertexFrame& f = frame(v);
-        Vec3f* toLight = reinterpret_cast<Vec3f*>(&f + 1);
-        Vec3f* local = toLight + m_lights;
-        // The per-corner path's operations: ShadingPass::shadeVertices and illuminate.
-        const Vec3d p(m_position[v]);
-        const Vec3f pf(p);
-        Vec3f dir = normalizedOr(Vec3f(p - eye), Vec3f(0)); // zero: the fallback, per corner
-        for (std::size_t l = 0; l < m_lights && dir != Vec3f(0); ++l) {
-            toLight[l] = normalizedOr(lights[l].position - pf, Vec3f(0));
-            if (toLight[l] == Vec3f(0)) {
-                dir = Vec3f(0); // p at the light: the fallback takes the geometric normal
-            }
-        }
-        f.dir = dir;
-        if (dir == Vec3f(0)) {
-            continue;
-        }
-        const ShadingMaterial& m = shading.materials()[std::size_t(f.material)];
-        const Vec3f view = -dir;
-        std::uint32_t kept = 0;
-        for (std::size_t side = 0; side < 2; ++side) {
-            const Vec3f normal = side == 0 ? f.normal : -f.normal;
-            for (std::size_t l = 0; l < m_lights; ++l) {
-                // The geometric normal's test is the corner's: here n·L > 0 twice.
-                const std::optional<Vec3f> term =
-                    localTerm(m, m.color, normal, normal, toLight[l], view);
-                if (term) {
-                    kept |= std::uint32_t(1) << (16 * side + l);
-                    local[side * m_lights + l] = *term;
-                }
-            }
-        }
-        f.kept = kept;
+        lightVertex(v, eye, shading);
     }
     return lit;
+}
+
+void SharedVertexColors::lightVertex(std::uint32_t v, const Vec3d& eye,
+                                     const SceneShading& shading) {
+    const std::vector<ShadingLight>& lights = shading.lights();
+    VertexFrame& f = frame(v);
+    Vec3f* toLight = reinterpret_cast<Vec3f*>(&f + 1);
+    Vec3f* local = toLight + m_lights;
+    // The per-corner path's operations: ShadingPass::shadeVertices and illuminate.
+    const Vec3d p(m_position[v]);
+    const Vec3f pf(p);
+    Vec3f dir = normalizedOr(Vec3f(p - eye), Vec3f(0)); // zero: the fallback, per corner
+    for (std::size_t l = 0; l < m_lights && dir != Vec3f(0); ++l) {
+        toLight[l] = normalizedOr(lights[l].position - pf, Vec3f(0));
+        if (toLight[l] == Vec3f(0)) {
+            dir = Vec3f(0); // p at the light: the fallback takes the geometric normal
+        }
+    }
+    f.dir = dir;
+    if (dir == Vec3f(0)) {
+        return;
+    }
+    const ShadingMaterial& m = shading.materials()[std::size_t(f.material)];
+    const Vec3f view = -dir;
+    std::uint32_t kept = 0;
+    for (std::size_t side = 0; side < 2; ++side) {
+        const Vec3f normal = side == 0 ? f.normal : -f.normal;
+        for (std::size_t l = 0; l < m_lights; ++l) {
+            // The geometric normal's test is the corner's: here n·L > 0 twice.
+            const std::optional<Vec3f> term =
+                localTerm(m, m.color, normal, normal, toLight[l], view);
+            if (term) {
+                kept |= std::uint32_t(1) << (16 * side + l);
+                local[side * m_lights + l] = *term;
+            }
+        }
+    }
+    f.kept = kept;
+}
+
+void SharedVertexColors::beginLazyFrame() {
+    // Stamps 2f + 1 (being lit) and 2f + 2 (lit) for frame f ≥ 1; 0 never matches. Before they
+    // would wrap, every stamp is cleared (once in 2^31 frames).
+    if (m_lazyFrame >= 0x7FFFFFFEu) {
+        for (std::size_t v = 0; v < m_position.size(); ++v) {
+            m_stamp[v].store(0, std::memory_order_relaxed);
+        }
+        m_lazyFrame = 0;
+    }
+    ++m_lazyFrame;
+}
+
+bool SharedVertexColors::cornerColorLit(std::uint32_t t, int k, const Vec3f& faceNormal,
+                                        const Vec3d& eye, const SceneShading& shading, Vec3f& color,
+                                        std::uint64_t& lit) {
+    const std::uint32_t v = m_corner[3 * std::size_t(t) + std::size_t(k)];
+    if (v == kNoVertex) {
+        return false;
+    }
+    // The first corner of the frame to reach v claims it (busy), lights it and publishes it
+    // (done, release); a corner that finds it busy waits for done, which follows without any
+    // other wait of the claimer's, so the spin cannot deadlock.
+    const std::uint32_t busy = 2 * m_lazyFrame + 1, done = busy + 1;
+    std::atomic<std::uint32_t>& stamp = m_stamp[v];
+    std::uint32_t seen = stamp.load(std::memory_order_acquire);
+    if (seen != done) {
+        if (seen != busy && stamp.compare_exchange_strong(seen, busy, std::memory_order_acquire)) {
+            lightVertex(v, eye, shading);
+            stamp.store(done, std::memory_order_release);
+            ++lit;
+        } else {
+            while (stamp.load(std::memory_order_acquire) != done) {
+#if defined(__x86_64__) || defined(__i386__)
+                __builtin_ia32_pause();
+#endif
+            }
+        }
+    }
+    return cornerColor(t, k, faceNormal, shading, color);
 }
 
 bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal,

@@ -23,7 +23,9 @@
 #include "core/shading/Shading.h"
 #include "hsr/PolygonPipeline.h"
 
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace sightline {
@@ -55,7 +57,20 @@ public:
     bool cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal, const SceneShading& shading,
                      Vec3f& color) const;
 
+    // The lazy form (the fused tiles of hsr/ZBufferFast.h), no mark or light pass: per frame
+    // beginLazyFrame() (one thread), then cornerColorLit() from any threads, which lights the
+    // corner's vertex first where no corner has this frame (the first to reach it claims it
+    // with a compare-and-swap on its frame stamp, the others wait until it is lit; `lit`
+    // counts the vertices this call lit: over a frame, light()'s count for the same corners),
+    // then is cornerColor(), the same bits.
+    void beginLazyFrame();
+    bool cornerColorLit(std::uint32_t t, int k, const Vec3f& faceNormal, const Vec3d& eye,
+                        const SceneShading& shading, Vec3f& color, std::uint64_t& lit);
+
 private:
+    // light()'s body for vertex v.
+    void lightVertex(std::uint32_t v, const Vec3d& eye, const SceneShading& shading);
+
     // One vertex's frame values, in one record so a corner reads one or two cache lines:
     // kept bit l: side +n has light l's term, bit 16 + l: side −n has it.
     struct VertexFrame {
@@ -79,6 +94,9 @@ private:
     std::vector<Vec3f> m_position;       // per vertex, per scene
     std::vector<std::uint8_t> m_marked;  // per vertex, per frame
     std::vector<float> m_records;        // per vertex: see frame()
+    // Per vertex, the lazy frames' stamps: 2f + 1 being lit in lazy frame f, 2f + 2 lit.
+    std::unique_ptr<std::atomic<std::uint32_t>[]> m_stamp;
+    std::uint32_t m_lazyFrame = 0;
 };
 
 } // namespace sightline

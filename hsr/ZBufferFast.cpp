@@ -1,10 +1,9 @@
 // The fast path of the #32 Z-buffer: see ZBufferFast.h.
 #include "hsr/ZBufferFast.h"
 
-#include "hsr/ZBufferFastKernel.h"
-
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -27,16 +26,78 @@ void ZBufferFastRenderer::setScene(const Scene& scene, const RenderSettings& set
     m_pipeline.setStoreTriangles(m_shading.readsProjectedTriangles());
     m_threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
     m_arena = std::make_unique<tbb::task_arena>(m_threads);
+    m_scratch.resize(std::size_t(m_threads));
 }
+
+TileTarget ZBufferFastRenderer::tileTarget(int tile, int width, int height) const {
+    const int size = m_bins.tileSize();
+    TileTarget target{nullptr, nullptr, std::size_t(width), 0, 0, 0, 0};
+    target.x0 = (tile % m_bins.tilesX()) * size;
+    target.y0 = (tile / m_bins.tilesX()) * size;
+    target.x1 = std::min(width, target.x0 + size);
+    target.y1 = std::min(height, target.y0 + size);
+    return target;
+}
+
+void ZBufferFastRenderer::drawBin(int tile, const TileTarget& target, bool simd, bool globalIds) {
+    KernelCounts counts;
+    std::uint64_t inOneTile = 0;
+    const std::span<const std::uint32_t> list = m_bins.list(tile);
+    const BinRecord* records = m_bins.binned(tile).data();
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const std::uint32_t t = list[k];
+        const BinRecord& b = records[k];
+        const SnappedTriangle& s = b.snapped;
+        // Small boxes pixel by pixel, larger ones row by row with SIMD: the same result
+        // (hsr/ZBufferFastKernel.h).
+        const std::uint32_t id = globalIds ? t : std::uint32_t(k);
+        const bool covered = drawTriangleFast(s, b.invZ, id, target, counts, simd);
+        if (!covered) {
+            continue;
+        }
+        if (s.x0 >= target.x0 && s.x1 <= target.x1 && s.y0 >= target.y0 && s.y1 <= target.y1) {
+            ++inOneTile; // counted here only: no shared write per small triangle
+        } else {
+            // Several tiles may mark the same triangle: the same value, atomically.
+            std::atomic_ref<std::uint8_t>(m_drawn[t]).store(1, std::memory_order_relaxed);
+        }
+    }
+    m_tileCounts[3 * std::size_t(tile)] = counts.tested;
+    m_tileCounts[3 * std::size_t(tile) + 1] = counts.written;
+    m_tileCounts[3 * std::size_t(tile) + 2] = inOneTile;
+}
+
+namespace {
+
+// The frame's counters from the per-triangle and per-tile tallies.
+void addDrawCounts(const std::vector<std::uint8_t>& drawnFlags,
+                   const std::vector<std::uint64_t>& tileCounts, std::uint64_t entries,
+                   FrameStats& stats) {
+    std::uint64_t drawn = 0, tested = 0, written = 0;
+    for (std::uint8_t d : drawnFlags) {
+        drawn += d;
+    }
+    for (std::size_t tile = 0; 3 * tile < tileCounts.size(); ++tile) {
+        tested += tileCounts[3 * tile];
+        written += tileCounts[3 * tile + 1];
+        drawn += tileCounts[3 * tile + 2];
+    }
+    stats.addCount("polygons drawn", drawn);
+    stats.addCount("pixels tested", tested);
+    stats.addCount("pixels written", written);
+    stats.addCount("bin entries", entries);
+}
+
+double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+}
+
+} // namespace
 
 void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
     const std::size_t triangles = m_pipeline.triangleCount();
     m_visible.resize(width, height);
-    {
-        // The records were made in "project" (renderFrame); here the lists.
-        StageTimer timer(stats, "binning");
-        m_bins.bin(*m_arena);
-    }
     StageTimer timer(stats, "visibility");
     m_drawn.assign(triangles, 0);
     const int tiles = m_bins.tileCount();
@@ -45,14 +106,11 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
     const bool simd = m_options.simd && zfastSimdAvailable() && width <= 65536 && height <= 65536;
     std::uint32_t* ids = m_visible.trianglePlane().data();
     float* depths = m_visible.depthPlane().data();
-    const int size = m_bins.tileSize();
     m_arena->execute([&] {
         tbb::parallel_for(0, tiles, [&](int tile) {
-            TileTarget target{ids, depths, std::size_t(width), 0, 0, 0, 0};
-            target.x0 = (tile % m_bins.tilesX()) * size;
-            target.y0 = (tile / m_bins.tilesX()) * size;
-            target.x1 = std::min(width, target.x0 + size);
-            target.y1 = std::min(height, target.y0 + size);
+            TileTarget target = tileTarget(tile, width, height);
+            target.id = ids;
+            target.depth = depths;
             // #32 steps 1–2 for this tile: nothing visible, every depth the farthest.
             for (int j = target.y0; j < target.y1; ++j) {
                 const std::size_t row = std::size_t(j) * std::size_t(width);
@@ -60,46 +118,82 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
                 std::fill(depths + row + target.x0, depths + row + target.x1,
                           std::numeric_limits<float>::infinity());
             }
-            KernelCounts counts;
-            std::uint64_t inOneTile = 0;
-            const std::span<const std::uint32_t> list = m_bins.list(tile);
-            const BinRecord* records = m_bins.binned(tile).data();
-            for (std::size_t k = 0; k < list.size(); ++k) {
-                const std::uint32_t t = list[k];
-                const BinRecord& b = records[k];
-                const SnappedTriangle& s = b.snapped;
-                // Small boxes pixel by pixel, larger ones row by row with SIMD: the same result
-                // (hsr/ZBufferFastKernel.h).
-                const bool covered = drawTriangleFast(s, b.invZ, t, target, counts, simd);
-                if (!covered) {
-                    continue;
-                }
-                if (s.x0 >= target.x0 && s.x1 <= target.x1 && s.y0 >= target.y0 &&
-                    s.y1 <= target.y1) {
-                    ++inOneTile; // counted here only: no shared write per small triangle
-                } else {
-                    // Several tiles may mark the same triangle: the same value, atomically.
-                    std::atomic_ref<std::uint8_t>(m_drawn[t]).store(1, std::memory_order_relaxed);
-                }
-            }
-            m_tileCounts[3 * std::size_t(tile)] = counts.tested;
-            m_tileCounts[3 * std::size_t(tile) + 1] = counts.written;
-            m_tileCounts[3 * std::size_t(tile) + 2] = inOneTile;
+            drawBin(tile, target, simd, true);
         });
     });
-    std::uint64_t drawn = 0, tested = 0, written = 0;
-    for (std::uint8_t d : m_drawn) {
-        drawn += d;
+    addDrawCounts(m_drawn, m_tileCounts, m_bins.entries(), stats);
+}
+
+void ZBufferFastRenderer::rasteriseAndShade(int width, int height, Framebuffer& target,
+                                            FrameStats& stats) {
+    using Clock = std::chrono::steady_clock;
+    m_shading.prepareTiles(m_pipeline); // per scene, untimed as in shade()
+    const Clock::time_point begin = Clock::now();
+    m_shading.beginTiles(m_pipeline, width, height, target);
+    const double beginMs = msSince(begin);
+    const Clock::time_point start = Clock::now();
+    // The full-frame buffer is not written: empty, so visibility() cannot show a stale frame.
+    if (m_visible.width() != 0) {
+        m_visible = VisibilityBuffer();
     }
-    for (int tile = 0; tile < tiles; ++tile) {
-        tested += m_tileCounts[3 * std::size_t(tile)];
-        written += m_tileCounts[3 * std::size_t(tile) + 1];
-        drawn += m_tileCounts[3 * std::size_t(tile) + 2];
+    m_drawn.assign(m_pipeline.triangleCount(), 0);
+    const int tiles = m_bins.tileCount();
+    m_tileCounts.assign(3 * std::size_t(tiles), 0);
+    const bool simd = m_options.simd && zfastSimdAvailable() && width <= 65536 && height <= 65536;
+    const std::size_t tilePixels = std::size_t(m_bins.tileSize()) * std::size_t(m_bins.tileSize());
+    for (TileScratch& scratch : m_scratch) {
+        if (scratch.ids.size() < tilePixels) {
+            scratch.ids.resize(tilePixels);
+            scratch.depths.resize(tilePixels);
+        }
+        scratch.visibilityMs = scratch.shadingMs = 0;
     }
-    stats.addCount("polygons drawn", drawn);
-    stats.addCount("pixels tested", tested);
-    stats.addCount("pixels written", written);
-    stats.addCount("bin entries", m_bins.entries());
+    const double setUpMs = msSince(start);
+    const Clock::time_point loop = Clock::now();
+    m_arena->execute([&] {
+        tbb::parallel_for(0, tiles, [&](int tile) {
+            const Clock::time_point tileStart = Clock::now();
+            TileScratch& scratch =
+                m_scratch[std::size_t(tbb::this_task_arena::current_thread_index())];
+            TileTarget local = tileTarget(tile, width, height);
+            // The tile's own buffer: pixel (x0, y0) first, rows as wide as the tile.
+            local.stride = std::size_t(local.x1 - local.x0);
+            local.originX = local.x0;
+            local.originY = local.y0;
+            local.id = scratch.ids.data();
+            local.depth = scratch.depths.data();
+            const std::size_t pixels = local.stride * std::size_t(local.y1 - local.y0);
+            // #32 steps 1–2 for this tile, then step 3 with the bin positions as ids.
+            std::fill(local.id, local.id + pixels, VisibilityBuffer::kNone);
+            std::fill(local.depth, local.depth + pixels, std::numeric_limits<float>::infinity());
+            drawBin(tile, local, simd, false);
+            const Clock::time_point drawn = Clock::now();
+            const GouraudTile shaded{local.x0, local.y0,    local.x1,         local.y1,
+                                     local.id, local.depth, m_bins.list(tile)};
+            m_shading.shadeTile(shaded, m_pipeline, scratch.shading, target);
+            const Clock::time_point done = Clock::now();
+            scratch.visibilityMs +=
+                std::chrono::duration<double, std::milli>(drawn - tileStart).count();
+            scratch.shadingMs += std::chrono::duration<double, std::milli>(done - drawn).count();
+        });
+    });
+    const double loopMs = msSince(loop);
+    const Clock::time_point end = Clock::now();
+    double visibilityCpu = 0, shadingCpu = 0;
+    std::uint64_t lit = 0;
+    for (TileScratch& scratch : m_scratch) {
+        visibilityCpu += scratch.visibilityMs;
+        shadingCpu += scratch.shadingMs;
+        lit += scratch.shading.lit;
+        scratch.shading.lit = 0;
+    }
+    const double share =
+        visibilityCpu + shadingCpu > 0 ? visibilityCpu / (visibilityCpu + shadingCpu) : 0.5;
+    addDrawCounts(m_drawn, m_tileCounts, m_bins.entries(), stats);
+    stats.addStageMs("visibility", setUpMs + loopMs * share + msSince(end));
+    const Clock::time_point counters = Clock::now();
+    m_shading.endTiles(lit, stats);
+    stats.addStageMs("shading", beginMs + loopMs * (1.0 - share) + msSince(counters));
 }
 
 void ZBufferFastRenderer::renderFrame(const Camera& camera, Framebuffer& target,
@@ -109,11 +203,26 @@ void ZBufferFastRenderer::renderFrame(const Camera& camera, Framebuffer& target,
     m_bins.configure(camera.width(), camera.height(), m_options.binTileSize, 2 * m_threads,
                      &m_shading);
     m_pipeline.run(camera, stats, &m_bins);
-    rasterise(camera.width(), camera.height(), stats);
-    m_shading.shade(camera, m_pipeline, m_visible, target, stats);
+    {
+        // The records were made in "project"; here the lists.
+        StageTimer timer(stats, "binning");
+        m_bins.bin(*m_arena);
+    }
+    std::uint64_t scratchBytes = 0;
+    if (m_options.fuse && m_shading.shadesTiles()) {
+        rasteriseAndShade(camera.width(), camera.height(), target, stats);
+        for (const TileScratch& scratch : m_scratch) {
+            scratchBytes += scratch.ids.capacity() * sizeof(std::uint32_t) +
+                            scratch.depths.capacity() * sizeof(float) + scratch.shading.bytes();
+        }
+    } else {
+        rasterise(camera.width(), camera.height(), stats);
+        m_shading.shade(camera, m_pipeline, m_visible, target, stats);
+    }
     stats.peakBytes = std::max<std::uint64_t>(
         stats.peakBytes, m_pipeline.frameBytes() + m_visible.bytes() + m_bins.bytes() +
-                             m_drawn.capacity() + m_tileCounts.capacity() * sizeof(std::uint64_t));
+                             m_drawn.capacity() + m_tileCounts.capacity() * sizeof(std::uint64_t) +
+                             scratchBytes);
     stats.wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }

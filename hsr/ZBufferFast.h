@@ -10,6 +10,14 @@
 //     AVX-512 or AVX2 (hsr/ZBufferFastKernel.h), so a pixel sees the triangles in the notes
 //     path's order and keeps the first at the nearest depth, as there;
 //  3. the shared ShadingPass.
+// Fused (the benchmark's case: Gouraud without shadows or transparency, ShadingPass::
+// shadesTiles), steps 2 and 3 run per tile in one task: the tile draws into a visibility buffer
+// of its own (per thread, in cache; each pixel holding the bin position of its triangle) and
+// shades its pixels from it at once (ShadingPass::shadeTile): no full-frame buffer, no pass
+// over the frame between the steps. The same image and counters. The stages stay "visibility"
+// and "shading": the fused loop's wall time split in the ratio of the CPU time the tiles spent
+// in each step (each tile times both), the shading's per-frame set-up and counters added to
+// "shading".
 // Each pixel is written by one tile only, so the image is the same for any thread count, bin
 // tile size and render tile size. No section plane here: the CLI runs the notes path for
 // `--section`.
@@ -20,10 +28,12 @@
 #pragma once
 
 #include "core/render/Renderer.h"
+#include "hsr/GouraudTile.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/ShadingPass.h"
 #include "hsr/TileBins.h"
 #include "hsr/VisibilityBuffer.h"
+#include "hsr/ZBufferFastKernel.h"
 
 #include <tbb/task_arena.h>
 
@@ -38,6 +48,10 @@ struct ZBufferFastOptions {
     ShadingOptions shading; // the shared pass's (--shading, --shadows, transparency)
     int binTileSize = 64;   // pixels per bin tile edge (≥ 8)
     bool simd = true;       // false: the scalar kernel (the same result; for tests and timing)
+    // Where the shading pass can take tiles (ShadingPass::shadesTiles: Gouraud, no shadows, no
+    // transparency), visibility and shading fused per tile; false: always the two phases (the
+    // same image and counters; for tests and timing).
+    bool fuse = true;
 };
 
 class ZBufferFastRenderer : public Renderer {
@@ -48,12 +62,25 @@ public:
     void setScene(const Scene& scene, const RenderSettings& settings) override;
     void renderFrame(const Camera& camera, Framebuffer& target, FrameStats& stats) override;
 
-    // The last frame's intermediate results, as ZBufferRenderer's.
+    // The last frame's intermediate results, as ZBufferRenderer's. After a fused frame the
+    // visibility buffer is empty (0 × 0): the tiles kept theirs to themselves.
     const PolygonPipeline& pipeline() const { return m_pipeline; }
     const VisibilityBuffer& visibility() const { return m_visible; }
 
 private:
+    // A thread's scratch for the fused tiles: the tile's visibility buffer and its shading's.
+    struct TileScratch {
+        std::vector<std::uint32_t> ids; // bin positions
+        std::vector<float> depths;
+        GouraudTileScratch shading;
+        double visibilityMs = 0, shadingMs = 0; // this frame's CPU time of the two steps
+    };
     void rasterise(int width, int height, FrameStats& stats);
+    void rasteriseAndShade(int width, int height, Framebuffer& target, FrameStats& stats);
+    // Draws the bin of `tile` into `target` (ids: the bin positions, or the triangles with
+    // `globalIds`), #32 step 3; tallies its counters.
+    void drawBin(int tile, const TileTarget& target, bool simd, bool globalIds);
+    TileTarget tileTarget(int tile, int width, int height) const;
 
     ZBufferFastOptions m_options;
     PolygonPipeline m_pipeline;
@@ -64,6 +91,7 @@ private:
     int m_threads = 1;
     std::vector<std::uint8_t> m_drawn;       // per projected triangle: covered a centre
     std::vector<std::uint64_t> m_tileCounts; // per tile: tested, written
+    std::vector<TileScratch> m_scratch;      // fused: per thread of the arena
 };
 
 } // namespace sightline

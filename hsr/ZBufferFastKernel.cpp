@@ -46,8 +46,8 @@ bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ,
     for (int j = y0; j < y1; ++j) {
         const std::int64_t py = TriangleCoverage::centre(j);
         const double y = j + 0.5;
-        std::uint32_t* id = tile.id + std::size_t(j) * tile.stride;
-        float* depth = tile.depth + std::size_t(j) * tile.stride;
+        std::uint32_t* id = tile.id + tile.rowStart(j);
+        float* depth = tile.depth + tile.rowStart(j);
         for (int i = x0; i < x1; ++i) {
             const std::int64_t px = TriangleCoverage::centre(i);
             bool inside = true;
@@ -64,11 +64,12 @@ bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ,
                 continue; // inside only through the snapping, at the eye
             }
             const float z = float(1.0 / w);
-            if (!(z < depth[i])) {
+            const std::size_t at = std::size_t(i - tile.originX);
+            if (!(z < depth[at])) {
                 continue;
             }
-            depth[i] = z;
-            id[i] = t;
+            depth[at] = z;
+            id[at] = t;
             ++counts.written;
         }
     }

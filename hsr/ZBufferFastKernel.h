@@ -46,13 +46,19 @@ constexpr bool zfastSimdAvailable() {
 #endif
 }
 
-// The part of the visibility buffer one tile owns: pixels [x0, x1) × [y0, y1), rows `stride`
-// apart.
+// The part of a visibility buffer one tile owns: pixels [x0, x1) × [y0, y1). `id` and `depth`
+// address pixel (originX, originY), rows `stride` apart: pixel (i, j) is element
+// (j − originY)·stride + (i − originX). Origin (0, 0): the whole image's buffer; origin
+// (x0, y0): a buffer of the tile alone (the fused path, hsr/ZBufferFast.h). Never an address
+// before an array's start.
 struct TileTarget {
     std::uint32_t* id;
     float* depth;
     std::size_t stride;
     int x0, y0, x1, y1;
+    int originX = 0, originY = 0;
+
+    std::size_t rowStart(int j) const { return std::size_t(j - originY) * stride; }
 };
 
 struct KernelCounts {

@@ -77,7 +77,7 @@ bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, st
         const int from = span.from, to = span.to;
         const double* row = span.row;
         const __m256d by = _mm256_set1_pd(invZ.b * (j + 0.5));
-        const std::size_t rowStart = std::size_t(j) * tile.stride;
+        const std::size_t rowStart = tile.rowStart(j);
         for (int i = from; i < to; i += 8) {
             const unsigned inRange = to - i >= 8 ? 0xFFu : (1u << unsigned(to - i)) - 1u;
             const __m256d pxLow =
@@ -108,7 +108,7 @@ bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, st
             }
             const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_div_pd(one, wHigh)),
                                              _mm256_cvtpd_ps(_mm256_div_pd(one, wLow)));
-            written += writeNearer(tile, rowStart + std::size_t(i), front, z, ids);
+            written += writeNearer(tile, rowStart + std::size_t(i - tile.originX), front, z, ids);
         }
     }
     counts.tested += tested;

@@ -49,8 +49,8 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
         const __m512d row0 = _mm512_set1_pd(row[0]), row1 = _mm512_set1_pd(row[1]),
                       row2 = _mm512_set1_pd(row[2]);
         const __m512d by = _mm512_set1_pd(invZ.b * (j + 0.5));
-        std::uint32_t* id = tile.id + std::size_t(j) * tile.stride;
-        float* depth = tile.depth + std::size_t(j) * tile.stride;
+        std::uint32_t* id = tile.id + tile.rowStart(j);
+        float* depth = tile.depth + tile.rowStart(j);
         for (int i = from; i < to; i += 8) {
             const __mmask8 inRange =
                 to - i >= 8 ? __mmask8(0xFF) : __mmask8((1u << unsigned(to - i)) - 1u);
@@ -69,10 +69,12 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
             const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, x, by), planeC);
             const __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, zero, _CMP_GT_OQ);
             const __m256 z = _mm512_maskz_cvtpd_ps(front, _mm512_div_pd(one, w));
-            const __m256 held = _mm256_maskz_loadu_ps(front, depth + i);
+            // (The masked lanes past the tile are not accessed: no fault, and inside the array.)
+            const std::size_t at = std::size_t(i - tile.originX);
+            const __m256 held = _mm256_maskz_loadu_ps(front, depth + at);
             const __mmask8 nearer = _mm256_mask_cmp_ps_mask(front, z, held, _CMP_LT_OQ);
-            _mm256_mask_storeu_ps(depth + i, nearer, z);
-            _mm256_mask_storeu_epi32(id + i, nearer, ids);
+            _mm256_mask_storeu_ps(depth + at, nearer, z);
+            _mm256_mask_storeu_epi32(id + at, nearer, ids);
             written += unsigned(std::popcount(unsigned(nearer)));
         }
     }

@@ -1,0 +1,169 @@
+// The shading pass tile by tile, for the fast Z-buffer's fused path (hsr/ZBufferFast.h): #38
+// with shade()'s very operations, in another order. shade() (Gouraud, no transparency, no
+// shadows) marks the shown triangles over the whole visibility buffer, lights the vertices of
+// all of them, writes one record per shown scene triangle into a per-scene array and then
+// shades the pixels from it; here a tile right after its visibility step, while its buffer is
+// in cache:
+//  1. its shown bin entries: the run starts of its ids flag their bin positions (as markRow);
+//  2. those entries numbered in increasing bin position: a record slot each;
+//  3. their vertex colours and records into the tile's own record array, kRecordChunk at a
+//     time through chunkRecords (the code shadeVertices runs), shared vertices lit on first
+//     use (SharedVertexColors::cornerColorLit);
+//  4. the tile's pixels through shadeGouraudRow with the tile's buffers and the bin position →
+//     slot map, and the general per-pixel path for kExact records, with the colours of the
+//     tile's slot.
+// A triangle shown in two tiles gets its record twice, the same bits. The counters are
+// shade()'s: "shared vertices lit" counts the vertices claimed (each once a frame), "corners
+// lit in lanes" is summed per scene triangle (m_laneCorners), so a triangle in two tiles or
+// clipped into two projected triangles counts once.
+#include "hsr/ShadingPass.h"
+
+#include <algorithm>
+#include <atomic>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace sightline {
+
+namespace {
+
+// Flags (≠ 0) in `slot` the bin position of the first pixel of each run of pixels in
+// ids[0, count) that shows one; the rest of a run flags the same.
+void flagShown(const std::uint32_t* ids, std::size_t count, std::uint32_t* slot) {
+    std::size_t x = 0;
+    std::uint32_t last = VisibilityBuffer::kNone;
+#if defined(__AVX512F__)
+    // 16 pixels at a time: a lane starts a run where its id differs from the previous pixel's
+    // (lane 0's previous pixel is `last`).
+    const __m512i none = _mm512_set1_epi32(int(VisibilityBuffer::kNone));
+    for (; x + 16 <= count; x += 16) {
+        const __m512i v = _mm512_loadu_si512(ids + x);
+        // (The masked form: the unmasked one trips g++ 12's -Wmaybe-uninitialized.)
+        const __m512i previous =
+            _mm512_mask_alignr_epi32(v, __mmask16(0xFFFF), v, _mm512_set1_epi32(int(last)), 15);
+        __mmask16 starts =
+            _mm512_cmpneq_epu32_mask(v, previous) & _mm512_cmpneq_epu32_mask(v, none);
+        while (starts != 0) {
+            slot[ids[x + std::size_t(__builtin_ctz(starts))]] = 1;
+            starts &= __mmask16(starts - 1);
+        }
+        last = ids[x + 15];
+    }
+#endif
+    for (; x < count; ++x) {
+        const std::uint32_t t = ids[x];
+        if (t != VisibilityBuffer::kNone && t != last) {
+            slot[t] = 1;
+        }
+        last = t;
+    }
+}
+
+} // namespace
+
+void ShadingPass::prepareTiles(const PolygonPipeline& pipeline) {
+    if (m_frames.size() != pipeline.sceneTriangles().size()) {
+        prepareScene(pipeline);
+    }
+}
+
+void ShadingPass::beginTiles(const PolygonPipeline& pipeline, int width, int height,
+                             Framebuffer& target) {
+    target.resize(width, height);
+    if (m_sharedColors.active()) {
+        m_sharedColors.beginLazyFrame();
+    }
+    if (cornerLanes()) {
+        m_laneCorners.assign(pipeline.sceneTriangles().size(), 0);
+    }
+}
+
+void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipeline,
+                            GouraudTileScratch& scratch, Framebuffer& target) {
+    const int width = tile.x1 - tile.x0;
+    const std::size_t pixels = std::size_t(width) * std::size_t(tile.y1 - tile.y0);
+    const std::size_t entries = tile.list.size();
+    // At most one slot per pixel and per entry.
+    scratch.reserve(std::min(pixels, entries), entries);
+    std::uint32_t* slot = scratch.slot.data();
+    std::fill(slot, slot + entries, 0u);
+    // Steps 1 and 2.
+    flagShown(tile.ids, pixels, slot);
+    const std::uint32_t* sources = pipeline.sources().data();
+    int count = 0;
+    for (std::size_t k = 0; k < entries; ++k) {
+        if (slot[k] != 0) {
+            slot[k] = std::uint32_t(count);
+            scratch.shown[std::size_t(count)] = std::uint32_t(k);
+            scratch.scene[std::size_t(count)] = sources[tile.list[k]];
+            ++count;
+        }
+    }
+    // Step 3, with the scene triangles of the next chunk fetched while this one is lit (in a
+    // soup they are scattered cache misses).
+    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    const std::uint32_t* scene = scratch.scene.data();
+    const bool lanes = cornerLanes();
+    CornerTally tally;
+    CornerBatch batch;
+    for (int first = 0; first < count; first += kRecordChunk) {
+        const int n = std::min(kRecordChunk, count - first);
+        for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count); ++i) {
+            const char* tri = reinterpret_cast<const char*>(&triangles[scene[i]]);
+            __builtin_prefetch(tri);
+            __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
+        }
+        std::uint8_t* laneCorners = scratch.laneCorners.data() + first;
+        chunkRecords(scene + first, n, pipeline, true, batch, scratch.colors.get() + first,
+                     scratch.records.data() + first, laneCorners, tally);
+        if (lanes) {
+            for (int i = 0; i < n; ++i) {
+                if (laneCorners[i] != 0) {
+                    // Several tiles may store the same triangle's count: the same value.
+                    std::atomic_ref<std::uint8_t>(m_laneCorners[scene[first + i]])
+                        .store(laneCorners[i], std::memory_order_relaxed);
+                }
+            }
+        }
+    }
+    scratch.lit += tally.lit;
+    // Step 4.
+    const FilmMapping& film = pipeline.film();
+    const Vec3f background = m_shading.background();
+    const GouraudTriangle* records = scratch.records.data();
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const std::size_t row = std::size_t(y - tile.y0) * std::size_t(width);
+        const std::uint32_t* ids = tile.ids + row;
+        const float* depths = tile.depths + row;
+        int x = tile.x0;
+        while (x < tile.x1) {
+            x = shadeGouraudRow(y, x, tile.x1, ids, depths, slot, records, background, target,
+                                tile.x0);
+            if (x < tile.x1) {
+                // A kExact record: the general path, with this frame's colours from the tile.
+                const std::uint32_t s = slot[ids[x - tile.x0]];
+                BarycentricFrame f = m_frames[scene[s]];
+                std::copy(scratch.colors[s], scratch.colors[s] + 3, f.color);
+                shadeGouraudPixel(x, y, f, depths[x - tile.x0], film, target);
+                ++x;
+            }
+        }
+    }
+}
+
+void ShadingPass::endTiles(std::uint64_t sharedLit, FrameStats& stats) {
+    if (m_sharedColors.active()) {
+        stats.addCount("shared vertices lit", sharedLit);
+    }
+    if (cornerLanes()) {
+        std::uint64_t inLanes = 0;
+        for (const std::uint8_t c : m_laneCorners) {
+            inLanes += c;
+        }
+        stats.addCount("corners lit in lanes", inLanes);
+    }
+}
+
+} // namespace sightline
