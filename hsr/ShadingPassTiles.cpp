@@ -101,19 +101,30 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
             ++count;
         }
     }
-    // Step 3, with the scene triangles of the next chunk fetched while this one is lit (in a
-    // soup they are scattered cache misses).
+    // Step 3, with the scene triangles and vertex records of the next chunk fetched while this
+    // one is lit (the corner entries of the one after): in screen order they are scattered
+    // cache misses, which the lighting arithmetic cannot hide by itself.
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
     const std::uint32_t* scene = scratch.scene.data();
     const bool lanes = cornerLanes();
     CornerTally tally;
     CornerBatch batch;
+    for (int i = 0; i < std::min(2 * kRecordChunk, count); ++i) {
+        m_sharedColors.prefetchCorners(scene[i]);
+    }
+    for (int i = 0; i < std::min(kRecordChunk, count); ++i) {
+        m_sharedColors.prefetchVertices(scene[i]);
+    }
     for (int first = 0; first < count; first += kRecordChunk) {
         const int n = std::min(kRecordChunk, count - first);
+        for (int i = first + 2 * kRecordChunk; i < std::min(first + 3 * kRecordChunk, count); ++i) {
+            m_sharedColors.prefetchCorners(scene[i]);
+        }
         for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count); ++i) {
             const char* tri = reinterpret_cast<const char*>(&triangles[scene[i]]);
             __builtin_prefetch(tri);
             __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
+            m_sharedColors.prefetchVertices(scene[i]);
         }
         std::uint8_t* laneCorners = scratch.laneCorners.data() + first;
         chunkRecords(scene + first, n, pipeline, true, batch, scratch.colors.get() + first,

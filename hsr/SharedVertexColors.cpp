@@ -48,7 +48,6 @@ constexpr std::size_t kProbeCorners = 12288;
 void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
                                  const SceneShading& shading, bool enabled) {
     m_lights = shading.lights().size();
-    m_stamp.reset();
     m_corner.clear();
     m_position.clear();
     m_records.clear();
@@ -100,22 +99,22 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
     m_corner = std::move(corner);
     const std::size_t count = m_position.size();
     static_assert(sizeof(VertexFrame) % sizeof(float) == 0 && alignof(VertexFrame) == 4);
+    static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
     m_stride = sizeof(VertexFrame) / sizeof(float) + 9 * m_lights;
     m_records.assign(count * m_stride, 0.0f);
     for (std::uint32_t v = 0; v < count; ++v) {
         VertexFrame& f = *new (m_records.data() + std::size_t(v) * m_stride) VertexFrame;
         f.normal = normals[v];
         f.material = materials[v];
+        f.position = m_position[v];
     }
     m_marked.assign(count, 0);
-    m_stamp = std::make_unique<std::atomic<std::uint32_t>[]>(count); // value-initialised: 0
     m_lazyFrame = 0;
 }
 
 std::uint64_t SharedVertexColors::bytes() const {
     return m_corner.capacity() * sizeof(std::uint32_t) + m_position.capacity() * sizeof(Vec3f) +
-           m_marked.capacity() + m_records.capacity() * sizeof(float) +
-           (m_stamp ? m_position.size() * sizeof(std::uint32_t) : 0);
+           m_marked.capacity() + m_records.capacity() * sizeof(float);
 }
 
 void SharedVertexColors::beginFrame() {
@@ -140,19 +139,18 @@ std::size_t SharedVertexColors::light(std::uint32_t begin, std::uint32_t end, co
             continue;
         }
         ++lit;
-        lightVertex(v, eye, shading);
+        lightVertex(frame(v), eye, shading);
     }
     return lit;
 }
 
-void SharedVertexColors::lightVertex(std::uint32_t v, const Vec3d& eye,
+void SharedVertexColors::lightVertex(VertexFrame& f, const Vec3d& eye,
                                      const SceneShading& shading) {
     const std::vector<ShadingLight>& lights = shading.lights();
-    VertexFrame& f = frame(v);
     Vec3f* toLight = reinterpret_cast<Vec3f*>(&f + 1);
     Vec3f* local = toLight + m_lights;
     // The per-corner path's operations: ShadingPass::shadeVertices and illuminate.
-    const Vec3d p(m_position[v]);
+    const Vec3d p(f.position);
     const Vec3f pf(p);
     Vec3f dir = normalizedOr(Vec3f(p - eye), Vec3f(0)); // zero: the fallback, per corner
     for (std::size_t l = 0; l < m_lights && dir != Vec3f(0); ++l) {
@@ -187,8 +185,8 @@ void SharedVertexColors::beginLazyFrame() {
     // Stamps 2f + 1 (being lit) and 2f + 2 (lit) for frame f ≥ 1; 0 never matches. Before they
     // would wrap, every stamp is cleared (once in 2^31 frames).
     if (m_lazyFrame >= 0x7FFFFFFEu) {
-        for (std::size_t v = 0; v < m_position.size(); ++v) {
-            m_stamp[v].store(0, std::memory_order_relaxed);
+        for (std::uint32_t v = 0; v < m_position.size(); ++v) {
+            frame(v).stamp.store(0, std::memory_order_relaxed);
         }
         m_lazyFrame = 0;
     }
@@ -202,26 +200,31 @@ bool SharedVertexColors::cornerColorLit(std::uint32_t t, int k, const Vec3f& fac
     if (v == kNoVertex) {
         return false;
     }
+    VertexFrame& f = frame(v);
     // The first corner of the frame to reach v claims it (busy), lights it and publishes it
     // (done, release); a corner that finds it busy waits for done, which follows without any
     // other wait of the claimer's, so the spin cannot deadlock.
     const std::uint32_t busy = 2 * m_lazyFrame + 1, done = busy + 1;
-    std::atomic<std::uint32_t>& stamp = m_stamp[v];
-    std::uint32_t seen = stamp.load(std::memory_order_acquire);
+    std::uint32_t seen = f.stamp.load(std::memory_order_acquire);
     if (seen != done) {
-        if (seen != busy && stamp.compare_exchange_strong(seen, busy, std::memory_order_acquire)) {
-            lightVertex(v, eye, shading);
-            stamp.store(done, std::memory_order_release);
+        if (seen != busy &&
+            f.stamp.compare_exchange_strong(seen, busy, std::memory_order_acquire)) {
+            lightVertex(f, eye, shading);
+            f.stamp.store(done, std::memory_order_release);
             ++lit;
         } else {
-            while (stamp.load(std::memory_order_acquire) != done) {
+            while (f.stamp.load(std::memory_order_acquire) != done) {
 #if defined(__x86_64__) || defined(__i386__)
                 __builtin_ia32_pause();
 #endif
             }
         }
     }
-    return cornerColor(t, k, faceNormal, shading, color);
+    if (f.dir == Vec3f(0)) {
+        return false;
+    }
+    colorOf(f, faceNormal, shading, color);
+    return true;
 }
 
 bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal,
@@ -234,6 +237,12 @@ bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const Vec3f& faceNo
     if (f.dir == Vec3f(0)) {
         return false;
     }
+    colorOf(f, faceNormal, shading, color);
+    return true;
+}
+
+inline void SharedVertexColors::colorOf(const VertexFrame& f, const Vec3f& faceNormal,
+                                        const SceneShading& shading, Vec3f& color) const {
     // faceNormals(faceNormal, vertex normal, dir) as the per-corner path has it: the geometric
     // normal turned to the eye, the (already normalised) shading normal turned to its side.
     const Vec3f geometric = faceNormals(faceNormal, f.dir).geometricNormal;
@@ -253,7 +262,6 @@ bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const Vec3f& faceNo
         rgb += lights[l].color * local[l];
     }
     color = rgb;
-    return true;
 }
 
 } // namespace sightline

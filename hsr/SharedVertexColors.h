@@ -25,7 +25,6 @@
 
 #include <atomic>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 namespace sightline {
@@ -64,20 +63,42 @@ public:
     // counts the vertices this call lit: over a frame, light()'s count for the same corners),
     // then is cornerColor(), the same bits.
     void beginLazyFrame();
+    // Cache hints for the lazy form, whose corners come in screen order (scattered in the
+    // scene): triangle t's corner → vertex entries, then (once those are in cache) its
+    // vertices' records.
+    void prefetchCorners(std::uint32_t t) const {
+        if (!m_corner.empty()) {
+            __builtin_prefetch(m_corner.data() + 3 * std::size_t(t));
+        }
+    }
+    void prefetchVertices(std::uint32_t t) const {
+        for (std::size_t k = 0; k < 3 && !m_corner.empty(); ++k) {
+            const std::uint32_t v = m_corner[3 * std::size_t(t) + k];
+            if (v != kNoVertex) {
+                // Every cache line of the record (it need not start one).
+                const float* record = m_records.data() + std::size_t(v) * m_stride;
+                for (std::size_t at = 0; at < m_stride; at += 16) {
+                    __builtin_prefetch(record + at);
+                }
+                __builtin_prefetch(record + m_stride - 1);
+            }
+        }
+    }
     bool cornerColorLit(std::uint32_t t, int k, const Vec3f& faceNormal, const Vec3d& eye,
                         const SceneShading& shading, Vec3f& color, std::uint64_t& lit);
 
 private:
-    // light()'s body for vertex v.
-    void lightVertex(std::uint32_t v, const Vec3d& eye, const SceneShading& shading);
-
     // One vertex's frame values, in one record so a corner reads one or two cache lines:
     // kept bit l: side +n has light l's term, bit 16 + l: side −n has it.
     struct VertexFrame {
         Vec3f dir{0}; // zero where not lit, or not shareable this frame
         std::uint32_t kept = 0;
-        Vec3f normal{0};  // unit (per scene)
-        int material = 0; // (per scene)
+        Vec3f normal{0};   // unit (per scene)
+        int material = 0;  // (per scene)
+        Vec3f position{0}; // (per scene)
+        // The lazy frames' stamp: 2f + 1 while being lit in lazy frame f, 2f + 2 once lit; in
+        // the record, so the corner that checks it has fetched the record's first line.
+        std::atomic<std::uint32_t> stamp{0};
     };
     // The record of vertex v: a VertexFrame, then toLight[m_lights], then local[2·m_lights]
     // (side +n, then −n), as floats.
@@ -87,6 +108,11 @@ private:
     const VertexFrame& frame(std::uint32_t v) const {
         return *reinterpret_cast<const VertexFrame*>(m_records.data() + std::size_t(v) * m_stride);
     }
+    // light()'s body for vertex v.
+    void lightVertex(VertexFrame& f, const Vec3d& eye, const SceneShading& shading);
+    // cornerColor() from the vertex's record.
+    void colorOf(const VertexFrame& f, const Vec3f& faceNormal, const SceneShading& shading,
+                 Vec3f& color) const;
 
     std::size_t m_lights = 0;
     std::size_t m_stride = 0;            // floats per vertex record
@@ -94,9 +120,7 @@ private:
     std::vector<Vec3f> m_position;       // per vertex, per scene
     std::vector<std::uint8_t> m_marked;  // per vertex, per frame
     std::vector<float> m_records;        // per vertex: see frame()
-    // Per vertex, the lazy frames' stamps: 2f + 1 being lit in lazy frame f, 2f + 2 lit.
-    std::unique_ptr<std::atomic<std::uint32_t>[]> m_stamp;
-    std::uint32_t m_lazyFrame = 0;
+    std::uint32_t m_lazyFrame = 0;       // see VertexFrame::stamp
 };
 
 } // namespace sightline
