@@ -6,9 +6,10 @@
 // in cache:
 //  1. its shown bin entries: the run starts of its ids flag their bin positions (as markRow);
 //  2. those entries numbered in increasing bin position: a record slot each;
-//  3. their vertex colours and records into the tile's own record array, kRecordChunk at a
-//     time through chunkRecords (the code shadeVertices runs), shared vertices lit on first
-//     use (SharedVertexColors::cornerColorLit);
+//  3. the shared vertices of those triangles lit where no tile has yet this frame
+//     (SharedVertexColors::lightCorners, a claim per vertex), in a loop of its own so that its
+//     look-ups overlap; then their vertex colours and records into the tile's own record array,
+//     kRecordChunk at a time through chunkRecords (the code shadeVertices runs);
 //  4. the tile's pixels through shadeGouraudRow with the tile's buffers and the bin position →
 //     slot map, and the general per-pixel path for kExact records, with the colours of the
 //     tile's slot.
@@ -101,33 +102,34 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
             ++count;
         }
     }
-    // Step 3, with the scene triangles and vertex records of the next chunk fetched while this
-    // one is lit (the corner entries of the one after): in screen order they are scattered
+    // Step 3, with the corner entries fetched a chunk ahead of the claims and the scene
+    // triangles of the next chunk while this one is lit: in screen order they are scattered
     // cache misses, which the lighting arithmetic cannot hide by itself.
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
     const std::uint32_t* scene = scratch.scene.data();
     const bool lanes = cornerLanes();
     CornerTally tally;
     CornerBatch batch;
-    for (int i = 0; i < std::min(2 * kRecordChunk, count); ++i) {
-        m_sharedColors.prefetchCorners(scene[i]);
-    }
-    for (int i = 0; i < std::min(kRecordChunk, count); ++i) {
-        m_sharedColors.prefetchVertices(scene[i]);
+    if (m_sharedColors.active()) {
+        // The shown triangles' shared vertices first, in a loop of their own: its look-ups
+        // overlap (no lighting arithmetic between them but the claimed vertices').
+        const Vec3d& eye = pipeline.film().eye;
+        for (int i = 0; i < count; ++i) {
+            if (i + kRecordChunk < count) {
+                m_sharedColors.prefetchCorners(scene[i + kRecordChunk]);
+            }
+            m_sharedColors.lightCorners(scene[i], eye, m_shading, tally.lit);
+        }
     }
     for (int first = 0; first < count; first += kRecordChunk) {
         const int n = std::min(kRecordChunk, count - first);
-        for (int i = first + 2 * kRecordChunk; i < std::min(first + 3 * kRecordChunk, count); ++i) {
-            m_sharedColors.prefetchCorners(scene[i]);
-        }
         for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count); ++i) {
             const char* tri = reinterpret_cast<const char*>(&triangles[scene[i]]);
             __builtin_prefetch(tri);
             __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
-            m_sharedColors.prefetchVertices(scene[i]);
         }
         std::uint8_t* laneCorners = scratch.laneCorners.data() + first;
-        chunkRecords(scene + first, n, pipeline, true, batch, scratch.colors.get() + first,
+        chunkRecords(scene + first, n, pipeline, false, batch, scratch.colors.get() + first,
                      scratch.records.data() + first, laneCorners, tally);
         if (lanes) {
             for (int i = 0; i < n; ++i) {

@@ -193,6 +193,39 @@ void SharedVertexColors::beginLazyFrame() {
     ++m_lazyFrame;
 }
 
+void SharedVertexColors::ensureLit(VertexFrame& f, const Vec3d& eye, const SceneShading& shading,
+                                   std::uint64_t& lit) {
+    // The first corner of the frame to reach the vertex claims it (busy), lights it and
+    // publishes it (done, release); a corner that finds it busy waits for done, which follows
+    // without any other wait of the claimer's, so the spin cannot deadlock.
+    const std::uint32_t busy = 2 * m_lazyFrame + 1, done = busy + 1;
+    std::uint32_t seen = f.stamp.load(std::memory_order_acquire);
+    if (seen == done) {
+        return;
+    }
+    if (seen != busy && f.stamp.compare_exchange_strong(seen, busy, std::memory_order_acquire)) {
+        lightVertex(f, eye, shading);
+        f.stamp.store(done, std::memory_order_release);
+        ++lit;
+        return;
+    }
+    while (f.stamp.load(std::memory_order_acquire) != done) {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+    }
+}
+
+void SharedVertexColors::lightCorners(std::uint32_t t, const Vec3d& eye,
+                                      const SceneShading& shading, std::uint64_t& lit) {
+    for (std::size_t k = 0; k < 3; ++k) {
+        const std::uint32_t v = m_corner[3 * std::size_t(t) + k];
+        if (v != kNoVertex) {
+            ensureLit(frame(v), eye, shading, lit);
+        }
+    }
+}
+
 bool SharedVertexColors::cornerColorLit(std::uint32_t t, int k, const Vec3f& faceNormal,
                                         const Vec3d& eye, const SceneShading& shading, Vec3f& color,
                                         std::uint64_t& lit) {
@@ -201,25 +234,7 @@ bool SharedVertexColors::cornerColorLit(std::uint32_t t, int k, const Vec3f& fac
         return false;
     }
     VertexFrame& f = frame(v);
-    // The first corner of the frame to reach v claims it (busy), lights it and publishes it
-    // (done, release); a corner that finds it busy waits for done, which follows without any
-    // other wait of the claimer's, so the spin cannot deadlock.
-    const std::uint32_t busy = 2 * m_lazyFrame + 1, done = busy + 1;
-    std::uint32_t seen = f.stamp.load(std::memory_order_acquire);
-    if (seen != done) {
-        if (seen != busy &&
-            f.stamp.compare_exchange_strong(seen, busy, std::memory_order_acquire)) {
-            lightVertex(f, eye, shading);
-            f.stamp.store(done, std::memory_order_release);
-            ++lit;
-        } else {
-            while (f.stamp.load(std::memory_order_acquire) != done) {
-#if defined(__x86_64__) || defined(__i386__)
-                __builtin_ia32_pause();
-#endif
-            }
-        }
-    }
+    ensureLit(f, eye, shading, lit);
     if (f.dir == Vec3f(0)) {
         return false;
     }

@@ -63,29 +63,19 @@ public:
     // counts the vertices this call lit: over a frame, light()'s count for the same corners),
     // then is cornerColor(), the same bits.
     void beginLazyFrame();
-    // Cache hints for the lazy form, whose corners come in screen order (scattered in the
-    // scene): triangle t's corner → vertex entries, then (once those are in cache) its
-    // vertices' records.
+    // A cache hint for the lazy form, whose corners come in screen order (scattered in the
+    // scene): triangle t's corner → vertex entries.
     void prefetchCorners(std::uint32_t t) const {
         if (!m_corner.empty()) {
             __builtin_prefetch(m_corner.data() + 3 * std::size_t(t));
         }
     }
-    void prefetchVertices(std::uint32_t t) const {
-        for (std::size_t k = 0; k < 3 && !m_corner.empty(); ++k) {
-            const std::uint32_t v = m_corner[3 * std::size_t(t) + k];
-            if (v != kNoVertex) {
-                // Every cache line of the record (it need not start one).
-                const float* record = m_records.data() + std::size_t(v) * m_stride;
-                for (std::size_t at = 0; at < m_stride; at += 16) {
-                    __builtin_prefetch(record + at);
-                }
-                __builtin_prefetch(record + m_stride - 1);
-            }
-        }
-    }
     bool cornerColorLit(std::uint32_t t, int k, const Vec3f& faceNormal, const Vec3d& eye,
                         const SceneShading& shading, Vec3f& color, std::uint64_t& lit);
+    // cornerColorLit's first half for the three corners of triangle t: after it, cornerColor()
+    // of t's corners is cornerColorLit()'s.
+    void lightCorners(std::uint32_t t, const Vec3d& eye, const SceneShading& shading,
+                      std::uint64_t& lit);
 
 private:
     // One vertex's frame values, in one record so a corner reads one or two cache lines:
@@ -113,6 +103,9 @@ private:
     // cornerColor() from the vertex's record.
     void colorOf(const VertexFrame& f, const Vec3f& faceNormal, const SceneShading& shading,
                  Vec3f& color) const;
+    // The lazy claim of vertex record f: lit this frame when it returns.
+    void ensureLit(VertexFrame& f, const Vec3d& eye, const SceneShading& shading,
+                   std::uint64_t& lit);
 
     std::size_t m_lights = 0;
     std::size_t m_stride = 0;            // floats per vertex record
