@@ -261,7 +261,7 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                 for (int i = 0; i < n; ++i) {
                     chunk[i] = std::uint32_t(list[first + i]);
                 }
-                chunkRecords(chunk, n, pipeline, false, batch, colors, made, laneCorners, tally);
+                chunkRecords(chunk, n, pipeline, batch, colors, made, laneCorners, tally);
                 for (int i = 0; i < n; ++i) {
                     const std::uint32_t t = chunk[i];
                     // The frame's colours are read only by the general path: pixels of kExact
@@ -291,9 +291,8 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
 }
 
 void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline,
-                               bool lazy, CornerBatch& batch, Vec3f (*colors)[3],
-                               GouraudTriangle* made, std::uint8_t* laneCorners,
-                               CornerTally& tally) {
+                               CornerBatch& batch, Vec3f (*colors)[3], GouraudTriangle* made,
+                               std::uint8_t* laneCorners, CornerTally& tally) {
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
     const FilmMapping& film = pipeline.film();
     const Vec3d& eye = film.eye;
@@ -337,10 +336,8 @@ void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonP
         const bool laneMaterial =
             lanes && !m_shading.materials()[std::size_t(tri.material)].checker;
         for (int k = 0; k < 3; ++k) {
-            if (shared && (lazy ? m_sharedColors.cornerColorLit(t, k, tri.faceNormal, eye,
-                                                                m_shading, colors[i][k], tally.lit)
-                                : m_sharedColors.cornerColor(t, k, tri.faceNormal, m_shading,
-                                                             colors[i][k]))) {
+            if (shared &&
+                m_sharedColors.cornerColor(t, k, tri.faceNormal, m_shading, colors[i][k])) {
                 continue;
             }
             if (!laneMaterial) {

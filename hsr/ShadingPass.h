@@ -135,7 +135,7 @@ private:
     static constexpr int kRecordChunk = 16;
     struct CornerTally {
         std::uint64_t lookups = 0, blocked = 0; // shadow look-ups
-        std::uint64_t lit = 0;                  // shared vertices lit (lazy)
+        std::uint64_t lit = 0;                  // shared vertices lit (fused tiles)
     };
     // Whether corners are lit in SIMD lanes (hsr/CornerLighting.h).
     bool cornerLanes() const {
@@ -143,9 +143,9 @@ private:
     }
     // For the n ≤ kRecordChunk scene triangles chunk[i]: colors[i] their vertex colours (shared,
     // in lanes, or per corner), made[i] their GouraudTriangle, laneCorners[i] how many of their
-    // corners the lanes lit. `lazy`: shared vertices through cornerColorLit (the fused tiles),
-    // else lit beforehand (shadeVertices). `batch`: scratch.
-    void chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline, bool lazy,
+    // corners the lanes lit. The shared vertices must be lit (shadeVertices's light pass, or
+    // SharedVertexColors::lightCorners in the fused tiles). `batch`: scratch.
+    void chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline,
                       CornerBatch& batch, Vec3f (*colors)[3], GouraudTriangle* made,
                       std::uint8_t* laneCorners, CornerTally& tally);
     // Also the frame's GouraudTriangle of each shown triangle.

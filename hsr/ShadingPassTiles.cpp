@@ -129,7 +129,7 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
             __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
         }
         std::uint8_t* laneCorners = scratch.laneCorners.data() + first;
-        chunkRecords(scene + first, n, pipeline, false, batch, scratch.colors.get() + first,
+        chunkRecords(scene + first, n, pipeline, batch, scratch.colors.get() + first,
                      scratch.records.data() + first, laneCorners, tally);
         if (lanes) {
             for (int i = 0; i < n; ++i) {

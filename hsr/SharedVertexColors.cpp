@@ -226,22 +226,6 @@ void SharedVertexColors::lightCorners(std::uint32_t t, const Vec3d& eye,
     }
 }
 
-bool SharedVertexColors::cornerColorLit(std::uint32_t t, int k, const Vec3f& faceNormal,
-                                        const Vec3d& eye, const SceneShading& shading, Vec3f& color,
-                                        std::uint64_t& lit) {
-    const std::uint32_t v = m_corner[3 * std::size_t(t) + std::size_t(k)];
-    if (v == kNoVertex) {
-        return false;
-    }
-    VertexFrame& f = frame(v);
-    ensureLit(f, eye, shading, lit);
-    if (f.dir == Vec3f(0)) {
-        return false;
-    }
-    colorOf(f, faceNormal, shading, color);
-    return true;
-}
-
 bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal,
                                      const SceneShading& shading, Vec3f& color) const {
     const std::uint32_t v = m_corner[3 * std::size_t(t) + std::size_t(k)];

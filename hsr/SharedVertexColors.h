@@ -57,11 +57,11 @@ public:
                      Vec3f& color) const;
 
     // The lazy form (the fused tiles of hsr/ZBufferFast.h), no mark or light pass: per frame
-    // beginLazyFrame() (one thread), then cornerColorLit() from any threads, which lights the
-    // corner's vertex first where no corner has this frame (the first to reach it claims it
-    // with a compare-and-swap on its frame stamp, the others wait until it is lit; `lit`
-    // counts the vertices this call lit: over a frame, light()'s count for the same corners),
-    // then is cornerColor(), the same bits.
+    // beginLazyFrame() (one thread), then lightCorners(t) from any threads for the shown
+    // triangles, which lights each shared vertex of t where no call has this frame (the first
+    // to reach it claims it with a compare-and-swap on its frame stamp, the others wait until
+    // it is lit; `lit` counts the vertices this call lit: over a frame, light()'s count for the
+    // same triangles); then cornerColor() of t's corners, the same bits.
     void beginLazyFrame();
     // A cache hint for the lazy form, whose corners come in screen order (scattered in the
     // scene): triangle t's corner → vertex entries.
@@ -70,10 +70,6 @@ public:
             __builtin_prefetch(m_corner.data() + 3 * std::size_t(t));
         }
     }
-    bool cornerColorLit(std::uint32_t t, int k, const Vec3f& faceNormal, const Vec3d& eye,
-                        const SceneShading& shading, Vec3f& color, std::uint64_t& lit);
-    // cornerColorLit's first half for the three corners of triangle t: after it, cornerColor()
-    // of t's corners is cornerColorLit()'s.
     void lightCorners(std::uint32_t t, const Vec3d& eye, const SceneShading& shading,
                       std::uint64_t& lit);
 
