@@ -23,6 +23,7 @@
 #include "core/shading/Shading.h"
 #include "hsr/PolygonPipeline.h"
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -55,14 +56,35 @@ public:
     bool cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal, const SceneShading& shading,
                      Vec3f& color) const;
 
+    // The lazy form (the fused tiles of hsr/ZBufferFast.h), no mark or light pass: per frame
+    // beginLazyFrame() (one thread), then lightCorners(t) from any threads for the shown
+    // triangles, which lights each shared vertex of t where no call has this frame (the first
+    // to reach it claims it with a compare-and-swap on its frame stamp, the others wait until
+    // it is lit; `lit` counts the vertices this call lit: over a frame, light()'s count for the
+    // same triangles); then cornerColor() of t's corners, the same bits.
+    void beginLazyFrame();
+    // A cache hint for the lazy form, whose corners come in screen order (scattered in the
+    // scene): triangle t's corner → vertex entries.
+    void prefetchCorners(std::uint32_t t) const {
+        if (!m_corner.empty()) {
+            __builtin_prefetch(m_corner.data() + 3 * std::size_t(t));
+        }
+    }
+    void lightCorners(std::uint32_t t, const Vec3d& eye, const SceneShading& shading,
+                      std::uint64_t& lit);
+
 private:
     // One vertex's frame values, in one record so a corner reads one or two cache lines:
     // kept bit l: side +n has light l's term, bit 16 + l: side −n has it.
     struct VertexFrame {
         Vec3f dir{0}; // zero where not lit, or not shareable this frame
         std::uint32_t kept = 0;
-        Vec3f normal{0};  // unit (per scene)
-        int material = 0; // (per scene)
+        Vec3f normal{0};   // unit (per scene)
+        int material = 0;  // (per scene)
+        Vec3f position{0}; // (per scene)
+        // The lazy frames' stamp: 2f + 1 while being lit in lazy frame f, 2f + 2 once lit; in
+        // the record, so the corner that checks it has fetched the record's first line.
+        std::atomic<std::uint32_t> stamp{0};
     };
     // The record of vertex v: a VertexFrame, then toLight[m_lights], then local[2·m_lights]
     // (side +n, then −n), as floats.
@@ -72,6 +94,14 @@ private:
     const VertexFrame& frame(std::uint32_t v) const {
         return *reinterpret_cast<const VertexFrame*>(m_records.data() + std::size_t(v) * m_stride);
     }
+    // light()'s body for vertex v.
+    void lightVertex(VertexFrame& f, const Vec3d& eye, const SceneShading& shading);
+    // cornerColor() from the vertex's record.
+    void colorOf(const VertexFrame& f, const Vec3f& faceNormal, const SceneShading& shading,
+                 Vec3f& color) const;
+    // The lazy claim of vertex record f: lit this frame when it returns.
+    void ensureLit(VertexFrame& f, const Vec3d& eye, const SceneShading& shading,
+                   std::uint64_t& lit);
 
     std::size_t m_lights = 0;
     std::size_t m_stride = 0;            // floats per vertex record
@@ -79,6 +109,7 @@ private:
     std::vector<Vec3f> m_position;       // per vertex, per scene
     std::vector<std::uint8_t> m_marked;  // per vertex, per frame
     std::vector<float> m_records;        // per vertex: see frame()
+    std::uint32_t m_lazyFrame = 0;       // see VertexFrame::stamp
 };
 
 } // namespace sightline
