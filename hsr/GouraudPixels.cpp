@@ -17,12 +17,16 @@ namespace sightline {
 
 // The records (gouraudTriangle, gouraudTriangles, barycentricGradients): hsr/GouraudRecords.cpp.
 
+// Inside the row loops x is the element of the row's arrays (ids, depths and the Framebuffer
+// planes, whose row pointers start at pixel `base`) and x + base the pixel: the public
+// functions pass [x0 − base, x1 − base) and return pixels. (Indexing ids[x − base] instead, per
+// access, made the AVX-512 loop with the normal plane about a fifth slower: docs/performance.md.)
+
 namespace {
 
 // One pixel of the row loop. Returns false (writing nothing) where the record is kExact.
-// `depth`: the pixel's depth (read only where it shows a triangle).
 template <bool kNormals, bool kObjects>
-inline bool shadePixel(int x, float fy, std::uint32_t t, const float* depth,
+inline bool shadePixel(int x, int base, float fy, std::uint32_t t, const float* depths,
                        const std::uint32_t* sources, const GouraudTriangle* records,
                        const Vec4f& miss, Vec4f* rgba, float* zs, Vec3f* normals,
                        std::uint32_t* objects) {
@@ -41,8 +45,8 @@ inline bool shadePixel(int x, float fy, std::uint32_t t, const float* depth,
     if (g->flags & GouraudTriangle::kExact) {
         return false;
     }
-    const float z = *depth;
-    const float u = float(x) - g->refX, v = fy - g->refY;
+    const float z = depths[x];
+    const float u = float(x + base) - g->refX, v = fy - g->refY;
     rgba[x] = Vec4f(z * gouraudMix(g->colorA.x, g->colorB.x, g->colorC.x, u, v),
                     z * gouraudMix(g->colorA.y, g->colorB.y, g->colorC.y, u, v),
                     z * gouraudMix(g->colorA.z, g->colorB.z, g->colorC.z, u, v), 1.0f);
@@ -60,10 +64,10 @@ inline bool shadePixel(int x, float fy, std::uint32_t t, const float* depth,
 // without the normal plane the interpolated normal (a normalisation per pixel on smooth
 // surfaces) is not computed at all.
 template <bool kNormals, bool kObjects>
-int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths, int base,
+int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
                    const std::uint32_t* sources, const GouraudTriangle* records,
-                   const Vec3f& background, Framebuffer& target) {
-    const std::size_t row = target.index(0, y);
+                   const Vec3f& background, Framebuffer& target, int base) {
+    const std::size_t row = target.index(0, y) + std::size_t(base);
     Vec4f* rgba = target.rgbaPlane().data() + row;
     float* zs = target.depthPlane().data() + row;
     Vec3f* normals = kNormals ? target.normalPlane().data() + row : nullptr;
@@ -75,7 +79,7 @@ int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float*
     constexpr int kAhead = 16;
     for (int x = x0; x < x1; ++x) {
         if (x + kAhead < x1) {
-            const std::uint32_t ahead = ids[x + kAhead - base];
+            const std::uint32_t ahead = ids[x + kAhead];
             if (ahead != VisibilityBuffer::kNone) {
                 const GouraudTriangle* r = &records[sources[ahead]];
                 __builtin_prefetch(r);
@@ -84,8 +88,8 @@ int shadeRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float*
                 }
             }
         }
-        if (!shadePixel<kNormals, kObjects>(x, fy, ids[x - base], depths + (x - base), sources,
-                                            records, miss, rgba, zs, normals, objects)) {
+        if (!shadePixel<kNormals, kObjects>(x, base, fy, ids[x], depths, sources, records, miss,
+                                            rgba, zs, normals, objects)) {
             return x;
         }
     }
@@ -136,10 +140,10 @@ inline void storeVec3(float* out, __m512 x, __m512 y, __m512 z) {
 // The row loop, 16 pixels at a time: see shadeGouraudRow. (Masked forms of some intrinsics
 // with an all-ones or the live mask: the unmasked ones trip g++ 12's -Wmaybe-uninitialized.)
 template <bool kNormals, bool kObjects>
-int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths, int base,
+int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
              const std::uint32_t* sources, const GouraudTriangle* records, const Vec3f& background,
-             Framebuffer& target) {
-    const std::size_t row = target.index(0, y);
+             Framebuffer& target, int base) {
+    const std::size_t row = target.index(0, y) + std::size_t(base);
     float* rgba = &target.rgbaPlane()[row].x;
     float* zs = target.depthPlane().data() + row;
     float* normals = kNormals ? &target.normalPlane()[row].x : nullptr;
@@ -163,29 +167,29 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
     // loop whole: it is cheaper there, and it prefetches the records ahead along the row.
     int runs = 0, blocks = 0;
     for (int b = x0; b + 16 <= x1; b += 16, ++blocks) {
-        const __m512i id = _mm512_loadu_si512(ids + (b - base));
-        const __m512i previous = _mm512_mask_alignr_epi32(
-            id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[b - base])), 15);
+        const __m512i id = _mm512_loadu_si512(ids + b);
+        const __m512i previous =
+            _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[b])), 15);
         runs += std::popcount(std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u);
     }
     if (runs > kMaxRuns * blocks) {
-        return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, base, sources, records,
-                                                  background, target);
+        return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, sources, records,
+                                                  background, target, base);
     }
     int x = x0;
     for (; x + 16 <= x1; x += 16) {
-        const __m512i id = _mm512_loadu_si512(ids + (x - base));
+        const __m512i id = _mm512_loadu_si512(ids + x);
         // The lanes' record fields, one run of equal ids at a time (a run starts where a
         // pixel's id differs from its left neighbour's): broadcast loads into the run's lanes,
         // far cheaper than gathers, since a block holds a few runs.
-        const __m512i previous = _mm512_mask_alignr_epi32(
-            id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[x - base])), 15);
+        const __m512i previous =
+            _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[x])), 15);
         std::uint32_t starts = std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u;
         if (std::popcount(starts) > kMaxRuns) {
             // Many short runs (triangles of a pixel or two): broadcasting every run's fields
             // costs more than the scalar loop, which gives the same bits.
-            const int end = shadeRowScalar<kNormals, kObjects>(
-                y, x, x + 16, ids, depths, base, sources, records, background, target);
+            const int end = shadeRowScalar<kNormals, kObjects>(y, x, x + 16, ids, depths, sources,
+                                                               records, background, target, base);
             if (end < x + 16) {
                 return end;
             }
@@ -201,7 +205,7 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
             const int first = __builtin_ctz(starts);
             starts &= starts - 1;
             const int end = starts != 0 ? __builtin_ctz(starts) : 16;
-            const std::uint32_t t = ids[x + first - base];
+            const std::uint32_t t = ids[x + first];
             if (t == VisibilityBuffer::kNone) {
                 continue;
             }
@@ -222,8 +226,8 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
         }
         if (exactRecord) {
             // The scalar loop up to the kExact pixel, which it hands back.
-            const int end = shadeRowScalar<kNormals, kObjects>(
-                y, x, x + 16, ids, depths, base, sources, records, background, target);
+            const int end = shadeRowScalar<kNormals, kObjects>(y, x, x + 16, ids, depths, sources,
+                                                               records, background, target, base);
             if (end < x + 16) {
                 return end;
             }
@@ -232,9 +236,9 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
         const auto field = [&](std::size_t offset) { return f[offset / sizeof(float)]; };
         const __m512i objectId = _mm512_castps_si512(field(offsetof(GouraudTriangle, objectId)));
         const __m512i flags = _mm512_castps_si512(field(offsetof(GouraudTriangle, flags)));
-        const __m512 z = _mm512_loadu_ps(depths + (x - base));
-        const __m512 fx = _mm512_maskz_cvtepi32_ps(__mmask16(0xFFFF),
-                                                   _mm512_add_epi32(_mm512_set1_epi32(x), lane));
+        const __m512 z = _mm512_loadu_ps(depths + x);
+        const __m512 fx = _mm512_maskz_cvtepi32_ps(
+            __mmask16(0xFFFF), _mm512_add_epi32(_mm512_set1_epi32(x + base), lane));
         const __m512 u = _mm512_sub_ps(fx, field(offsetof(GouraudTriangle, refX)));
         const __m512 v = _mm512_sub_ps(fy, field(offsetof(GouraudTriangle, refY)));
         __m512 channel[3];
@@ -293,18 +297,18 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
             storeVec3(normals + 3 * x, n[0], n[1], n[2]);
         }
     }
-    return shadeRowScalar<kNormals, kObjects>(y, x, x1, ids, depths, base, sources, records,
-                                              background, target);
+    return shadeRowScalar<kNormals, kObjects>(y, x, x1, ids, depths, sources, records, background,
+                                              target, base);
 }
 
 #else
 
 template <bool kNormals, bool kObjects>
-int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths, int base,
+int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
              const std::uint32_t* sources, const GouraudTriangle* records, const Vec3f& background,
-             Framebuffer& target) {
-    return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, base, sources, records,
-                                              background, target);
+             Framebuffer& target, int base) {
+    return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, sources, records, background,
+                                              target, base);
 }
 
 #endif
@@ -316,19 +320,19 @@ int shadeGouraudRow(int y, int x0, int x1, const std::uint32_t* ids, const float
                     const Vec3f& background, Framebuffer& target, int base) {
     const FramebufferPlanes& planes = target.planes();
     if (planes.normal && planes.objectId) {
-        return shadeRow<true, true>(y, x0, x1, ids, depths, base, sources, records, background,
-                                    target);
+        return base + shadeRow<true, true>(y, x0 - base, x1 - base, ids, depths, sources, records,
+                                           background, target, base);
     }
     if (planes.normal) {
-        return shadeRow<true, false>(y, x0, x1, ids, depths, base, sources, records, background,
-                                     target);
+        return base + shadeRow<true, false>(y, x0 - base, x1 - base, ids, depths, sources, records,
+                                            background, target, base);
     }
     if (planes.objectId) {
-        return shadeRow<false, true>(y, x0, x1, ids, depths, base, sources, records, background,
-                                     target);
+        return base + shadeRow<false, true>(y, x0 - base, x1 - base, ids, depths, sources, records,
+                                            background, target, base);
     }
-    return shadeRow<false, false>(y, x0, x1, ids, depths, base, sources, records, background,
-                                  target);
+    return base + shadeRow<false, false>(y, x0 - base, x1 - base, ids, depths, sources, records,
+                                         background, target, base);
 }
 
 int shadeGouraudRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
@@ -336,19 +340,19 @@ int shadeGouraudRowScalar(int y, int x0, int x1, const std::uint32_t* ids, const
                           const Vec3f& background, Framebuffer& target, int base) {
     const FramebufferPlanes& planes = target.planes();
     if (planes.normal && planes.objectId) {
-        return shadeRowScalar<true, true>(y, x0, x1, ids, depths, base, sources, records,
-                                          background, target);
+        return base + shadeRowScalar<true, true>(y, x0 - base, x1 - base, ids, depths, sources,
+                                                 records, background, target, base);
     }
     if (planes.normal) {
-        return shadeRowScalar<true, false>(y, x0, x1, ids, depths, base, sources, records,
-                                           background, target);
+        return base + shadeRowScalar<true, false>(y, x0 - base, x1 - base, ids, depths, sources,
+                                                  records, background, target, base);
     }
     if (planes.objectId) {
-        return shadeRowScalar<false, true>(y, x0, x1, ids, depths, base, sources, records,
-                                           background, target);
+        return base + shadeRowScalar<false, true>(y, x0 - base, x1 - base, ids, depths, sources,
+                                                  records, background, target, base);
     }
-    return shadeRowScalar<false, false>(y, x0, x1, ids, depths, base, sources, records, background,
-                                        target);
+    return base + shadeRowScalar<false, false>(y, x0 - base, x1 - base, ids, depths, sources,
+                                               records, background, target, base);
 }
 
 } // namespace sightline
