@@ -1,13 +1,15 @@
 // The shared shading pass of the image-space methods: see ShadingPass.h.
 #include "hsr/ShadingPass.h"
 
+#include "hsr/RunStarts.h"
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cmath>
 #include <functional>
 
-#if defined(__AVX512F__) || defined(__AVX512BW__)
+#if defined(__AVX512BW__)
 #include <immintrin.h>
 #endif
 
@@ -113,36 +115,10 @@ namespace {
 // pixels in ids[x0, x1) that shows one projected triangle; the rest of a run marks the same.
 void markRow(const std::uint32_t* ids, int x0, int x1, const std::uint32_t* sources,
              std::uint8_t* shown) {
-    const auto mark = [&](std::uint32_t t) {
+    forEachRunStart(ids, std::size_t(x0), std::size_t(x1), [&](std::uint32_t t) {
+        // Several pixels may mark the same triangle: the same value, atomically.
         std::atomic_ref<std::uint8_t>(shown[sources[t]]).store(1, std::memory_order_relaxed);
-    };
-    int x = x0;
-    std::uint32_t last = VisibilityBuffer::kNone;
-#if defined(__AVX512F__)
-    // 16 pixels at a time: a lane starts a run where its id differs from the previous pixel's
-    // (lane 0's previous pixel is `last`).
-    const __m512i none = _mm512_set1_epi32(int(VisibilityBuffer::kNone));
-    for (; x + 16 <= x1; x += 16) {
-        const __m512i v = _mm512_loadu_si512(ids + x);
-        // (The masked form: the unmasked one trips g++ 12's -Wmaybe-uninitialized.)
-        const __m512i previous =
-            _mm512_mask_alignr_epi32(v, __mmask16(0xFFFF), v, _mm512_set1_epi32(int(last)), 15);
-        __mmask16 starts =
-            _mm512_cmpneq_epu32_mask(v, previous) & _mm512_cmpneq_epu32_mask(v, none);
-        while (starts != 0) {
-            mark(ids[x + __builtin_ctz(starts)]);
-            starts &= __mmask16(starts - 1);
-        }
-        last = ids[x + 15];
-    }
-#endif
-    for (; x < x1; ++x) {
-        const std::uint32_t t = ids[x];
-        if (t != VisibilityBuffer::kNone && t != last) {
-            mark(t);
-        }
-        last = t;
-    }
+    });
 }
 
 } // namespace

@@ -19,12 +19,10 @@
 // clipped into two projected triangles counts once.
 #include "hsr/ShadingPass.h"
 
+#include "hsr/RunStarts.h"
+
 #include <algorithm>
 #include <atomic>
-
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 namespace sightline {
 
@@ -33,33 +31,7 @@ namespace {
 // Flags (≠ 0) in `slot` the bin position of the first pixel of each run of pixels in
 // ids[0, count) that shows one; the rest of a run flags the same.
 void flagShown(const std::uint32_t* ids, std::size_t count, std::uint32_t* slot) {
-    std::size_t x = 0;
-    std::uint32_t last = VisibilityBuffer::kNone;
-#if defined(__AVX512F__)
-    // 16 pixels at a time: a lane starts a run where its id differs from the previous pixel's
-    // (lane 0's previous pixel is `last`).
-    const __m512i none = _mm512_set1_epi32(int(VisibilityBuffer::kNone));
-    for (; x + 16 <= count; x += 16) {
-        const __m512i v = _mm512_loadu_si512(ids + x);
-        // (The masked form: the unmasked one trips g++ 12's -Wmaybe-uninitialized.)
-        const __m512i previous =
-            _mm512_mask_alignr_epi32(v, __mmask16(0xFFFF), v, _mm512_set1_epi32(int(last)), 15);
-        __mmask16 starts =
-            _mm512_cmpneq_epu32_mask(v, previous) & _mm512_cmpneq_epu32_mask(v, none);
-        while (starts != 0) {
-            slot[ids[x + std::size_t(__builtin_ctz(starts))]] = 1;
-            starts &= __mmask16(starts - 1);
-        }
-        last = ids[x + 15];
-    }
-#endif
-    for (; x < count; ++x) {
-        const std::uint32_t t = ids[x];
-        if (t != VisibilityBuffer::kNone && t != last) {
-            slot[t] = 1;
-        }
-        last = t;
-    }
+    forEachRunStart(ids, 0, count, [&](std::uint32_t k) { slot[k] = 1; });
 }
 
 } // namespace
