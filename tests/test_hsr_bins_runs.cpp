@@ -5,6 +5,8 @@
 // against a brute-force overlap of setupCoverage's boxes (Coverage.h) with the tile and each
 // copied record against snapTriangle. (A bin() that kept a run's count and write position in
 // a register was measured slower and dropped: docs/performance.md; this test held it.)
+#include "tests/BinOracle.h"
+
 #include "hsr/Coverage.h"
 #include "hsr/TileBins.h"
 
@@ -92,32 +94,11 @@ TEST(HsrBinsRuns, RunsOfOneTileEndedEveryWayListEveryTriangleOfEveryTile) {
                 std::vector<int> tilesOf(triangles.size(), 0);
                 std::uint64_t entries = 0;
                 for (int tile = 0; tile < bins.tileCount(); ++tile) {
-                    const int x0 = (tile % bins.tilesX()) * tileSize;
-                    const int y0 = (tile / bins.tilesX()) * tileSize;
-                    const int x1 = std::min(kWidth, x0 + tileSize);
-                    const int y1 = std::min(kHeight, y0 + tileSize);
-                    std::vector<std::uint32_t> expected;
-                    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
-                        TriangleCoverage c;
-                        if (setupCoverage(triangles[t], kWidth, kHeight, c) && c.x0 < x1 &&
-                            c.x1 > x0 && c.y0 < y1 && c.y1 > y0) {
-                            expected.push_back(t);
-                        }
-                    }
-                    const std::span<const std::uint32_t> got = bins.list(tile);
-                    ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), expected)
-                        << what << ", tile " << tile;
-                    const std::span<const BinRecord> copies = bins.binned(tile);
-                    ASSERT_EQ(copies.size(), got.size()) << what;
+                    const std::span<const std::uint32_t> got =
+                        expectTileAsBruteForce(bins, tile, triangles, kWidth, kHeight, what);
+                    ASSERT_FALSE(::testing::Test::HasFailure()) << what << ", tile " << tile;
                     for (std::size_t k = 0; k < got.size(); ++k) {
                         const std::uint32_t t = got[k];
-                        SnappedTriangle s;
-                        ASSERT_TRUE(snapTriangle(triangles[t], kWidth, kHeight, s)) << what;
-                        ASSERT_EQ(std::memcmp(&copies[k].snapped, &s, sizeof s), 0)
-                            << what << ", triangle " << t;
-                        ASSERT_EQ(copies[k].invZ.a, triangles[t].invZ.a) << what;
-                        ASSERT_EQ(copies[k].invZ.b, triangles[t].invZ.b) << what;
-                        ASSERT_EQ(copies[k].invZ.c, triangles[t].invZ.c) << what;
                         // An entry whose predecessor in the frame is in this tile too: a run.
                         runEntries += k > 0 && got[k - 1] + 1 == t ? 1 : 0;
                         ++tilesOf[t];

@@ -8,6 +8,7 @@
 #include "hsr/Coverage.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/TileBins.h"
+#include "tests/BinOracle.h"
 #include "tests/PipelineTriangles.h"
 
 #include <gtest/gtest.h>
@@ -122,33 +123,9 @@ TEST(HsrPipelineBins, BinsFromThePipelineListEveryTriangleOfEveryTile) {
                 ASSERT_GT(triangles.size(), 1000u) << what;
                 std::uint64_t entries = 0;
                 for (int tile = 0; tile < bins.tileCount(); ++tile) {
-                    const int x0 = (tile % bins.tilesX()) * tileSize;
-                    const int y0 = (tile / bins.tilesX()) * tileSize;
-                    const int x1 = std::min(width, x0 + tileSize);
-                    const int y1 = std::min(height, y0 + tileSize);
-                    std::vector<std::uint32_t> expected;
-                    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
-                        TriangleCoverage c;
-                        if (setupCoverage(triangles[t], width, height, c) && c.x0 < x1 &&
-                            c.x1 > x0 && c.y0 < y1 && c.y1 > y0) {
-                            expected.push_back(t);
-                        }
-                    }
-                    const std::span<const std::uint32_t> got = bins.list(tile);
-                    ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), expected)
-                        << what << ", tile " << tile;
-                    const std::span<const BinRecord> copies = bins.binned(tile);
-                    ASSERT_EQ(copies.size(), got.size());
-                    for (std::size_t k = 0; k < got.size(); ++k) {
-                        const std::uint32_t t = got[k];
-                        SnappedTriangle s;
-                        ASSERT_TRUE(snapTriangle(triangles[t], width, height, s)) << what;
-                        ASSERT_EQ(std::memcmp(&copies[k].snapped, &s, sizeof s), 0)
-                            << what << ", triangle " << t;
-                        ASSERT_EQ(copies[k].invZ.a, triangles[t].invZ.a) << what;
-                        ASSERT_EQ(copies[k].invZ.b, triangles[t].invZ.b) << what;
-                        ASSERT_EQ(copies[k].invZ.c, triangles[t].invZ.c) << what;
-                    }
+                    const std::span<const std::uint32_t> got =
+                        expectTileAsBruteForce(bins, tile, triangles, width, height, what);
+                    ASSERT_FALSE(::testing::Test::HasFailure()) << what << ", tile " << tile;
                     entries += got.size();
                 }
                 EXPECT_EQ(bins.entries(), entries) << what;
