@@ -30,7 +30,6 @@ struct GouraudTile {
 // Grows to the largest tile and list seen, then allocates nothing.
 struct GouraudTileScratch {
     std::vector<std::uint32_t> slot;       // per bin position: shown (≠ 0), then its record slot
-    std::vector<std::uint32_t> shown;      // per slot: its bin position
     std::vector<std::uint32_t> scene;      // per slot: its scene triangle
     std::vector<GouraudTriangle> records;  // per slot
     std::unique_ptr<Vec3f[][3]> colors;    // per slot: the vertex colours (kExact pixels read them)
@@ -44,7 +43,6 @@ struct GouraudTileScratch {
             slot.resize(positions);
         }
         if (slots < n) {
-            shown.resize(n);
             scene.resize(n);
             records.resize(n);
             colors = std::make_unique<Vec3f[][3]>(n);
@@ -53,8 +51,7 @@ struct GouraudTileScratch {
         }
     }
     std::uint64_t bytes() const {
-        return slot.capacity() * sizeof(std::uint32_t) +
-               (shown.capacity() + scene.capacity()) * sizeof(std::uint32_t) +
+        return slot.capacity() * sizeof(std::uint32_t) + scene.capacity() * sizeof(std::uint32_t) +
                records.capacity() * sizeof(GouraudTriangle) + slots * sizeof(Vec3f[3]) +
                laneCorners.capacity();
     }

@@ -69,7 +69,6 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
     for (std::size_t k = 0; k < entries; ++k) {
         if (slot[k] != 0) {
             slot[k] = std::uint32_t(count);
-            scratch.shown[std::size_t(count)] = std::uint32_t(k);
             scratch.scene[std::size_t(count)] = sources[tile.list[k]];
             ++count;
         }
