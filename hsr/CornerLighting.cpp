@@ -1,12 +1,10 @@
 // Gouraud's vertex colours 16 corners at a time: see CornerLighting.h.
 #include "hsr/CornerLighting.h"
 
+#include "hsr/LaneMath.h"
+
 #include <cmath>
 #include <vector>
-
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 namespace sightline {
 
@@ -40,46 +38,10 @@ bool cornerLanesAvailable() {
     return true;
 }
 
-namespace {
-
-// glm::dot as g++ contracts it: x·x' rounded, then y·y' and z·z' fused in turn.
-inline __m512 dot16(const __m512 (&a)[3], const __m512 (&b)[3]) {
-    return _mm512_fmadd_ps(a[2], b[2], _mm512_fmadd_ps(a[1], b[1], _mm512_mul_ps(a[0], b[0])));
-}
-
-// normalizedOr without its fallback: v·(1/|v|), and in `valid` the lanes where |v| is
-// positive and finite (the others are the caller's).
-inline void normalize16(__m512 (&v)[3], __mmask16& valid) {
-    const __m512 len = _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), dot16(v, v));
-    valid &= _mm512_cmp_ps_mask(len, _mm512_setzero_ps(), _CMP_GT_OQ) &
-             _mm512_cmp_ps_mask(len, _mm512_set1_ps(kInfinity), _CMP_LT_OQ);
-    const __m512 inverse = _mm512_div_ps(_mm512_set1_ps(1.0f), len);
-    for (__m512& c : v) {
-        c = _mm512_mul_ps(c, inverse);
-    }
-}
-
-// −v in the lanes of `mask` by the sign bit, as the scalar negation.
-inline __m512 negate16(__m512 v, __mmask16 mask) {
-    const __m512i sign = _mm512_set1_epi32(std::int32_t(0x80000000u));
-    return _mm512_castsi512_ps(
-        _mm512_mask_xor_epi32(_mm512_castps_si512(v), mask, _mm512_castps_si512(v), sign));
-}
-
-// Vec3f(Vec3d(p) − e) for the 16 floats at `p`: the difference in double, rounded to float
-// once.
-inline __m512 minusInDouble(const float* p, double e) {
-    const __m512d eye = _mm512_set1_pd(e);
-    alignas(64) float out[CornerBatch::kLanes];
-    for (int half = 0; half < 2; ++half) {
-        const __m512d d = _mm512_maskz_cvtps_pd(__mmask8(0xFF), _mm256_load_ps(p + 8 * half));
-        _mm256_store_ps(out + 8 * half,
-                        _mm512_maskz_cvtpd_ps(__mmask8(0xFF), _mm512_sub_pd(d, eye)));
-    }
-    return _mm512_load_ps(out);
-}
-
-} // namespace
+using lanes::dot16;
+using lanes::minusInDouble;
+using lanes::negate16;
+using lanes::normalize16;
 
 std::uint32_t lightCorners(CornerBatch& batch, const ShadingMaterial& m,
                            const SceneShading& shading, const Vec3d& eye) {

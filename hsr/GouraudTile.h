@@ -35,7 +35,6 @@ struct GouraudTileScratch {
     std::unique_ptr<Vec3f[][3]> colors;    // per slot: the vertex colours (kExact pixels read them)
     std::vector<std::uint8_t> laneCorners; // per slot: corners lit in lanes
     std::size_t slots = 0;                 // capacity of the per-slot arrays
-    std::uint64_t lit = 0;                 // shared vertices this thread lit, this frame
 
     // The per-slot arrays for at least n slots, the per-position one for `positions`.
     void reserve(std::size_t n, std::size_t positions) {

@@ -173,6 +173,20 @@ void forEachShown(const std::uint8_t* shown, int begin, int end, const F& f) {
 
 } // namespace
 
+std::uint64_t ShadingPass::lightSharedVertices(const Vec3d& eye) {
+    // Every shared vertex, in its (material, Morton) order: sequential, no marks, no claims
+    // (hsr/SharedVertexColors.h).
+    std::atomic<std::uint64_t> lit{0};
+    const bool lanes = m_options.simdVertexColors;
+    const auto light = [&](const Tile& tile) {
+        lit += m_sharedColors.light(std::uint32_t(tile.x0), std::uint32_t(tile.x1), eye, m_shading,
+                                    lanes);
+    };
+    // std::cref: a std::function holding a reference_wrapper does not allocate.
+    m_vertexTiles->run(int(m_sharedColors.vertexCount()), 1, std::cref(light));
+    return lit;
+}
+
 void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& stats) {
     // #38: the model at each vertex of each triangle, with that vertex's normal, seen from the
     // eye; once per frame for the whole scene (a vertex's colour does not depend on the pixel),
@@ -186,20 +200,7 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
     const std::uint8_t* shown = m_shown.data();
     const bool shared = m_sharedColors.active();
     if (shared) {
-        // The vertices of the shown triangles, each lit once (hsr/SharedVertexColors.h).
-        m_sharedColors.beginFrame();
-        const auto mark = [&](const Tile& tile) {
-            forEachShown(shown, tile.x0, tile.x1,
-                         [&](int t) { m_sharedColors.mark(std::uint32_t(t)); });
-        };
-        m_vertexTiles->run(count, 1, std::cref(mark));
-        std::atomic<std::uint64_t> lit{0};
-        const auto light = [&](const Tile& tile) {
-            lit += m_sharedColors.light(std::uint32_t(tile.x0), std::uint32_t(tile.x1), eye,
-                                        m_shading);
-        };
-        m_vertexTiles->run(int(m_sharedColors.vertexCount()), 1, std::cref(light));
-        stats.addCount("shared vertices lit", lit);
+        stats.addCount("shared vertices lit", lightSharedVertices(eye));
     }
     const bool lanes = cornerLanes();
     std::atomic<std::uint64_t> inLanes{0};
@@ -311,9 +312,10 @@ void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonP
         const SceneTriangle& tri = triangles[std::size_t(t)];
         const bool laneMaterial =
             lanes && !m_shading.materials()[std::size_t(tri.material)].checker;
+        const unsigned done =
+            shared ? m_sharedColors.triangleColors(t, tri.faceNormal, m_shading, colors[i]) : 0u;
         for (int k = 0; k < 3; ++k) {
-            if (shared &&
-                m_sharedColors.cornerColor(t, k, tri.faceNormal, m_shading, colors[i][k])) {
+            if ((done >> k & 1) != 0) {
                 continue;
             }
             if (!laneMaterial) {

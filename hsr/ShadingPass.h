@@ -36,7 +36,8 @@
 // for any thread count and tile size. Stages "shadow map" (the first frame after setScene, with
 // shadows), "shading" (with the collection of transparent pieces); counters "shadow map
 // texels", "shadow lookups", "shadow lookups blocked" (with shadows), "transparent fragments",
-// "shared vertices lit" (gouraud where the vertices are shared: hsr/SharedVertexColors.h),
+// "shared vertices lit" (gouraud where the vertices are shared: every shared vertex, each lit
+// once a frame, hsr/SharedVertexColors.h),
 // "corners lit in lanes" (gouraud: the corners lit 16 at a time, hsr/CornerLighting.h).
 #pragma once
 
@@ -100,16 +101,15 @@ public:
     }
     // Per frame, before the tiles (one thread): the per-scene preparation at a scene's first
     // frame (which shade() does not time either), then beginTiles (the caller's "shading"):
-    // sizes `target`, starts the frame's lazy vertex lighting.
+    // sizes `target`, lights the frame's shared vertices.
     void prepareTiles(const PolygonPipeline& pipeline);
     void beginTiles(const PolygonPipeline& pipeline, int width, int height, Framebuffer& target);
     // One tile (any threads, each tile once, each thread its own scratch): #38 for the tile's
     // shown triangles and its pixels (GouraudTile in hsr/GouraudTile.h).
     void shadeTile(const GouraudTile& tile, const PolygonPipeline& pipeline,
                    GouraudTileScratch& scratch, Framebuffer& target);
-    // After the tiles (one thread): the counters shade() reports; `sharedLit`: the sum of the
-    // scratches' `lit`.
-    void endTiles(std::uint64_t sharedLit, FrameStats& stats);
+    // After the tiles (one thread): the counters shade() reports.
+    void endTiles(FrameStats& stats);
 
 private:
     // Barycentrics of a world point p in scene triangle t: b1 = g1·(p − v0), b2 = g2·(p − v0);
@@ -135,7 +135,6 @@ private:
     static constexpr int kRecordChunk = 16;
     struct CornerTally {
         std::uint64_t lookups = 0, blocked = 0; // shadow look-ups
-        std::uint64_t lit = 0;                  // shared vertices lit (fused tiles)
     };
     // Whether corners are lit in SIMD lanes (hsr/CornerLighting.h).
     bool cornerLanes() const {
@@ -144,10 +143,12 @@ private:
     // For the n ≤ kRecordChunk scene triangles chunk[i]: colors[i] their vertex colours (shared,
     // in lanes, or per corner), made[i] their GouraudTriangle, laneCorners[i] how many of their
     // corners the lanes lit. The shared vertices must be lit (shadeVertices's light pass, or
-    // SharedVertexColors::lightCorners in the fused tiles). `batch`: scratch.
+    // beginTiles in the fused tiles). `batch`: scratch.
     void chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline,
                       CornerBatch& batch, Vec3f (*colors)[3], GouraudTriangle* made,
                       std::uint8_t* laneCorners, CornerTally& tally);
+    // Lights every shared vertex for this frame (in parallel); returns how many.
+    std::uint64_t lightSharedVertices(const Vec3d& eye);
     // Also the frame's GouraudTriangle of each shown triangle.
     void shadeVertices(const PolygonPipeline& pipeline, FrameStats& stats);
     void prepareScene(const PolygonPipeline& pipeline);
@@ -166,6 +167,7 @@ private:
     // Fused tiles: per scene triangle, its corners lit in lanes this frame (0 where it is not
     // shown), so a triangle shown in several tiles counts once, as in shade().
     std::vector<std::uint8_t> m_laneCorners;
+    std::uint64_t m_sharedLit = 0; // fused tiles: the shared vertices beginTiles lit
     bool m_anyTransparent = false;
     TransparencyBuffer m_transparency;
     std::optional<std::array<double, 4>> m_section;

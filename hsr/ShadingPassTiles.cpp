@@ -2,21 +2,20 @@
 // with shade()'s very operations, in another order. shade() (Gouraud, no transparency, no
 // shadows) marks the shown triangles over the whole visibility buffer, lights the vertices of
 // all of them, writes one record per shown scene triangle into a per-scene array and then
-// shades the pixels from it; here a tile right after its visibility step, while its buffer is
-// in cache:
+// shades the pixels from it; here, after beginTiles has lit every shared vertex for the frame
+// (SharedVertexColors::light, in parallel, before the tiles), a tile right after its
+// visibility step, while its buffer is in cache:
 //  1. its shown bin entries: the run starts of its ids flag their bin positions (as markRow);
 //  2. those entries numbered in increasing bin position: a record slot each;
-//  3. the shared vertices of those triangles lit where no tile has yet this frame
-//     (SharedVertexColors::lightCorners, a claim per vertex), in a loop of its own so that its
-//     look-ups overlap; then their vertex colours and records into the tile's own record array,
-//     kRecordChunk at a time through chunkRecords (the code shadeVertices runs);
+//  3. their vertex colours and records into the tile's own record array, kRecordChunk at a
+//     time through chunkRecords (the code shadeVertices runs);
 //  4. the tile's pixels through shadeGouraudRow with the tile's buffers and the bin position →
 //     slot map, and the general per-pixel path for kExact records, with the colours of the
 //     tile's slot.
 // A triangle shown in two tiles gets its record twice, the same bits. The counters are
-// shade()'s: "shared vertices lit" counts the vertices claimed (each once a frame), "corners
-// lit in lanes" is summed per scene triangle (m_laneCorners), so a triangle in two tiles or
-// clipped into two projected triangles counts once.
+// shade()'s: "shared vertices lit" counts every shared vertex (both paths light them all),
+// "corners lit in lanes" is summed per scene triangle (m_laneCorners), so a triangle in two
+// tiles or clipped into two projected triangles counts once.
 #include "hsr/ShadingPass.h"
 
 #include "hsr/RunStarts.h"
@@ -45,8 +44,9 @@ void ShadingPass::prepareTiles(const PolygonPipeline& pipeline) {
 void ShadingPass::beginTiles(const PolygonPipeline& pipeline, int width, int height,
                              Framebuffer& target) {
     target.resize(width, height);
+    m_sharedLit = 0;
     if (m_sharedColors.active()) {
-        m_sharedColors.beginLazyFrame();
+        m_sharedLit = lightSharedVertices(pipeline.film().eye);
     }
     if (cornerLanes()) {
         m_laneCorners.assign(pipeline.sceneTriangles().size(), 0);
@@ -73,25 +73,14 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
             ++count;
         }
     }
-    // Step 3, with the corner entries fetched a chunk ahead of the claims and the scene
-    // triangles of the next chunk while this one is lit: in screen order they are scattered
-    // cache misses, which the lighting arithmetic cannot hide by itself.
+    // Step 3, with the scene triangles of the next chunk fetched while this one is lit: in
+    // screen order they are scattered cache misses, which the lighting arithmetic cannot hide
+    // by itself.
     const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
     const std::uint32_t* scene = scratch.scene.data();
     const bool lanes = cornerLanes();
     CornerTally tally;
     CornerBatch batch;
-    if (m_sharedColors.active()) {
-        // The shown triangles' shared vertices first, in a loop of their own: its look-ups
-        // overlap (no lighting arithmetic between them but the claimed vertices').
-        const Vec3d& eye = pipeline.film().eye;
-        for (int i = 0; i < count; ++i) {
-            if (i + kRecordChunk < count) {
-                m_sharedColors.prefetchCorners(scene[i + kRecordChunk]);
-            }
-            m_sharedColors.lightCorners(scene[i], eye, m_shading, tally.lit);
-        }
-    }
     for (int first = 0; first < count; first += kRecordChunk) {
         const int n = std::min(kRecordChunk, count - first);
         for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count); ++i) {
@@ -112,7 +101,6 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
             }
         }
     }
-    scratch.lit += tally.lit;
     // Step 4.
     const FilmMapping& film = pipeline.film();
     const Vec3f background = m_shading.background();
@@ -137,9 +125,9 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
     }
 }
 
-void ShadingPass::endTiles(std::uint64_t sharedLit, FrameStats& stats) {
+void ShadingPass::endTiles(FrameStats& stats) {
     if (m_sharedColors.active()) {
-        stats.addCount("shared vertices lit", sharedLit);
+        stats.addCount("shared vertices lit", m_sharedLit);
     }
     if (cornerLanes()) {
         std::uint64_t inLanes = 0;

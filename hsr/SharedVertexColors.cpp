@@ -2,10 +2,9 @@
 #include "hsr/SharedVertexColors.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
-#include <new>
+#include <numeric>
 #include <unordered_map>
 
 namespace sightline {
@@ -43,20 +42,40 @@ CornerKey cornerKey(const SceneTriangle& t, int k) {
 // (a soup) is not mapped at all.
 constexpr std::size_t kProbeCorners = 12288;
 
+// The 10 low bits of x spread to every third bit (a Morton code's one coordinate).
+std::uint32_t spreadBits(std::uint32_t x) {
+    x &= 0x3FF;
+    x = (x | x << 16) & 0x030000FF;
+    x = (x | x << 8) & 0x0300F00F;
+    x = (x | x << 4) & 0x030C30C3;
+    x = (x | x << 2) & 0x09249249;
+    return x;
+}
+
+// a·b + c per channel, each rounded once: the per-corner path's Σ Il·local as g++ contracts it
+// (hsr/CornerLighting.h), written out so that the lanes and this agree on any build.
+Vec3f fused(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+    return Vec3f(std::fma(a.x, b.x, c.x), std::fma(a.y, b.y, c.y), std::fma(a.z, b.z, c.z));
+}
+
 } // namespace
 
 void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
                                  const SceneShading& shading, bool enabled) {
     m_lights = shading.lights().size();
     m_corner.clear();
+    m_material.clear();
     m_position.clear();
+    m_normal.clear();
     m_records.clear();
+    m_local.clear();
+    m_end.clear();
     if (!enabled || m_lights > kMaxLights || triangles.empty()) {
         return;
     }
     std::unordered_map<CornerKey, std::uint32_t, CornerHash> vertices;
     std::vector<std::uint32_t> corner(3 * triangles.size(), kNoVertex);
-    std::vector<Vec3f> normals;
+    std::vector<Vec3f> positions, normals;
     std::vector<int> materials;
     std::size_t seen = 0;
     bool probed = false;
@@ -76,9 +95,9 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
             }
             ++seen;
             const auto [at, added] =
-                vertices.try_emplace(cornerKey(tri, k), std::uint32_t(m_position.size()));
+                vertices.try_emplace(cornerKey(tri, k), std::uint32_t(positions.size()));
             if (added) {
-                m_position.push_back(tri.position[k]);
+                positions.push_back(tri.position[k]);
                 normals.push_back(unit);
                 materials.push_back(tri.material);
             }
@@ -86,179 +105,210 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
         }
         if (!probed && seen >= kProbeCorners) {
             probed = true;
-            if (2 * m_position.size() > seen) {
+            if (2 * positions.size() > seen) {
                 break; // mostly distinct: nothing to share
             }
         }
     }
     // Sharing pays where a vertex has two corners or more on average.
-    if (2 * m_position.size() > seen) {
-        m_position.clear();
+    if (2 * positions.size() > seen || positions.empty()) {
         return;
     }
-    m_corner = std::move(corner);
-    const std::size_t count = m_position.size();
-    static_assert(sizeof(VertexFrame) % sizeof(float) == 0 && alignof(VertexFrame) == 4);
-    static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
-    m_stride = sizeof(VertexFrame) / sizeof(float) + 9 * m_lights;
-    m_records.assign(count * m_stride, 0.0f);
-    for (std::uint32_t v = 0; v < count; ++v) {
-        VertexFrame& f = *new (m_records.data() + std::size_t(v) * m_stride) VertexFrame;
-        f.normal = normals[v];
-        f.material = materials[v];
-        f.position = m_position[v];
+    // Numbered by material (the lanes light one material at a time), then along a Morton curve
+    // over the positions: a tile's vertices are near each other on the surface, so near each
+    // other in memory. (A vertex's colour does not depend on its number.)
+    const std::size_t count = positions.size();
+    Vec3f low = positions[0], high = positions[0];
+    for (const Vec3f& p : positions) {
+        low = glm::min(low, p);
+        high = glm::max(high, p);
     }
-    m_marked.assign(count, 0);
-    m_lazyFrame = 0;
+    std::vector<std::uint64_t> key(count);
+    for (std::size_t v = 0; v < count; ++v) {
+        std::uint32_t code = 0;
+        for (int c = 0; c < 3; ++c) {
+            const float extent = high[c] - low[c];
+            const float cell = extent > 0 ? (positions[v][c] - low[c]) / extent * 1023.0f : 0.0f;
+            code |= spreadBits(std::uint32_t(std::clamp(cell, 0.0f, 1023.0f))) << c;
+        }
+        key[v] = std::uint64_t(std::uint32_t(materials[v])) << 32 | code;
+    }
+    std::vector<std::uint32_t> order(count), rank(count);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    for (std::uint32_t v = 0; v < count; ++v) {
+        rank[order[v]] = v;
+    }
+    for (std::uint32_t& v : corner) {
+        if (v != kNoVertex) {
+            v = rank[v];
+        }
+    }
+    m_corner = std::move(corner);
+    m_stride = kToLight + 3 * m_lights;
+    m_padded = (count + 15) / 16 * 16 + 16;
+    m_position.assign(3 * m_padded, 0.0f);
+    m_normal.assign(3 * m_padded, 0.0f);
+    m_material.resize(count);
+    m_records.assign(count * m_stride, 0.0f);
+    m_local.assign(count * 2 * m_lights, Vec3f(0));
+    m_end.assign(shading.materials().size(), 0);
+    for (std::uint32_t v = 0; v < count; ++v) {
+        const std::uint32_t from = order[v];
+        m_material[v] = materials[from];
+        float* r = record(v);
+        for (int c = 0; c < 3; ++c) {
+            m_position[std::size_t(c) * m_padded + v] = positions[from][c];
+            m_normal[std::size_t(c) * m_padded + v] = normals[from][c];
+            r[kNormal + std::size_t(c)] = normals[from][c];
+        }
+        m_end[std::size_t(materials[from])] = v + 1;
+    }
 }
 
 std::uint64_t SharedVertexColors::bytes() const {
-    return m_corner.capacity() * sizeof(std::uint32_t) + m_position.capacity() * sizeof(Vec3f) +
-           m_marked.capacity() + m_records.capacity() * sizeof(float);
-}
-
-void SharedVertexColors::beginFrame() {
-    std::fill(m_marked.begin(), m_marked.end(), 0);
-}
-
-void SharedVertexColors::mark(std::uint32_t triangle) {
-    for (std::size_t k = 0; k < 3; ++k) {
-        const std::uint32_t v = m_corner[3 * std::size_t(triangle) + k];
-        if (v != kNoVertex) {
-            // Several triangles may mark one vertex: the same value, atomically.
-            std::atomic_ref<std::uint8_t>(m_marked[v]).store(1, std::memory_order_relaxed);
-        }
-    }
+    return m_corner.capacity() * sizeof(std::uint32_t) + m_material.capacity() * sizeof(int) +
+           (m_position.capacity() + m_normal.capacity() + m_records.capacity()) * sizeof(float) +
+           m_local.capacity() * sizeof(Vec3f) + m_end.capacity() * sizeof(std::uint32_t);
 }
 
 std::size_t SharedVertexColors::light(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
-                                      const SceneShading& shading) {
-    std::size_t lit = 0;
-    for (std::uint32_t v = begin; v < end; ++v) {
-        if (m_marked[v] == 0) {
-            continue;
+                                      const SceneShading& shading, bool lanes) {
+    // One material at a time (the vertices are numbered by material).
+    for (std::uint32_t v = begin; v < end;) {
+        const std::uint32_t stop = std::min(end, m_end[std::size_t(m_material[v])]);
+        if (!lanes || !lightLanes(v, stop, eye, shading)) {
+            for (; v < stop; ++v) {
+                lightVertex(v, eye, shading);
+            }
         }
-        ++lit;
-        lightVertex(frame(v), eye, shading);
+        v = stop;
     }
-    return lit;
+    return end - begin;
 }
 
-void SharedVertexColors::lightVertex(VertexFrame& f, const Vec3d& eye,
+void SharedVertexColors::lightVertex(std::uint32_t v, const Vec3d& eye,
                                      const SceneShading& shading) {
     const std::vector<ShadingLight>& lights = shading.lights();
-    Vec3f* toLight = reinterpret_cast<Vec3f*>(&f + 1);
-    Vec3f* local = toLight + m_lights;
+    float* r = record(v);
     // The per-corner path's operations: ShadingPass::shadeVertices and illuminate.
-    const Vec3d p(f.position);
-    const Vec3f pf(p);
+    const Vec3f pf(m_position[v], m_position[m_padded + v], m_position[2 * m_padded + v]);
+    const Vec3d p(pf);
     Vec3f dir = normalizedOr(Vec3f(p - eye), Vec3f(0)); // zero: the fallback, per corner
+    Vec3f toLight[kMaxLights];
     for (std::size_t l = 0; l < m_lights && dir != Vec3f(0); ++l) {
         toLight[l] = normalizedOr(lights[l].position - pf, Vec3f(0));
         if (toLight[l] == Vec3f(0)) {
             dir = Vec3f(0); // p at the light: the fallback takes the geometric normal
         }
     }
-    f.dir = dir;
+    std::memcpy(r + kDir, &dir, sizeof dir);
     if (dir == Vec3f(0)) {
         return;
     }
-    const ShadingMaterial& m = shading.materials()[std::size_t(f.material)];
+    const ShadingMaterial& m = shading.materials()[std::size_t(m_material[v])];
     const Vec3f view = -dir;
+    const Vec3f unit(r[kNormal], r[kNormal + 1], r[kNormal + 2]);
+    Vec3f* terms = local(v);
     std::uint32_t kept = 0;
     for (std::size_t side = 0; side < 2; ++side) {
-        const Vec3f normal = side == 0 ? f.normal : -f.normal;
+        const Vec3f normal = side == 0 ? unit : -unit;
+        Vec3f sum = ambientTerm(shading.ambient(), m, m.color);
         for (std::size_t l = 0; l < m_lights; ++l) {
             // The geometric normal's test is the corner's: here n·L > 0 twice.
             const std::optional<Vec3f> term =
                 localTerm(m, m.color, normal, normal, toLight[l], view);
             if (term) {
                 kept |= std::uint32_t(1) << (16 * side + l);
-                local[side * m_lights + l] = *term;
+                terms[side * m_lights + l] = *term;
+                sum = fused(lights[l].color, *term, sum);
             }
         }
+        std::memcpy(r + kSum + 3 * side, &sum, sizeof sum);
     }
-    f.kept = kept;
+    std::memcpy(r + kKept, &kept, sizeof kept);
+    std::memcpy(r + kToLight, toLight, m_lights * sizeof(Vec3f));
 }
 
-void SharedVertexColors::beginLazyFrame() {
-    // Stamps 2f + 1 (being lit) and 2f + 2 (lit) for frame f ≥ 1; 0 never matches. Before they
-    // would wrap, every stamp is cleared (once in 2^31 frames).
-    if (m_lazyFrame >= 0x7FFFFFFEu) {
-        for (std::uint32_t v = 0; v < m_position.size(); ++v) {
-            frame(v).stamp.store(0, std::memory_order_relaxed);
-        }
-        m_lazyFrame = 0;
-    }
-    ++m_lazyFrame;
-}
-
-void SharedVertexColors::ensureLit(VertexFrame& f, const Vec3d& eye, const SceneShading& shading,
-                                   std::uint64_t& lit) {
-    // The first corner of the frame to reach the vertex claims it (busy), lights it and
-    // publishes it (done, release); a corner that finds it busy waits for done, which follows
-    // without any other wait of the claimer's, so the spin cannot deadlock.
-    const std::uint32_t busy = 2 * m_lazyFrame + 1, done = busy + 1;
-    std::uint32_t seen = f.stamp.load(std::memory_order_acquire);
-    if (seen == done) {
+void SharedVertexColors::prefetchVertices(std::uint32_t t) const {
+    if (m_corner.empty()) {
         return;
     }
-    if (seen != busy && f.stamp.compare_exchange_strong(seen, busy, std::memory_order_acquire)) {
-        lightVertex(f, eye, shading);
-        f.stamp.store(done, std::memory_order_release);
-        ++lit;
-        return;
-    }
-    while (f.stamp.load(std::memory_order_acquire) != done) {
-#if defined(__x86_64__) || defined(__i386__)
-        __builtin_ia32_pause();
-#endif
-    }
-}
-
-void SharedVertexColors::lightCorners(std::uint32_t t, const Vec3d& eye,
-                                      const SceneShading& shading, std::uint64_t& lit) {
     for (std::size_t k = 0; k < 3; ++k) {
         const std::uint32_t v = m_corner[3 * std::size_t(t) + k];
         if (v != kNoVertex) {
-            ensureLit(frame(v), eye, shading, lit);
+            const float* r = record(v);
+            __builtin_prefetch(r);
+            __builtin_prefetch(r + m_stride - 1);
         }
     }
 }
 
 bool SharedVertexColors::cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal,
                                      const SceneShading& shading, Vec3f& color) const {
-    const std::uint32_t v = m_corner[3 * std::size_t(t) + std::size_t(k)];
-    if (v == kNoVertex) {
+    Vec3f colors[3];
+    if ((triangleColors(t, faceNormal, shading, colors) >> k & 1) == 0) {
         return false;
     }
-    const VertexFrame& f = frame(v);
-    if (f.dir == Vec3f(0)) {
-        return false;
-    }
-    colorOf(f, faceNormal, shading, color);
+    color = colors[k];
     return true;
 }
 
-inline void SharedVertexColors::colorOf(const VertexFrame& f, const Vec3f& faceNormal,
-                                        const SceneShading& shading, Vec3f& color) const {
-    // faceNormals(faceNormal, vertex normal, dir) as the per-corner path has it: the geometric
-    // normal turned to the eye, the (already normalised) shading normal turned to its side.
-    const Vec3f geometric = faceNormals(faceNormal, f.dir).geometricNormal;
-    const std::size_t side = glm::dot(f.normal, geometric) < 0.0f ? 1 : 0;
-    const ShadingMaterial& m = shading.materials()[std::size_t(f.material)];
-    const std::vector<ShadingLight>& lights = shading.lights();
-    const Vec3f* toLight = reinterpret_cast<const Vec3f*>(&f + 1);
-    const Vec3f* local = toLight + m_lights + side * m_lights;
-    Vec3f rgb = ambientTerm(shading.ambient(), m, m.color);
-    const std::uint32_t kept = f.kept >> (16 * side);
-    for (std::size_t l = 0; l < m_lights; ++l) {
-        // localTerm's second test, in its form (a build contracts both alike).
-        if ((kept >> l & 1) == 0 || glm::dot(geometric, toLight[l]) <= 0.0f) {
+unsigned SharedVertexColors::triangleColors(std::uint32_t t, const Vec3f& faceNormal,
+                                            const SceneShading& shading, Vec3f (&color)[3]) const {
+    // faceNormals' normalisation of the face normal, once for the three corners (its fallback
+    // is never taken: prepare() shares no corner of a triangle without a face normal).
+    const Vec3f unitFace = normalizedOr(faceNormal, Vec3f(0));
+    unsigned done = 0;
+    for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = m_corner[3 * std::size_t(t) + std::size_t(k)];
+        if (v == kNoVertex) {
             continue;
         }
-        // Written as illuminate's sum is, so that a build contracts (fuses) both alike.
-        rgb += lights[l].color * local[l];
+        const float* r = record(v);
+        if (r[kDir] == 0.0f && r[kDir + 1] == 0.0f && r[kDir + 2] == 0.0f) {
+            continue; // a normalisation's fallback: per corner
+        }
+        colorOf(v, unitFace, shading, color[k]);
+        done |= 1u << k;
+    }
+    return done;
+}
+
+inline void SharedVertexColors::colorOf(std::uint32_t v, const Vec3f& unitFace,
+                                        const SceneShading& shading, Vec3f& color) const {
+    const float* r = record(v);
+    // faceNormals(faceNormal, vertex normal, dir) as the per-corner path has it: the geometric
+    // normal turned to the eye, the (already normalised) shading normal turned to its side.
+    const Vec3f dir(r[kDir], r[kDir + 1], r[kDir + 2]);
+    const Vec3f geometric = glm::dot(unitFace, dir) < 0.0f ? unitFace : -unitFace;
+    const Vec3f normal(r[kNormal], r[kNormal + 1], r[kNormal + 2]);
+    const std::size_t side = glm::dot(normal, geometric) < 0.0f ? 1 : 0;
+    std::uint32_t kept;
+    std::memcpy(&kept, r + kKept, sizeof kept);
+    kept = kept >> (16 * side) & 0xFFFF;
+    // localTerm's second test, in its form, for the lights the side keeps.
+    std::uint32_t pass = 0;
+    for (std::uint32_t left = kept; left != 0; left &= left - 1) {
+        const int l = __builtin_ctz(left);
+        const float* toLight = r + kToLight + 3 * std::size_t(l);
+        if (!(glm::dot(geometric, Vec3f(toLight[0], toLight[1], toLight[2])) <= 0.0f)) {
+            pass |= std::uint32_t(1) << l;
+        }
+    }
+    if (pass == kept) {
+        // Every kept light passes: the record's sum is this corner's, add for add.
+        std::memcpy(&color, r + kSum + 3 * side, sizeof color);
+        return;
+    }
+    const ShadingMaterial& m = shading.materials()[std::size_t(m_material[v])];
+    const std::vector<ShadingLight>& lights = shading.lights();
+    const Vec3f* terms = local(v) + side * m_lights;
+    Vec3f rgb = ambientTerm(shading.ambient(), m, m.color);
+    for (std::uint32_t left = pass; left != 0; left &= left - 1) {
+        const int l = __builtin_ctz(left);
+        rgb = fused(lights[std::size_t(l)].color, terms[l], rgb);
     }
     color = rgb;
 }

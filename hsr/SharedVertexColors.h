@@ -15,15 +15,24 @@
 // the per-corner path: checker materials, shadows (the whole scene), and vertices where a
 // normalisation would take its fallback (a zero normal, p at the eye or at a light).
 //
-// The vertices are the distinct (position, normal, material) triples of the scene's corners,
-// found once per scene; sharing is off for scenes whose corners are mostly distinct (a
-// triangle soup: nothing to share) or with more than kMaxLights lights.
+// Per side the vertex record also holds the whole sum Ia·ka·C + Σ Il·local_l over the lights
+// it keeps: a corner whose triangle passes (b) for every one of them (most corners: (b) fails
+// only for a light grazing the face) takes that sum, the very adds in the very order, and reads
+// nothing else; the others add their lights from the terms local_l, kept apart (cold).
+//
+// Every vertex is lit at the start of each frame (light(), any partition over threads), in
+// SIMD lanes where the build has AVX-512 (hsr/LaneMath.h: each lane does the scalar
+// operations in their order, libm's powf per lane): sequential, no marks, no claims. The
+// vertices are the distinct (position, normal, material) triples of the scene's corners, found
+// once per scene and numbered by material, then along a Morton curve over their positions, so
+// that the vertices of one screen tile lie close together in memory. Sharing is off for scenes
+// whose corners are mostly distinct (a triangle soup: nothing to share) or with more than
+// kMaxLights lights.
 #pragma once
 
 #include "core/shading/Shading.h"
 #include "hsr/PolygonPipeline.h"
 
-#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -39,77 +48,68 @@ public:
     void prepare(const std::vector<SceneTriangle>& triangles, const SceneShading& shading,
                  bool enabled);
     bool active() const { return !m_corner.empty(); }
-    std::size_t vertexCount() const { return m_position.size(); }
+    std::size_t vertexCount() const { return m_material.size(); }
     std::uint64_t bytes() const;
 
-    // Per frame: clears the marks; then mark() the shown triangles (any thread), light() every
-    // vertex range (any partition, any threads), then cornerColor().
-    void beginFrame();
-    void mark(std::uint32_t triangle);
-    // Lights the marked vertices in [begin, end) seen from `eye`; returns how many. `shading`:
-    // the one prepare() had, here and in cornerColor.
+    // Per frame, before any colour is read: lights the vertices [begin, end) seen from `eye`
+    // (any partition, any threads); returns how many (end − begin). `shading`: the one
+    // prepare() had, here and below. `lanes` false: one vertex at a time (the reference).
     std::size_t light(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
-                      const SceneShading& shading);
+                      const SceneShading& shading, bool lanes = true);
 
     // Corner k of triangle t (face normal `faceNormal`): sets `color` to the bits the
     // per-corner path gets and returns true, or returns false where that path must run instead.
     bool cornerColor(std::uint32_t t, int k, const Vec3f& faceNormal, const SceneShading& shading,
                      Vec3f& color) const;
+    // The three corners of t at once (the face normal normalised once): bit k of the result is
+    // set where color[k] was set.
+    unsigned triangleColors(std::uint32_t t, const Vec3f& faceNormal, const SceneShading& shading,
+                            Vec3f (&color)[3]) const;
 
-    // The lazy form (the fused tiles of hsr/ZBufferFast.h), no mark or light pass: per frame
-    // beginLazyFrame() (one thread), then lightCorners(t) from any threads for the shown
-    // triangles, which lights each shared vertex of t where no call has this frame (the first
-    // to reach it claims it with a compare-and-swap on its frame stamp, the others wait until
-    // it is lit; `lit` counts the vertices this call lit: over a frame, light()'s count for the
-    // same triangles); then cornerColor() of t's corners, the same bits.
-    void beginLazyFrame();
-    // A cache hint for the lazy form, whose corners come in screen order (scattered in the
-    // scene): triangle t's corner → vertex entries.
+    // Cache hints for corners that come in screen order (scattered in the scene): triangle t's
+    // corner → vertex entries, and (once those are in cache) its vertices' records.
     void prefetchCorners(std::uint32_t t) const {
         if (!m_corner.empty()) {
             __builtin_prefetch(m_corner.data() + 3 * std::size_t(t));
         }
     }
-    void lightCorners(std::uint32_t t, const Vec3d& eye, const SceneShading& shading,
-                      std::uint64_t& lit);
+    void prefetchVertices(std::uint32_t t) const;
 
 private:
-    // One vertex's frame values, in one record so a corner reads one or two cache lines:
-    // kept bit l: side +n has light l's term, bit 16 + l: side −n has it.
-    struct VertexFrame {
-        Vec3f dir{0}; // zero where not lit, or not shareable this frame
-        std::uint32_t kept = 0;
-        Vec3f normal{0};   // unit (per scene)
-        int material = 0;  // (per scene)
-        Vec3f position{0}; // (per scene)
-        // The lazy frames' stamp: 2f + 1 while being lit in lazy frame f, 2f + 2 once lit; in
-        // the record, so the corner that checks it has fetched the record's first line.
-        std::atomic<std::uint32_t> stamp{0};
-    };
-    // The record of vertex v: a VertexFrame, then toLight[m_lights], then local[2·m_lights]
-    // (side +n, then −n), as floats.
-    VertexFrame& frame(std::uint32_t v) {
-        return *reinterpret_cast<VertexFrame*>(m_records.data() + std::size_t(v) * m_stride);
+    // The hot record of vertex v, m_stride floats: dir (3; zero where not lit this frame, or
+    // not shareable), kept (bit l: side +n keeps light l, bit 16 + l: side −n), the unit
+    // normal (3, per scene), the sums of sides +n and −n (3 + 3), then toLight (3 per light).
+    static constexpr std::size_t kDir = 0, kKept = 3, kNormal = 4, kSum = 7, kToLight = 13;
+    float* record(std::uint32_t v) { return m_records.data() + std::size_t(v) * m_stride; }
+    const float* record(std::uint32_t v) const {
+        return m_records.data() + std::size_t(v) * m_stride;
     }
-    const VertexFrame& frame(std::uint32_t v) const {
-        return *reinterpret_cast<const VertexFrame*>(m_records.data() + std::size_t(v) * m_stride);
+    // The cold terms of vertex v: local_l of side s at [s·lights + l].
+    Vec3f* local(std::uint32_t v) { return m_local.data() + std::size_t(v) * 2 * m_lights; }
+    const Vec3f* local(std::uint32_t v) const {
+        return m_local.data() + std::size_t(v) * 2 * m_lights;
     }
-    // light()'s body for vertex v.
-    void lightVertex(VertexFrame& f, const Vec3d& eye, const SceneShading& shading);
-    // cornerColor() from the vertex's record.
-    void colorOf(const VertexFrame& f, const Vec3f& faceNormal, const SceneShading& shading,
+    // light()'s body for one vertex.
+    void lightVertex(std::uint32_t v, const Vec3d& eye, const SceneShading& shading);
+    // light() in SIMD lanes for the vertices [begin, end) of one material: returns false where
+    // the build has no lanes (nothing done).
+    bool lightLanes(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
+                    const SceneShading& shading);
+    // cornerColor() from the vertex's record, with the unit face normal.
+    void colorOf(std::uint32_t v, const Vec3f& unitFace, const SceneShading& shading,
                  Vec3f& color) const;
-    // The lazy claim of vertex record f: lit this frame when it returns.
-    void ensureLit(VertexFrame& f, const Vec3d& eye, const SceneShading& shading,
-                   std::uint64_t& lit);
 
     std::size_t m_lights = 0;
-    std::size_t m_stride = 0;            // floats per vertex record
+    std::size_t m_stride = 0;            // floats per hot record
     std::vector<std::uint32_t> m_corner; // 3 per scene triangle: vertex or kNoVertex
-    std::vector<Vec3f> m_position;       // per vertex, per scene
-    std::vector<std::uint8_t> m_marked;  // per vertex, per frame
-    std::vector<float> m_records;        // per vertex: see frame()
-    std::uint32_t m_lazyFrame = 0;       // see VertexFrame::stamp
+    std::vector<int> m_material;         // per vertex, per scene
+    // Per vertex, per scene, the lanes' inputs: position and unit normal, one array per
+    // coordinate (x of every vertex, then y, then z), padded to a multiple of 16.
+    std::vector<float> m_position, m_normal;
+    std::size_t m_padded = 0;         // their length per coordinate
+    std::vector<float> m_records;     // per vertex: see record()
+    std::vector<Vec3f> m_local;       // per vertex: see local()
+    std::vector<std::uint32_t> m_end; // per material: one past its last vertex
 };
 
 } // namespace sightline

@@ -180,19 +180,16 @@ void ZBufferFastRenderer::rasteriseAndShade(int width, int height, Framebuffer& 
     const double loopMs = msSince(loop);
     const Clock::time_point end = Clock::now();
     double visibilityCpu = 0, shadingCpu = 0;
-    std::uint64_t lit = 0;
     for (TileScratch& scratch : m_scratch) {
         visibilityCpu += scratch.visibilityMs;
         shadingCpu += scratch.shadingMs;
-        lit += scratch.shading.lit;
-        scratch.shading.lit = 0;
     }
     const double share =
         visibilityCpu + shadingCpu > 0 ? visibilityCpu / (visibilityCpu + shadingCpu) : 0.5;
     addDrawCounts(m_drawn, m_tileCounts, m_bins.entries(), stats);
     stats.addStageMs("visibility", setUpMs + loopMs * share + msSince(end));
     const Clock::time_point counters = Clock::now();
-    m_shading.endTiles(lit, stats);
+    m_shading.endTiles(stats);
     stats.addStageMs("shading", beginMs + loopMs * (1.0 - share) + msSince(counters));
 }
 

@@ -1,0 +1,53 @@
+// The float operations of the per-corner and per-vertex lighting (core/shading/Shading.h, as
+// g++ compiles them) in 16 AVX-512 lanes, each lane rounding as the scalar code does: shared
+// by the corner lanes (hsr/CornerLighting.h) and the shared vertices' lanes
+// (hsr/SharedVertexColors.h). Only with AVX-512F.
+#pragma once
+
+#include "core/math/Math.h"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+
+namespace sightline::lanes {
+
+// glm::dot as g++ contracts it: x·x' rounded, then y·y' and z·z' fused in turn.
+inline __m512 dot16(const __m512 (&a)[3], const __m512 (&b)[3]) {
+    return _mm512_fmadd_ps(a[2], b[2], _mm512_fmadd_ps(a[1], b[1], _mm512_mul_ps(a[0], b[0])));
+}
+
+// normalizedOr without its fallback: v·(1/|v|), and in `valid` the lanes where |v| is
+// positive and finite (the others are the caller's).
+inline void normalize16(__m512 (&v)[3], __mmask16& valid) {
+    const __m512 len = _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), dot16(v, v));
+    valid &= _mm512_cmp_ps_mask(len, _mm512_setzero_ps(), _CMP_GT_OQ) &
+             _mm512_cmp_ps_mask(len, _mm512_set1_ps(kInfinity), _CMP_LT_OQ);
+    const __m512 inverse = _mm512_div_ps(_mm512_set1_ps(1.0f), len);
+    for (__m512& c : v) {
+        c = _mm512_mul_ps(c, inverse);
+    }
+}
+
+// −v in the lanes of `mask` by the sign bit, as the scalar negation.
+inline __m512 negate16(__m512 v, __mmask16 mask) {
+    const __m512i sign = _mm512_set1_epi32(std::int32_t(0x80000000u));
+    return _mm512_castsi512_ps(
+        _mm512_mask_xor_epi32(_mm512_castps_si512(v), mask, _mm512_castps_si512(v), sign));
+}
+
+// Vec3f(Vec3d(p) − e) for the 16 floats at `p`: the difference in double, rounded to float
+// once.
+inline __m512 minusInDouble(const float* p, double e) {
+    const __m512d eye = _mm512_set1_pd(e);
+    alignas(64) float out[16];
+    for (int half = 0; half < 2; ++half) {
+        const __m512d d = _mm512_maskz_cvtps_pd(__mmask8(0xFF), _mm256_loadu_ps(p + 8 * half));
+        _mm256_store_ps(out + 8 * half,
+                        _mm512_maskz_cvtpd_ps(__mmask8(0xFF), _mm512_sub_pd(d, eye)));
+    }
+    return _mm512_load_ps(out);
+}
+
+} // namespace sightline::lanes
+
+#endif
