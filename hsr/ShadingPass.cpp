@@ -174,7 +174,7 @@ void forEachShown(const std::uint8_t* shown, int begin, int end, const F& f) {
 } // namespace
 
 std::uint64_t ShadingPass::lightSharedVertices(const Vec3d& eye) {
-    // Every shared vertex, in its (material, Morton) order: sequential, no marks, no claims
+    // Every shared vertex, in its (material, first corner) order: sequential, no marks, no claims
     // (hsr/SharedVertexColors.h).
     std::atomic<std::uint64_t> lit{0};
     const bool lanes = m_options.simdVertexColors;

@@ -81,12 +81,29 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
     const bool lanes = cornerLanes();
     CornerTally tally;
     CornerBatch batch;
+    // The shared vertices likewise: their corner entries two chunks ahead, then (once those
+    // are in cache) their records one chunk ahead.
+    const bool shared = m_sharedColors.active();
+    if (shared) {
+        for (int i = 0; i < std::min(count, 2 * kRecordChunk); ++i) {
+            m_sharedColors.prefetchCorners(scene[i]);
+        }
+    }
     for (int first = 0; first < count; first += kRecordChunk) {
         const int n = std::min(kRecordChunk, count - first);
         for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count); ++i) {
             const char* tri = reinterpret_cast<const char*>(&triangles[scene[i]]);
             __builtin_prefetch(tri);
             __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
+            if (shared) {
+                m_sharedColors.prefetchVertices(scene[i]);
+            }
+        }
+        if (shared) {
+            for (int i = first + 2 * kRecordChunk; i < std::min(first + 3 * kRecordChunk, count);
+                 ++i) {
+                m_sharedColors.prefetchCorners(scene[i]);
+            }
         }
         std::uint8_t* laneCorners = scratch.laneCorners.data() + first;
         chunkRecords(scene + first, n, pipeline, batch, scratch.colors.get() + first,

@@ -42,16 +42,6 @@ CornerKey cornerKey(const SceneTriangle& t, int k) {
 // (a soup) is not mapped at all.
 constexpr std::size_t kProbeCorners = 12288;
 
-// The 10 low bits of x spread to every third bit (a Morton code's one coordinate).
-std::uint32_t spreadBits(std::uint32_t x) {
-    x &= 0x3FF;
-    x = (x | x << 16) & 0x030000FF;
-    x = (x | x << 8) & 0x0300F00F;
-    x = (x | x << 4) & 0x030C30C3;
-    x = (x | x << 2) & 0x09249249;
-    return x;
-}
-
 // a·b + c per channel, each rounded once: the per-corner path's Σ Il·local as g++ contracts it
 // (hsr/CornerLighting.h), written out so that the lanes and this agree on any build.
 Vec3f fused(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
@@ -114,29 +104,16 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
     if (2 * positions.size() > seen || positions.empty()) {
         return;
     }
-    // Numbered by material (the lanes light one material at a time), then along a Morton curve
-    // over the positions: a tile's vertices are near each other on the surface, so near each
-    // other in memory. (A vertex's colour does not depend on its number.)
+    // Numbered by material (the lanes light one material at a time), each material's in the
+    // order of their first corners (the scene's triangle order, in which a tile meets its
+    // triangles too: neighbouring triangles' vertices lie close together in memory). A
+    // vertex's colour does not depend on its number. (A Morton order over the positions was
+    // measured slower: docs/performance.md.)
     const std::size_t count = positions.size();
-    Vec3f low = positions[0], high = positions[0];
-    for (const Vec3f& p : positions) {
-        low = glm::min(low, p);
-        high = glm::max(high, p);
-    }
-    std::vector<std::uint64_t> key(count);
-    for (std::size_t v = 0; v < count; ++v) {
-        std::uint32_t code = 0;
-        for (int c = 0; c < 3; ++c) {
-            const float extent = high[c] - low[c];
-            const float cell = extent > 0 ? (positions[v][c] - low[c]) / extent * 1023.0f : 0.0f;
-            code |= spreadBits(std::uint32_t(std::clamp(cell, 0.0f, 1023.0f))) << c;
-        }
-        key[v] = std::uint64_t(std::uint32_t(materials[v])) << 32 | code;
-    }
     std::vector<std::uint32_t> order(count), rank(count);
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+                     [&](std::uint32_t a, std::uint32_t b) { return materials[a] < materials[b]; });
     for (std::uint32_t v = 0; v < count; ++v) {
         rank[order[v]] = v;
     }
