@@ -228,7 +228,8 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                      ++i) {
                     const char* tri =
                         reinterpret_cast<const char*>(&triangles[std::size_t(list[i])]);
-                    __builtin_prefetch(tri);
+                    __builtin_prefetch(tri); // every line of its 92 bytes (up to three)
+                    __builtin_prefetch(tri + sizeof(SceneTriangle) / 2);
                     __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
                     const char* record =
                         reinterpret_cast<const char*>(&m_gouraud[std::size_t(list[i])]);

@@ -93,7 +93,10 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
         const int n = std::min(kRecordChunk, count - first);
         for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count); ++i) {
             const char* tri = reinterpret_cast<const char*>(&triangles[scene[i]]);
+            // Every line of its 92 bytes (up to three: the face normal often lies in the
+            // middle one).
             __builtin_prefetch(tri);
+            __builtin_prefetch(tri + sizeof(SceneTriangle) / 2);
             __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
             if (shared) {
                 m_sharedColors.prefetchVertices(scene[i]);
