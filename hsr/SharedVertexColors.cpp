@@ -42,10 +42,13 @@ CornerKey cornerKey(const SceneTriangle& t, int k) {
 // (a soup) is not mapped at all.
 constexpr std::size_t kProbeCorners = 12288;
 
-// a·b + c per channel, each rounded once: the per-corner path's Σ Il·local as g++ contracts it
-// (hsr/CornerLighting.h), written out so that the lanes and this agree on any build.
+// c + a·b per channel, written as ShadingPass::illuminate's sum is (rgb += Il·local), so that
+// a build contracts (fuses) both alike; the lanes fuse it, as g++ does with FMA
+// (hsr/CornerLighting.h).
 Vec3f fused(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
-    return Vec3f(std::fma(a.x, b.x, c.x), std::fma(a.y, b.y, c.y), std::fma(a.z, b.z, c.z));
+    Vec3f rgb = c;
+    rgb += a * b;
+    return rgb;
 }
 
 } // namespace
