@@ -18,6 +18,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -111,6 +112,39 @@ Scene soupScene(long long n, bool reversed, int width, int height) {
     return scene;
 }
 
+// `scene` with large triangles added to its first mesh that pass beside the eye at a third of
+// the pipeline's near distance (sheets along the view direction at `count` angles), so the
+// near plane cuts them.
+Scene withSheetsBesideTheEye(Scene scene, const CameraDesc& desc, int count) {
+    PolygonPipeline probe;
+    probe.setScene(scene, {});
+    const double offset = probe.nearDistance() / 3;
+    const double reach = glm::length(scene.boundedExtent().extent()) / 8;
+    const Vec3d forward = glm::normalize(desc.lookAt - desc.eye);
+    const Vec3d right = glm::normalize(glm::cross(forward, desc.up));
+    const Vec3d up = glm::cross(right, forward);
+    const auto& shape = std::get<MeshShape>(scene.objects.at(0).shape);
+    auto mesh = std::make_shared<TriangleMesh>(*shape.mesh);
+    for (int k = 0; k < count; ++k) {
+        const double angle = 6.283185307179586 * (k + 0.25) / count;
+        const Vec3d normal = std::cos(angle) * right + std::sin(angle) * up;
+        const Vec3d along = glm::cross(normal, forward);
+        const Vec3d beside = desc.eye + offset * normal;
+        const auto first = std::uint32_t(mesh->positions.size());
+        for (const Vec3d& p :
+             {beside - reach * forward - reach * along, beside - reach * forward + reach * along,
+              beside + reach * forward}) {
+            mesh->positions.push_back(Vec3f(p));
+        }
+        if (!mesh->normals.empty()) {
+            mesh->normals.insert(mesh->normals.end(), 3, Vec3f(normal));
+        }
+        mesh->triangles.push_back({first, first + 1, first + 2});
+    }
+    scene.objects[0].shape = MeshShape{mesh, shape.file, shape.smooth};
+    return scene;
+}
+
 // The bins a pipeline fills, stored and streamed triangles, SIMD snapping (and scalar at one
 // tile size), against
 // the bins of its stored triangles binned as one array (another group count) and the brute
@@ -128,9 +162,15 @@ TEST(HsrBinsFrames, PipelineFramesGiveTheBinsOfTheStoredTriangles) {
     views.push_back({bunny, 0.08, "bunny close"});
     views.push_back({soupScene(30000, false, width, height), 1.0, "soup"});
     views.push_back({soupScene(30000, true, width, height), 0.3, "indexed soup close"});
-    views.push_back({soupScene(30000, false, width, height), 0.02, "soup from inside"});
+    {
+        Scene soup = soupScene(30000, false, width, height);
+        CameraDesc inside = soup.camera;
+        inside.eye = inside.lookAt + 0.02 * (inside.eye - inside.lookAt);
+        soup.camera = inside;
+        views.push_back({withSheetsBesideTheEye(soup, inside, 40), 1.0, "soup from inside"});
+    }
     int layouts = 0;
-    std::uint64_t entries = 0, pieces = 0;
+    std::uint64_t entries = 0, pieces = 0, nearVertices = 0;
     for (const View& view : views) {
         CameraDesc desc = view.scene.camera;
         desc.eye = desc.lookAt + view.closeness * (desc.eye - desc.lookAt);
@@ -149,6 +189,12 @@ TEST(HsrBinsFrames, PipelineFramesGiveTheBinsOfTheStoredTriangles) {
             if (threads == 1) {
                 for (std::size_t i = 1; i < triangles.size(); ++i) {
                     pieces += triangles[i].source == triangles[i - 1].source ? 1 : 0;
+                }
+                // Vertices the near plane made (at z = near, to rounding).
+                for (const ProjectedTriangle& t : triangles) {
+                    for (const Vec3d& v : t.raster) {
+                        nearVertices += v.z < 1.5 * reference.nearDistance() ? 1 : 0;
+                    }
                 }
             }
             for (const int tileSize : {16, 50, 64}) {
@@ -190,7 +236,8 @@ TEST(HsrBinsFrames, PipelineFramesGiveTheBinsOfTheStoredTriangles) {
     }
     EXPECT_EQ(layouts, 120);
     EXPECT_GT(entries, 2000000u);
-    EXPECT_GT(pieces, 1000u); // clipped fans
+    EXPECT_GT(pieces, 1000u);     // clipped fans
+    EXPECT_GT(nearVertices, 10u); // cut by the near plane
 }
 
 // Made-up triangles (small ones in runs, large ones over many tiles, some without area, some
