@@ -1,19 +1,25 @@
 // Micro-benchmarks of the Z-buffer's rasterisation (#32): the fast path's per-tile kernels
 // (hsr/ZBufferFastKernel.h: scalar, this build's SIMD row kernel, the AVX2 row kernel, and the
 // fast path's choice) on screen triangles from about 2 px across to about 100 px in a 1280 × 720
-// buffer, and whole frames of the fast and the notes paths on the sweep's random triangle soup.
-// Items are triangles.
+// buffer (HsrKernel_*: a whole-frame buffer refilled per pass, so cache misses weigh heavily
+// there), the same kernels on the bin records of real frames drawn tile by tile into one 64 × 64
+// tile buffer as the fused tiles draw them (HsrTile_*: items are bin entries), and whole frames
+// of the fast and the notes paths on the sweep's random triangle soup. Items are triangles.
 #include "bench/Sweep.h"
 #include "bench/micro/FrameTimer.h"
 #include "core/scene/SceneLoader.h"
+#include "hsr/TileBins.h"
 #include "hsr/ZBufferFast.h"
 #include "hsr/ZBufferFastKernel.h"
 #include "hsr/ZBufferRenderer.h"
+
+#include <tbb/task_arena.h>
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <utility>
@@ -126,6 +132,146 @@ void HsrKernel_BySize(benchmark::State& state) {
 BENCHMARK(HsrKernel_BySize)
     ->ArgsProduct({{15, 25, 40, 50, 70, 100, 150, 250}, {0, 1, 2, 3}})
     ->ArgNames({"size10", "kernel"});
+
+// The bin records of one real frame (the bunny at its own camera, or the sweep's soup), as
+// the fast path's "project" and "binning" stages make them: every tile's records in drawing
+// order, copied out once at set-up.
+struct FrameBins {
+    int width = kWidth, height = kHeight;
+    std::vector<TileTarget> tiles;            // each tile's pixels (no buffer yet)
+    std::vector<std::vector<BinRecord>> bins; // each tile's records
+    std::uint64_t entries = 0;
+    std::string error;
+};
+
+FrameBins binFrame(const Scene& scene) {
+    FrameBins frame;
+    PolygonPipeline pipeline;
+    pipeline.setScene(scene, {});
+    pipeline.setThreads(2);
+    pipeline.setStoreTriangles(false);
+    TileBins bins;
+    tbb::task_arena arena(2);
+    const Camera camera(scene.camera, kWidth, kHeight);
+    bins.configure(kWidth, kHeight, 64, 4);
+    FrameStats stats;
+    pipeline.run(camera, stats, &bins);
+    bins.bin(arena);
+    for (int tile = 0; tile < bins.tileCount(); ++tile) {
+        TileTarget t{nullptr, nullptr, 0, 0, 0, 0, 0};
+        t.x0 = (tile % bins.tilesX()) * bins.tileSize();
+        t.y0 = (tile / bins.tilesX()) * bins.tileSize();
+        t.x1 = std::min(kWidth, t.x0 + bins.tileSize());
+        t.y1 = std::min(kHeight, t.y0 + bins.tileSize());
+        t.stride = std::size_t(t.x1 - t.x0);
+        t.originX = t.x0;
+        t.originY = t.y0;
+        const std::span<const BinRecord> records = bins.binned(tile);
+        frame.tiles.push_back(t);
+        frame.bins.emplace_back(records.begin(), records.end());
+        frame.entries += records.size();
+    }
+    return frame;
+}
+
+const FrameBins& bunnyBins() {
+    static const FrameBins frame = [] {
+        try {
+            return binFrame(loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json"));
+        } catch (const std::exception& e) {
+            FrameBins failed;
+            failed.error = e.what();
+            return failed;
+        }
+    }();
+    return frame;
+}
+
+const FrameBins& soupBins() {
+    // The bench command's gen:triangles:1000000 (its camera, not generateSweepScene's).
+    static const FrameBins frame =
+        binFrame(generateNamedScene({SweepGenerator::Triangles, 1000000}, kWidth, kHeight));
+    return frame;
+}
+
+// Kernel 0 scalar, 1 this build's row kernel, 2 the AVX2 row kernel, 3 the fast path's choice,
+// 4 the choice before the stamp kernels (scalar for boxes of at most 12 pixels, else the row
+// kernel).
+bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane& invZ,
+                   std::uint32_t t, const TileTarget& tile, KernelCounts& counts) {
+    switch (kernel) {
+    case 1:
+        return draw(Which::Row, s, invZ, t, tile, counts);
+    case 2:
+        return draw(Which::Avx2Row, s, invZ, t, tile, counts);
+    case 3:
+        return drawTriangleFast(s, invZ, t, tile, counts, true);
+#if defined(SIGHTLINE_ZFAST_SIMD)
+    case 4:
+        if ((s.x1 - s.x0) * (s.y1 - s.y0) > 12) {
+            return drawTriangleSimd(s, invZ, t, tile, counts);
+        }
+        return drawTriangleScalar(s, invZ, t, tile, counts);
+#endif
+    default:
+        return drawTriangleScalar(s, invZ, t, tile, counts);
+    }
+}
+
+// Every tile of the frame drawn as the fused tiles draw it (hsr/ZBufferFast.cpp,
+// rasteriseAndShade: the tile's own buffer cleared, then its bin with the bin positions as
+// ids), into one 64 × 64 buffer that stays in cache. Items are bin entries.
+void drawTiles(benchmark::State& state, const FrameBins& frame) {
+    if (!frame.error.empty()) {
+        state.SkipWithError(frame.error.c_str());
+        return;
+    }
+    const int kernel = int(state.range(0));
+#if !defined(SIGHTLINE_ZFAST_AVX2)
+    if (kernel == 2) {
+        state.SkipWithError("no AVX2 kernel in this build");
+        return;
+    }
+#endif
+    if (!zfastSimdAvailable() && (kernel == 1 || kernel == 4)) {
+        state.SkipWithError("no SIMD kernel in this build");
+        return;
+    }
+    std::vector<std::uint32_t> ids(64 * 64);
+    std::vector<float> depths(ids.size());
+    KernelCounts counts;
+    std::uint64_t covered = 0;
+    for (auto _ : state) {
+        for (std::size_t tile = 0; tile < frame.tiles.size(); ++tile) {
+            TileTarget target = frame.tiles[tile];
+            target.id = ids.data();
+            target.depth = depths.data();
+            const std::size_t pixels = target.stride * std::size_t(target.y1 - target.y0);
+            std::fill(ids.begin(), ids.begin() + std::ptrdiff_t(pixels), ~std::uint32_t(0));
+            std::fill(depths.begin(), depths.begin() + std::ptrdiff_t(pixels),
+                      std::numeric_limits<float>::infinity());
+            const std::vector<BinRecord>& bin = frame.bins[tile];
+            for (std::uint32_t k = 0; k < bin.size(); ++k) {
+                covered += drawTileEntry(kernel, bin[k].snapped, bin[k].invZ, k, target, counts);
+            }
+            benchmark::DoNotOptimize(ids.data());
+        }
+    }
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(frame.entries));
+    const double passes = double(state.iterations());
+    state.counters["tested/entry"] = double(counts.tested) / passes / double(frame.entries);
+    state.counters["written/entry"] = double(counts.written) / passes / double(frame.entries);
+    state.counters["covered/entry"] = double(covered) / passes / double(frame.entries);
+}
+
+void HsrTile_Bunny(benchmark::State& state) {
+    drawTiles(state, bunnyBins());
+}
+void HsrTile_Soup(benchmark::State& state) {
+    drawTiles(state, soupBins());
+}
+BENCHMARK(HsrTile_Bunny)->DenseRange(0, 4)->ArgName("kernel");
+BENCHMARK(HsrTile_Soup)->DenseRange(0, 4)->ArgName("kernel")->Unit(benchmark::kMillisecond);
 
 Scene soup(std::int64_t n) {
     return generateSweepScene(SweepGenerator::Triangles, n, kWidth, kHeight);
