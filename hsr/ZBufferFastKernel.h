@@ -75,6 +75,14 @@ bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ,
 bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
                       const TileTarget& tile, KernelCounts& counts);
 #endif
+#if SIGHTLINE_ZFAST_SIMD == 512
+#define SIGHTLINE_ZFAST_STAMP 1
+// The AVX-512 stamp kernel (hsr/ZBufferFastStamp512.cpp): a clipped box of at most 16 × 64
+// pixels drawn whole, 16 centres a step in 32-bit integer lanes; anything else by the row
+// kernel (images up to 2^16 pixels a side).
+bool drawTriangleStamp(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+                       const TileTarget& tile, KernelCounts& counts);
+#endif
 #if defined(SIGHTLINE_ZFAST_AVX2)
 namespace avx2 {
 // The AVX2 row kernel (drawTriangleSimd where SIGHTLINE_ZFAST_SIMD is 256).
@@ -83,18 +91,25 @@ bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, st
 } // namespace avx2
 #endif
 
-// Candidate boxes of at most this many pixels are drawn by the scalar kernel, as fast there as
-// the SIMD set-up (HsrKernel_* micro-benchmarks; a 16-lane stamp kernel for small boxes and a
-// lower cut-over measured no faster on the bunny: docs/performance.md).
+// With the AVX2 row kernel, candidate boxes of at most this many pixels are drawn by the
+// scalar kernel (HsrKernel_* micro-benchmarks, whose whole-frame buffer misses the cache;
+// docs/performance.md).
 inline constexpr int kZfastScalarBoxPixels = 12;
 
-// The kernel the fast path uses for `s` (by its candidate box; all give the same result):
-// with `simd` false, or without SIMD, the scalar one. Inline, so the tile loop calls the kernel
-// itself.
+// The kernel the fast path uses for `s` (all give the same result): with `simd` false, or
+// without SIMD, the scalar one; with AVX-512 the stamp kernel for every triangle (it hands wide
+// boxes to the row kernel; on the bin records of real frames drawn into a tile buffer it is
+// the fastest for small and large boxes alike: HsrTile_* micro-benchmarks, docs/
+// performance.md); with AVX2 the row kernel for boxes of more than kZfastScalarBoxPixels.
+// Inline, so the tile loop calls the kernel itself.
 inline bool drawTriangleFast(const SnappedTriangle& s, const InverseDepthPlane& invZ,
                              std::uint32_t t, const TileTarget& tile, KernelCounts& counts,
                              bool simd) {
-#if defined(SIGHTLINE_ZFAST_SIMD)
+#if defined(SIGHTLINE_ZFAST_STAMP)
+    if (simd) {
+        return drawTriangleStamp(s, invZ, t, tile, counts);
+    }
+#elif defined(SIGHTLINE_ZFAST_SIMD)
     if (simd && (s.x1 - s.x0) * (s.y1 - s.y0) > kZfastScalarBoxPixels) {
         return drawTriangleSimd(s, invZ, t, tile, counts);
     }

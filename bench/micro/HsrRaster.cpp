@@ -196,7 +196,7 @@ const FrameBins& soupBins() {
 
 // Kernel 0 scalar, 1 this build's row kernel, 2 the AVX2 row kernel, 3 the fast path's choice,
 // 4 the choice before the stamp kernels (scalar for boxes of at most 12 pixels, else the row
-// kernel).
+// kernel), 5 the AVX-512 stamp kernel.
 bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane& invZ,
                    std::uint32_t t, const TileTarget& tile, KernelCounts& counts) {
     switch (kernel) {
@@ -206,6 +206,10 @@ bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane
         return draw(Which::Avx2Row, s, invZ, t, tile, counts);
     case 3:
         return drawTriangleFast(s, invZ, t, tile, counts, true);
+#if defined(SIGHTLINE_ZFAST_STAMP)
+    case 5:
+        return drawTriangleStamp(s, invZ, t, tile, counts);
+#endif
 #if defined(SIGHTLINE_ZFAST_SIMD)
     case 4:
         if ((s.x1 - s.x0) * (s.y1 - s.y0) > 12) {
@@ -230,6 +234,12 @@ void drawTiles(benchmark::State& state, const FrameBins& frame) {
 #if !defined(SIGHTLINE_ZFAST_AVX2)
     if (kernel == 2) {
         state.SkipWithError("no AVX2 kernel in this build");
+        return;
+    }
+#endif
+#if !defined(SIGHTLINE_ZFAST_STAMP)
+    if (kernel == 5) {
+        state.SkipWithError("no stamp kernel in this build");
         return;
     }
 #endif
@@ -270,8 +280,8 @@ void HsrTile_Bunny(benchmark::State& state) {
 void HsrTile_Soup(benchmark::State& state) {
     drawTiles(state, soupBins());
 }
-BENCHMARK(HsrTile_Bunny)->DenseRange(0, 4)->ArgName("kernel");
-BENCHMARK(HsrTile_Soup)->DenseRange(0, 4)->ArgName("kernel")->Unit(benchmark::kMillisecond);
+BENCHMARK(HsrTile_Bunny)->DenseRange(0, 5)->ArgName("kernel");
+BENCHMARK(HsrTile_Soup)->DenseRange(0, 5)->ArgName("kernel")->Unit(benchmark::kMillisecond);
 
 Scene soup(std::int64_t n) {
     return generateSweepScene(SweepGenerator::Triangles, n, kWidth, kHeight);

@@ -1,0 +1,315 @@
+// The fast Z-buffer's AVX-512 stamp kernel (hsr/ZBufferFastStamp512.cpp) and the fast path's
+// dispatch against the scalar kernel (drawTriangleScalar, which tests/test_hsr_zbuffer_fast.cpp
+// and tests/test_hsr_zbuffer_depth.cpp hold to brute-force coverage, the rule's depth and the
+// notes path): bit for bit the same ids and depths at every pixel, the same counters and the
+// same "covered" answer per call, on thousands of random triangles of every stamp class (boxes
+// up to 4, 8 and 16 wide, one stamp and several stamps tall, and the ones it hands to the row
+// kernel: wider boxes, and narrow boxes of triangles spanning 64 pixels or more, where 32-bit
+// edge values would not be exact), drawn tile by tile into tile-local buffers with an origin as
+// the fused tiles draw them (tiles of 8, 16 and 64, so boxes are cut at tile edges) and into a
+// whole-image buffer as the two-phase path draws them. The triangles: vertices on the
+// half-pixel lattice (edges exactly through centres, the top-left rule deciding), on the
+// 1/256-pixel grid and at random; twins drawn one after the other (the first at a depth keeps
+// the pixel); slivers; depth planes reaching the eye inside the triangle (1/z ≤ 0 at centres
+// the snapping covers); a few depth levels so many depth tests tie.
+#include "hsr/VisibilityBuffer.h"
+#include "hsr/ZBufferFastKernel.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace sightline {
+namespace {
+
+#if defined(SIGHTLINE_ZFAST_STAMP)
+
+struct Drawn {
+    ProjectedTriangle projected;
+    SnappedTriangle snapped;
+};
+
+double onLattice(double v, int lattice) {
+    return lattice > 0 ? std::round(v * lattice) / lattice : v;
+}
+
+// A sequence of `count` triangles over width × height: sizes from under a pixel to 90 pixels,
+// slivers up to 80 pixels long, every sixth an exact twin of the one before.
+std::vector<Drawn> makeSequence(std::uint32_t seed, int count, int width, int height) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> cx(-3, width + 3), cy(-3, height + 3), unit(0, 1),
+        centred(-0.5, 0.5);
+    std::uniform_int_distribution<int> pick(0, 11);
+    std::vector<Drawn> out;
+    ProjectedTriangle last{};
+    for (int i = 0; out.size() < std::size_t(count); ++i) {
+        ProjectedTriangle p{};
+        const int kind = pick(rng);
+        const int lattice = i % 3 == 0 ? 2 : (i % 3 == 1 ? 256 : 0);
+        if (i % 6 == 5 && !out.empty()) {
+            p = last; // a twin: the same triangle and plane again
+        } else {
+            const double x = cx(rng), y = cy(rng);
+            double sx, sy;
+            if (kind < 4) {
+                sx = sy = 0.5 + 5 * unit(rng); // the bunny's: boxes up to about 4 × 4
+            } else if (kind < 6) {
+                sx = sy = 5 + 12 * unit(rng); // up to 8 and 16 wide
+            } else if (kind == 6) {
+                sx = sy = 15 + 6 * unit(rng); // around 16 wide: both sides of the row kernel's
+            } else if (kind == 7) {
+                sx = sy = 20 + 70 * unit(rng); // the row kernel's
+            } else if (kind == 8) {
+                sx = 0.5 + 3 * unit(rng); // tall slivers, both sides of 64 pixels
+                sy = 40 + 40 * unit(rng);
+            } else if (kind == 9) {
+                sx = 30 + 50 * unit(rng); // flat slivers
+                sy = 0.5 + 2 * unit(rng);
+            } else {
+                sx = sy = 1 + 10 * unit(rng);
+            }
+            for (int k = 0; k < 3; ++k) {
+                p.raster[k] = Vec3d(onLattice(x + sx * centred(rng), lattice),
+                                    onLattice(y + sy * centred(rng), lattice), 1);
+            }
+            if (i % 11 == 1) {
+                p.raster[1].y = p.raster[0].y; // a horizontal edge
+            } else if (i % 11 == 2) {
+                p.raster[1].x = p.raster[0].x; // a vertical edge
+            }
+            const double level = 1.0 / (1 + int(3 * unit(rng)));
+            if (kind == 10) {
+                // 1/z = 0 through vertex 0: part of the triangle behind the eye.
+                const double x0 = p.raster[0].x, y0 = p.raster[0].y;
+                const double a = 0.03 * centred(rng), b = 0.03 * centred(rng);
+                p.invZ = {a, b, -a * x0 - b * y0};
+            } else if (kind == 11) {
+                p.invZ = {0, 0, std::nextafter(level, 1.0)}; // one ulp from a level
+            } else {
+                p.invZ = {i % 2 ? 1e-3 : 0.0, i % 4 < 2 ? -7e-4 : 0.0, level};
+            }
+        }
+        last = p;
+        SnappedTriangle s;
+        if (snapTriangle(p, width, height, s)) {
+            out.push_back({p, s});
+        }
+    }
+    return out;
+}
+
+// What a class of (triangle, tile) calls the stamp kernel sees.
+struct ClassCounts {
+    std::uint64_t four = 0, eight = 0, sixteen = 0, tallStamps = 0, wide = 0, notExact = 0;
+};
+
+void classify(const SnappedTriangle& s, const TileTarget& tile, ClassCounts& c) {
+    const int x0 = std::max(s.x0, tile.x0), x1 = std::min(s.x1, tile.x1);
+    const int y0 = std::max(s.y0, tile.y0), y1 = std::min(s.y1, tile.y1);
+    if (x0 >= x1 || y0 >= y1) {
+        return;
+    }
+    const int w = x1 - x0, h = y1 - y0;
+    const auto [minX, maxX] = std::minmax({s.x[0], s.x[1], s.x[2]});
+    const auto [minY, maxY] = std::minmax({s.y[0], s.y[1], s.y[2]});
+    const bool exact = maxX - minX < 64 * 256 && maxY - minY < 64 * 256;
+    if (w > 16) {
+        ++c.wide;
+    } else if (!exact) {
+        ++c.notExact;
+    } else {
+        c.four += w <= 4;
+        c.eight += w > 4 && w <= 8;
+        c.sixteen += w > 8;
+        c.tallStamps += (w <= 4 && h > 4) || (w > 4 && w <= 8 && h > 2) || (w > 8 && h > 1);
+    }
+}
+
+using Kernel = bool (*)(const SnappedTriangle&, const InverseDepthPlane&, std::uint32_t,
+                        const TileTarget&, KernelCounts&);
+
+struct Result {
+    std::vector<std::uint32_t> ids;
+    std::vector<float> depths;
+    KernelCounts counts;
+    std::vector<std::uint8_t> covered;
+};
+
+// Every tile of the image drawn with `kernel`: with `local`, into one tile-sized buffer with
+// the tile's origin, cleared per tile and copied out afterwards (the fused path); else into
+// the whole image's buffer (the two-phase path).
+Result drawTiles(const std::vector<Drawn>& sequence, int width, int height, int tileSize,
+                 bool local, Kernel kernel, ClassCounts* classes) {
+    Result r;
+    r.ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
+    r.depths.assign(r.ids.size(), std::numeric_limits<float>::infinity());
+    std::vector<std::uint32_t> tileIds(std::size_t(tileSize) * std::size_t(tileSize));
+    std::vector<float> tileDepths(tileIds.size());
+    for (int ty = 0; ty < height; ty += tileSize) {
+        for (int tx = 0; tx < width; tx += tileSize) {
+            TileTarget tile{r.ids.data(),
+                            r.depths.data(),
+                            std::size_t(width),
+                            tx,
+                            ty,
+                            std::min(width, tx + tileSize),
+                            std::min(height, ty + tileSize)};
+            if (local) {
+                tile.stride = std::size_t(tile.x1 - tile.x0);
+                tile.originX = tile.x0;
+                tile.originY = tile.y0;
+                tile.id = tileIds.data();
+                tile.depth = tileDepths.data();
+                std::fill(tileIds.begin(), tileIds.end(), VisibilityBuffer::kNone);
+                std::fill(tileDepths.begin(), tileDepths.end(),
+                          std::numeric_limits<float>::infinity());
+            }
+            for (std::uint32_t t = 0; t < sequence.size(); ++t) {
+                if (classes != nullptr) {
+                    classify(sequence[t].snapped, tile, *classes);
+                }
+                r.covered.push_back(
+                    kernel(sequence[t].snapped, sequence[t].projected.invZ, t, tile, r.counts));
+            }
+            if (local) {
+                for (int j = tile.y0; j < tile.y1; ++j) {
+                    for (int i = tile.x0; i < tile.x1; ++i) {
+                        const std::size_t from = tile.rowStart(j) + std::size_t(i - tile.x0);
+                        r.ids[std::size_t(j) * std::size_t(width) + std::size_t(i)] = tileIds[from];
+                        r.depths[std::size_t(j) * std::size_t(width) + std::size_t(i)] =
+                            tileDepths[from];
+                    }
+                }
+            }
+        }
+    }
+    return r;
+}
+
+void expectSame(const Result& expected, const Result& actual, const std::string& what) {
+    ASSERT_EQ(expected.ids.size(), actual.ids.size());
+    std::size_t idDiffs = 0, depthDiffs = 0;
+    for (std::size_t i = 0; i < expected.ids.size(); ++i) {
+        idDiffs += expected.ids[i] != actual.ids[i];
+        depthDiffs += std::memcmp(&expected.depths[i], &actual.depths[i], sizeof(float)) != 0;
+    }
+    EXPECT_EQ(idDiffs, 0u) << what;
+    EXPECT_EQ(depthDiffs, 0u) << what;
+    EXPECT_EQ(expected.counts.tested, actual.counts.tested) << what;
+    EXPECT_EQ(expected.counts.written, actual.counts.written) << what;
+    EXPECT_TRUE(expected.covered == actual.covered) << what;
+}
+
+bool fastKernel(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+                const TileTarget& tile, KernelCounts& counts) {
+    return drawTriangleFast(s, invZ, t, tile, counts, true);
+}
+
+TEST(HsrZBufferStamp, StampKernelAndDispatchEqualTheScalarKernel) {
+    const int width = 150, height = 110;
+    ClassCounts classes;
+    int runs = 0;
+    std::uint64_t hidden = 0, tested = 0, behindEye = 0;
+    for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+        const std::vector<Drawn> sequence = makeSequence(seed, 3000, width, height);
+        for (int tileSize : {8, 16, 64}) {
+            for (bool local : {true, false}) {
+                if (!local && tileSize != 64) {
+                    continue; // the two-phase path's tiles are the bins' 64
+                }
+                const std::string what = "seed " + std::to_string(seed) + ", tile " +
+                                         std::to_string(tileSize) + (local ? " local" : " whole");
+                const Result reference = drawTiles(sequence, width, height, tileSize, local,
+                                                   drawTriangleScalar, &classes);
+                expectSame(
+                    reference,
+                    drawTiles(sequence, width, height, tileSize, local, drawTriangleStamp, nullptr),
+                    what + ", stamp");
+                expectSame(reference,
+                           drawTiles(sequence, width, height, tileSize, local, fastKernel, nullptr),
+                           what + ", dispatch");
+                hidden += reference.counts.tested - reference.counts.written;
+                tested += reference.counts.tested;
+                ++runs;
+            }
+        }
+        for (const Drawn& d : sequence) {
+            behindEye += d.projected.invZ.c <= 0 ? 1 : 0;
+        }
+    }
+    EXPECT_EQ(runs, 16);
+    // Every class the kernel has (per triangle and tile it meets), many times.
+    EXPECT_GT(classes.four, 40000u);
+    EXPECT_GT(classes.eight, 20000u);
+    EXPECT_GT(classes.sixteen, 7000u);
+    EXPECT_GT(classes.tallStamps, 35000u);
+    EXPECT_GT(classes.wide, 2500u);
+    EXPECT_GT(classes.notExact, 3000u);
+    EXPECT_GT(tested, 1000000u);
+    EXPECT_GT(hidden, 600000u); // failed depth tests: ties (twins, levels) and occlusion
+    EXPECT_GT(behindEye, 300u);
+}
+
+// Triangles at the exactness bound: narrow boxes of triangles 63 and 64 pixels tall, whose
+// edge values at the box's far corner are the largest the 32-bit lanes hold, drawn one at a
+// time into a whole-image buffer, every coverage against the scalar kernel.
+TEST(HsrZBufferStamp, StampKernelIsExactAtItsBound) {
+    const int width = 40, height = 140;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(0, 1);
+    int cases = 0, stamped = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const double tall = trial % 2 == 0 ? 63.9 : 64.0;
+        const double x = 4 + 30 * unit(rng), y = 2 + 60 * unit(rng);
+        ProjectedTriangle p{};
+        p.raster[0] = Vec3d(x, y, 1);
+        p.raster[1] = Vec3d(x + 3.9 * unit(rng), y + tall, 1);
+        p.raster[2] = Vec3d(x - 3.9 * unit(rng), y + tall * unit(rng), 1);
+        p.invZ = {1e-3, 2e-3, 0.25};
+        SnappedTriangle s;
+        if (!snapTriangle(p, width, height, s)) {
+            continue;
+        }
+        const TileTarget dummy{nullptr, nullptr, 0, 0, 0, width, height};
+        ClassCounts c;
+        classify(s, dummy, c);
+        stamped += c.four + c.eight;
+        Result results[2];
+        Kernel kernels[2] = {drawTriangleScalar, drawTriangleStamp};
+        for (int k = 0; k < 2; ++k) {
+            results[k].ids.assign(std::size_t(width * height), VisibilityBuffer::kNone);
+            results[k].depths.assign(results[k].ids.size(), std::numeric_limits<float>::infinity());
+            const TileTarget tile{results[k].ids.data(),
+                                  results[k].depths.data(),
+                                  std::size_t(width),
+                                  0,
+                                  0,
+                                  width,
+                                  height};
+            results[k].covered.push_back(kernels[k](s, p.invZ, 3, tile, results[k].counts));
+        }
+        expectSame(results[0], results[1], "trial " + std::to_string(trial));
+        ASSERT_GT(results[0].counts.tested, 0u);
+        ++cases;
+    }
+    EXPECT_GT(cases, 390);
+    EXPECT_GT(stamped, 150);
+}
+
+#else
+
+TEST(HsrZBufferStamp, StampKernelAndDispatchEqualTheScalarKernel) {
+    GTEST_SKIP() << "built without AVX-512: no stamp kernel";
+}
+
+#endif
+
+} // namespace
+} // namespace sightline
