@@ -25,7 +25,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdlib>
+#include <climits>
+#include <cstdint>
 
 namespace sightline {
 
@@ -44,34 +45,56 @@ constexpr int kMaxStampWidth = 16, kMaxStampHeight = 64;
 
 // The three edge functions at the box's first centre (x0, y0) and their per-pixel steps.
 struct StampEdges {
-    std::int32_t first[3]; // E at (x0, y0)
-    std::int32_t a[3], b[3];
+    std::int32_t first[4]; // E at (x0, y0); lane 3 unused
+    std::int32_t a[4], b[4];
 };
 
-// edgesOf's functions, relative to the box's first centre; false when a value in the box
-// might not fit 32 bits (see the file comment).
+// edgesOf's functions, relative to the box's first centre, the three edges in lanes 0–2;
+// false when a value in the box might not fit 32 bits (see the file comment) or a coordinate
+// is 2^30 or more from 0 (32-bit differences would not be exact; snapTriangle's never are).
 bool stampEdges(const SnappedTriangle& s, int x0, int y0, StampEdges& out) {
-    const std::int64_t x[3] = {s.x[0], s.x[1], s.x[2]};
-    const std::int64_t y[3] = {s.y[0], s.y[1], s.y[2]};
-    const std::int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-    const std::int64_t sign = area > 0 ? 1 : -1;
-    const std::int64_t px = TriangleCoverage::centre(x0), py = TriangleCoverage::centre(y0);
-    bool fits = true;
-    for (int k = 0; k < 3; ++k) {
-        const int n = (k + 1) % 3;
-        const std::int64_t dx = x[n] - x[k], dy = y[n] - y[k];
-        const std::int64_t a = -sign * dy, b = sign * dx;
-        // The top-left rule as in edgesOf: E ≥ 0 on a left or top edge, E ≥ 1 elsewhere.
-        const std::int64_t bias = (a > 0 || (a == 0 && b > 0)) ? 0 : 1;
-        // E(p) = a·(px − xk) + b·(py − yk) − bias: edgesOf's a·px + b·py + c.
-        const std::int64_t first = a * (px - x[k]) + b * (py - y[k]) - bias;
-        fits = fits && std::abs(a) < kMaxCoefficient && std::abs(b) < kMaxCoefficient &&
-               std::abs(first) < kMaxFirstValue;
-        out.first[k] = std::int32_t(first);
-        out.a[k] = std::int32_t(a);
-        out.b[k] = std::int32_t(b);
-    }
-    return fits;
+    constexpr __mmask8 kEdges = 0x7;
+    // Lanes x0 x1 x2 (y0) and y0 y1 y2 (box x0): SnappedTriangle's fields in order.
+    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s.x));
+    const __m128i y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s.y));
+    const __m128i half = _mm_set1_epi32(1 << 30);
+    const __mmask8 inRange =
+        _mm_mask_cmplt_epu32_mask(kEdges, _mm_add_epi32(x, half), _mm_set1_epi32(INT32_MIN)) &
+        _mm_mask_cmplt_epu32_mask(kEdges, _mm_add_epi32(y, half), _mm_set1_epi32(INT32_MIN));
+    // Edge k runs from vertex k to vertex k + 1 (mod 3).
+    const __m128i dx = _mm_sub_epi32(_mm_shuffle_epi32(x, _MM_SHUFFLE(3, 0, 2, 1)), x);
+    const __m128i dy = _mm_sub_epi32(_mm_shuffle_epi32(y, _MM_SHUFFLE(3, 0, 2, 1)), y);
+    const std::int64_t area = (std::int64_t(s.x[1]) - s.x[0]) * (std::int64_t(s.y[2]) - s.y[0]) -
+                              (std::int64_t(s.y[1]) - s.y[0]) * (std::int64_t(s.x[2]) - s.x[0]);
+    // a = −sign·dy, b = sign·dx with sign = 1 for area > 0, else −1 (E > 0 inside for either
+    // winding), as edgesOf: negated by (v ^ m) − m with m all ones.
+    const __m128i m = _mm_set1_epi32(area > 0 ? -1 : 0), notM = _mm_set1_epi32(area > 0 ? 0 : -1);
+    const __m128i a = _mm_sub_epi32(_mm_xor_si128(dy, m), m);
+    const __m128i b = _mm_sub_epi32(_mm_xor_si128(dx, notM), notM);
+    const __m128i zero = _mm_setzero_si128();
+    const __mmask8 small =
+        _mm_mask_cmplt_epu32_mask(kEdges, _mm_or_si128(_mm_abs_epi32(a), _mm_abs_epi32(b)),
+                                  _mm_set1_epi32(std::int32_t(kMaxCoefficient)));
+    // The top-left rule as in edgesOf: E ≥ 0 on a left or top edge (a > 0, or a = 0 and
+    // b > 0), E ≥ 1 elsewhere.
+    const __mmask8 topLeft = _mm_cmpgt_epi32_mask(a, zero) |
+                             (_mm_cmpeq_epi32_mask(a, zero) & _mm_cmpgt_epi32_mask(b, zero));
+    const __m256i bias = _mm256_maskz_set1_epi64(__mmask8(~topLeft), 1);
+    // E(p) = a·(px − xk) + b·(py − yk) − bias (edgesOf's a·px + b·py + c) in 64 bits.
+    const __m128i toX =
+        _mm_sub_epi32(_mm_set1_epi32(std::int32_t(TriangleCoverage::centre(x0))), x);
+    const __m128i toY =
+        _mm_sub_epi32(_mm_set1_epi32(std::int32_t(TriangleCoverage::centre(y0))), y);
+    const __m256i first = _mm256_sub_epi64(
+        _mm256_add_epi64(_mm256_mul_epi32(_mm256_cvtepi32_epi64(a), _mm256_cvtepi32_epi64(toX)),
+                         _mm256_mul_epi32(_mm256_cvtepi32_epi64(b), _mm256_cvtepi32_epi64(toY))),
+        bias);
+    const __mmask8 firstFits = _mm256_mask_cmplt_epu64_mask(kEdges, _mm256_abs_epi64(first),
+                                                            _mm256_set1_epi64x(kMaxFirstValue));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out.first), _mm256_cvtepi64_epi32(first));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out.a), a);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out.b), b);
+    return (inRange & small & firstFits) == kEdges;
 }
 
 // The held values of the stamp's lanes in `mask` (others 0), row r of the stamp at
