@@ -184,9 +184,6 @@ bool drawStamps(const StampEdges& e, const InverseDepthPlane& invZ, std::uint32_
         for (int k = 0; k < 3; ++k) {
             edge[k] = _mm512_add_epi32(edge[k], step[k]);
         }
-        if (covered == 0) {
-            continue;
-        }
         tested += unsigned(std::popcount(unsigned(covered)));
         // 1/z = a·x + b·y + c at the centres, as the notes path evaluates it.
         const __m512d y = _mm512_set1_pd(j + 0.5);
