@@ -68,7 +68,10 @@ bool stampEdges(const SnappedTriangle& s, int x0, int y0, StampEdges& out) {
                               (std::int64_t(s.y[1]) - s.y[0]) * (std::int64_t(s.x[2]) - s.x[0]);
     // a = −sign·dy, b = sign·dx with sign = 1 for area > 0, else −1 (E > 0 inside for either
     // winding), as edgesOf: negated by (v ^ m) − m with m all ones.
-    const __m128i m = _mm_set1_epi32(area > 0 ? -1 : 0), notM = _mm_set1_epi32(area > 0 ? 0 : -1);
+    // (Arithmetic, not a choice of constants: g++ made that a branch, which a soup's random
+    // windings mispredict half the time.)
+    const std::int32_t negate = -std::int32_t(area > 0);
+    const __m128i m = _mm_set1_epi32(negate), notM = _mm_set1_epi32(~negate);
     const __m128i a = _mm_sub_epi32(_mm_xor_si128(dy, m), m);
     const __m128i b = _mm_sub_epi32(_mm_xor_si128(dx, notM), notM);
     const __m128i zero = _mm_setzero_si128();

@@ -41,12 +41,13 @@ double onLattice(double v, int lattice) {
 }
 
 // A sequence of `count` triangles over width × height: sizes from under a pixel to 90 pixels,
-// slivers up to 80 pixels long, every sixth an exact twin of the one before.
+// slivers up to 80 pixels long, huge ones up to 600 pixels (their pieces in small tiles are
+// narrow boxes whose edge values exceed 32 bits), every sixth an exact twin of the one before.
 std::vector<Drawn> makeSequence(std::uint32_t seed, int count, int width, int height) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> cx(-3, width + 3), cy(-3, height + 3), unit(0, 1),
         centred(-0.5, 0.5);
-    std::uniform_int_distribution<int> pick(0, 11);
+    std::uniform_int_distribution<int> pick(0, 12);
     std::vector<Drawn> out;
     ProjectedTriangle last{};
     for (int i = 0; out.size() < std::size_t(count); ++i) {
@@ -69,6 +70,8 @@ std::vector<Drawn> makeSequence(std::uint32_t seed, int count, int width, int he
             } else if (kind == 8) {
                 sx = 0.5 + 3 * unit(rng); // tall slivers, both sides of 64 pixels
                 sy = 40 + 40 * unit(rng);
+            } else if (kind == 12) {
+                sx = sy = 150 + 450 * unit(rng); // huge: 32-bit edge values would overflow
             } else if (kind == 9) {
                 sx = 30 + 50 * unit(rng); // flat slivers
                 sy = 0.5 + 2 * unit(rng);
