@@ -260,50 +260,56 @@ TEST(HsrZBufferStamp, StampKernelAndDispatchEqualTheScalarKernel) {
     EXPECT_GT(behindEye, 300u);
 }
 
-// Triangles at the exactness bound: narrow boxes of triangles 63 and 64 pixels tall, whose
-// edge values at the box's far corner are the largest the 32-bit lanes hold, drawn one at a
-// time into a whole-image buffer, every coverage against the scalar kernel.
+// Triangles at the exactness bound: narrow boxes of triangles 63.9 pixels tall (stamped; their
+// edge values at the box's far corner are the largest the 32-bit lanes hold) and 64 pixels tall
+// (handed to the row kernel), and steep slivers 6000 pixels tall with vertices far outside the
+// image, whose narrow boxes in a tile have edge values past 2^31 (the row kernel's too): each
+// drawn alone in tiles of 32 of a whole-image buffer, against the scalar kernel.
 TEST(HsrZBufferStamp, StampKernelIsExactAtItsBound) {
     const int width = 40, height = 140;
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> unit(0, 1);
-    int cases = 0, stamped = 0;
-    for (int trial = 0; trial < 400; ++trial) {
-        const double tall = trial % 2 == 0 ? 63.9 : 64.0;
-        const double x = 4 + 30 * unit(rng), y = 2 + 60 * unit(rng);
+    int cases[3] = {0, 0, 0};
+    std::uint64_t tested[3] = {0, 0, 0};
+    std::uint64_t stamped = 0, notExact = 0;
+    for (int trial = 0; trial < 600; ++trial) {
+        const int kind = trial % 3;
+        const double x = 4 + 22 * unit(rng), y = 2 + 60 * unit(rng);
         ProjectedTriangle p{};
-        p.raster[0] = Vec3d(x, y, 1);
-        p.raster[1] = Vec3d(x + 3.9 * unit(rng), y + tall, 1);
-        p.raster[2] = Vec3d(x - 3.9 * unit(rng), y + tall * unit(rng), 1);
+        if (kind < 2) {
+            const double tall = kind == 0 ? 63.9 : 64.0;
+            p.raster[0] = Vec3d(x, y, 1);
+            p.raster[1] = Vec3d(x + 3.9 * unit(rng), y + tall, 1);
+            p.raster[2] = Vec3d(x - 3.9 * unit(rng), y + tall * unit(rng), 1);
+        } else {
+            const double wide = 6 + 8 * unit(rng);
+            p.raster[0] = Vec3d(x, -3000, 1);
+            p.raster[1] = Vec3d(x + wide, 3000, 1);
+            p.raster[2] = Vec3d(x + wide * unit(rng), y, 1);
+        }
         p.invZ = {1e-3, 2e-3, 0.25};
         SnappedTriangle s;
         if (!snapTriangle(p, width, height, s)) {
             continue;
         }
-        const TileTarget dummy{nullptr, nullptr, 0, 0, 0, width, height};
+        const std::vector<Drawn> one = {{p, s}};
         ClassCounts c;
-        classify(s, dummy, c);
-        stamped += c.four + c.eight;
-        Result results[2];
-        Kernel kernels[2] = {drawTriangleScalar, drawTriangleStamp};
-        for (int k = 0; k < 2; ++k) {
-            results[k].ids.assign(std::size_t(width * height), VisibilityBuffer::kNone);
-            results[k].depths.assign(results[k].ids.size(), std::numeric_limits<float>::infinity());
-            const TileTarget tile{results[k].ids.data(),
-                                  results[k].depths.data(),
-                                  std::size_t(width),
-                                  0,
-                                  0,
-                                  width,
-                                  height};
-            results[k].covered.push_back(kernels[k](s, p.invZ, 3, tile, results[k].counts));
-        }
-        expectSame(results[0], results[1], "trial " + std::to_string(trial));
-        ASSERT_GT(results[0].counts.tested, 0u);
-        ++cases;
+        const Result reference = drawTiles(one, width, height, 32, false, drawTriangleScalar, &c);
+        expectSame(reference, drawTiles(one, width, height, 32, false, drawTriangleStamp, nullptr),
+                   "trial " + std::to_string(trial));
+        tested[kind] += reference.counts.tested;
+        stamped += kind == 0 ? c.four + c.eight : 0;
+        notExact += kind != 0 ? c.notExact : 0;
+        ++cases[kind];
     }
-    EXPECT_GT(cases, 390);
-    EXPECT_GT(stamped, 150);
+    EXPECT_GT(cases[0], 190);
+    EXPECT_GT(cases[1], 190);
+    EXPECT_GT(cases[2], 190);
+    EXPECT_GT(tested[0], 10000u);
+    EXPECT_GT(tested[1], 10000u);
+    EXPECT_GT(tested[2], 40000u);
+    EXPECT_GT(stamped, 400u);   // tile pieces of the 63.9-pixel triangles, stamped
+    EXPECT_GT(notExact, 1200u); // of the others, to the row kernel
 }
 
 #else
