@@ -6,9 +6,10 @@
 //     the bins of the screen tiles its candidate box meets (hsr/TileBins.h: a counting sort in
 //     parallel over consecutive ranges of triangles);
 //  2. "visibility": the tiles in parallel; each clears its part of the buffer (#32 steps 1–2)
-//     and draws its bin's triangles in drawing order (step 3), eight pixels at a time with
-//     AVX-512 or AVX2 (hsr/ZBufferFastKernel.h), so a pixel sees the triangles in the notes
-//     path's order and keeps the first at the nearest depth, as there;
+//     and draws its bin's triangles in drawing order (step 3), small boxes 16 pixels at a time
+//     with AVX-512, others eight pixels of a row at a time with AVX-512 or AVX2
+//     (hsr/ZBufferFastKernel.h), so a pixel sees the triangles in the notes path's order and
+//     keeps the first at the nearest depth, as there;
 //  3. the shared ShadingPass.
 // Fused (the benchmark's case: Gouraud without shadows or transparency, ShadingPass::
 // shadesTiles), steps 2 and 3 run per tile in one task: the tile draws into a visibility buffer

@@ -1,8 +1,9 @@
 // The inner loop of the fast Z-buffer (hsr/ZBufferFast.h): one triangle drawn into one tile of
 // the visibility buffer, #32 step 3 restricted to the tile. Every kernel gives the same result
-// bit for bit: a scalar one (64-bit integer edge functions, as hsr/Coverage.h) and, where the
-// build targets AVX-512 (or else AVX2 with FMA), a SIMD row kernel, eight pixels of a row at
-// a time.
+// bit for bit: a scalar one (64-bit integer edge functions, as hsr/Coverage.h), where the
+// build targets AVX-512 (or else AVX2 with FMA) a SIMD row kernel, eight pixels of a row at a
+// time, and with AVX-512 a stamp kernel drawing boxes up to 16 pixels wide whole, 16 pixels a
+// step in 32-bit integer lanes (hsr/ZBufferFastStamp512.cpp, which says why that is exact).
 //
 // Why the row kernel is exact: the edge functions a·px + b·py + c have integer coefficients on
 // the 1/256-pixel grid with |a|, |b| < 2^24 and |px|, |py|, |c| < 2^47 for images up to 2^16
