@@ -39,6 +39,7 @@ bool cornerLanesAvailable() {
 }
 
 using lanes::dot16;
+using lanes::localTerm16;
 using lanes::minusInDouble;
 using lanes::negate16;
 using lanes::normalize16;
@@ -77,8 +78,6 @@ std::uint32_t lightCorners(CornerBatch& batch, const ShadingMaterial& m,
         rgb[c] = _mm512_set1_ps(ambient[c]);
     }
     const __m512 zero = _mm512_setzero_ps();
-    const __m512 kd = _mm512_set1_ps(m.kd), ks = _mm512_set1_ps(m.ks);
-    const __m512 specularZero = _mm512_set1_ps(m.specularZero);
     for (const ShadingLight& light : shading.lights()) {
         __m512 toLight[3];
         for (int c = 0; c < 3; ++c) {
@@ -92,37 +91,8 @@ std::uint32_t lightCorners(CornerBatch& batch, const ShadingMaterial& m,
         if (kept == 0) {
             continue;
         }
-        const __m512 kdCos = _mm512_mul_ps(kd, cosTheta);
         __m512 local[3];
-        for (int c = 0; c < 3; ++c) {
-            local[c] = _mm512_mul_ps(kdCos, _mm512_set1_ps(m.color[c]));
-        }
-        if (m.ks > 0.0f) {
-            // #40: R = 2(n·L)n − L, then (R·V)^shininess where R·V > 0.
-            const __m512 twoCos = _mm512_mul_ps(_mm512_set1_ps(2.0f), cosTheta);
-            __m512 r[3];
-            for (int c = 0; c < 3; ++c) {
-                r[c] = _mm512_fmsub_ps(twoCos, normal[c], toLight[c]);
-            }
-            const __m512 cosAlpha = dot16(r, view);
-            const __mmask16 specular = kept & _mm512_cmp_ps_mask(cosAlpha, zero, _CMP_GT_OQ);
-            // libm's powf per lane, only above specularZero (+0 below: localTerm's shortcut).
-            alignas(64) float power[CornerBatch::kLanes];
-            _mm512_store_ps(power, cosAlpha);
-            const __mmask16 powered =
-                specular & _mm512_cmp_ps_mask(cosAlpha, specularZero, _CMP_GT_OQ);
-            for (std::uint32_t left = powered; left != 0; left &= left - 1) {
-                const int lane = __builtin_ctz(left);
-                power[lane] = std::pow(power[lane], m.shininess);
-            }
-            // ks·power rounded, then added (g++ does not fuse this one: its product has three
-            // uses).
-            const __m512 term =
-                _mm512_mul_ps(ks, _mm512_mask_mov_ps(zero, powered, _mm512_load_ps(power)));
-            for (int c = 0; c < 3; ++c) {
-                local[c] = _mm512_mask_add_ps(local[c], specular, local[c], term);
-            }
-        }
+        localTerm16(m, cosTheta, normal, toLight, view, kept, local);
         for (int c = 0; c < 3; ++c) {
             rgb[c] = _mm512_mask_mov_ps(
                 rgb[c], kept, _mm512_fmadd_ps(_mm512_set1_ps(light.color[c]), local[c], rgb[c]));

@@ -5,6 +5,10 @@
 #pragma once
 
 #include "core/math/Math.h"
+#include "core/shading/Shading.h"
+
+#include <cmath>
+#include <cstdint>
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -46,6 +50,47 @@ inline __m512 minusInDouble(const float* p, double e) {
                         _mm512_maskz_cvtpd_ps(__mmask8(0xFF), _mm512_sub_pd(d, eye)));
     }
     return _mm512_load_ps(out);
+}
+
+// localTerm's value for one light (#37's diffuse kd·(n·L)·C, #40's specular ks·(R·V)^shininess
+// with R = 2(n·L)n − L where R·V > 0) in 16 lanes, for the unit shading normal `normal`,
+// cosTheta = normal·toLight, the unit `toLight` and `view`; the specular term only in the lanes
+// of `specularMask` (the lanes that keep the light), libm's powf per lane only above the
+// material's specularZero (+0 below: localTerm's shortcut). Lanes outside the mask hold the
+// diffuse term alone.
+inline void localTerm16(const ShadingMaterial& m, __m512 cosTheta, const __m512 (&normal)[3],
+                        const __m512 (&toLight)[3], const __m512 (&view)[3], __mmask16 specularMask,
+                        __m512 (&local)[3]) {
+    const __m512 kdCos = _mm512_mul_ps(_mm512_set1_ps(m.kd), cosTheta);
+    for (int c = 0; c < 3; ++c) {
+        local[c] = _mm512_mul_ps(kdCos, _mm512_set1_ps(m.color[c]));
+    }
+    if (!(m.ks > 0.0f)) {
+        return;
+    }
+    const __m512 zero = _mm512_setzero_ps();
+    const __m512 twoCos = _mm512_mul_ps(_mm512_set1_ps(2.0f), cosTheta);
+    __m512 r[3];
+    for (int c = 0; c < 3; ++c) {
+        r[c] = _mm512_fmsub_ps(twoCos, normal[c], toLight[c]);
+    }
+    const __m512 cosAlpha = dot16(r, view);
+    const __mmask16 specular = specularMask & _mm512_cmp_ps_mask(cosAlpha, zero, _CMP_GT_OQ);
+    alignas(64) float power[16];
+    _mm512_store_ps(power, cosAlpha);
+    const __mmask16 powered =
+        specular & _mm512_cmp_ps_mask(cosAlpha, _mm512_set1_ps(m.specularZero), _CMP_GT_OQ);
+    for (std::uint32_t left = powered; left != 0; left &= left - 1) {
+        const int lane = __builtin_ctz(left);
+        power[lane] = std::pow(power[lane], m.shininess);
+    }
+    // ks·power rounded, then added (g++ does not fuse this one in localTerm: its product has
+    // three uses).
+    const __m512 term = _mm512_mul_ps(_mm512_set1_ps(m.ks),
+                                      _mm512_mask_mov_ps(zero, powered, _mm512_load_ps(power)));
+    for (int c = 0; c < 3; ++c) {
+        local[c] = _mm512_mask_add_ps(local[c], specular, local[c], term);
+    }
 }
 
 } // namespace sightline::lanes

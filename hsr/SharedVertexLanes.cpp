@@ -21,8 +21,6 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
     const ShadingMaterial& m = shading.materials()[std::size_t(m_material[begin])];
     const Vec3f ambient = ambientTerm(shading.ambient(), m, m.color);
     const __m512 zero = _mm512_setzero_ps();
-    const __m512 kd = _mm512_set1_ps(m.kd), ks = _mm512_set1_ps(m.ks);
-    const __m512 specularZero = _mm512_set1_ps(m.specularZero);
     const __mmask16 all = 0xFFFF;
     // The lanes' results, per lane column, before they go into the records.
     alignas(64) float dirOut[3][kLanes], sumOut[2][3][kLanes];
@@ -78,38 +76,8 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
                 normal[c] = _mm512_mask_mov_ps(away[c], up, unit[c]);
             }
             const __m512 cosTheta = _mm512_mask_mov_ps(cosDown, up, cosUp);
-            const __m512 kdCos = _mm512_mul_ps(kd, cosTheta);
             __m512 local[3];
-            for (int c = 0; c < 3; ++c) {
-                local[c] = _mm512_mul_ps(kdCos, _mm512_set1_ps(m.color[c]));
-            }
-            if (m.ks > 0.0f) {
-                // #40: R = 2(n·L)n − L, then (R·V)^shininess where R·V > 0.
-                const __m512 twoCos = _mm512_mul_ps(_mm512_set1_ps(2.0f), cosTheta);
-                __m512 r[3];
-                for (int c = 0; c < 3; ++c) {
-                    r[c] = _mm512_fmsub_ps(twoCos, normal[c], toLight[c]);
-                }
-                const __m512 cosAlpha = dot16(r, view);
-                const __mmask16 specular =
-                    any & valid & _mm512_cmp_ps_mask(cosAlpha, zero, _CMP_GT_OQ);
-                // libm's powf per lane, only above specularZero (+0 below: localTerm's
-                // shortcut).
-                alignas(64) float power[kLanes];
-                _mm512_store_ps(power, cosAlpha);
-                const __mmask16 powered =
-                    specular & _mm512_cmp_ps_mask(cosAlpha, specularZero, _CMP_GT_OQ);
-                for (std::uint32_t left = powered; left != 0; left &= left - 1) {
-                    const int lane = __builtin_ctz(left);
-                    power[lane] = std::pow(power[lane], m.shininess);
-                }
-                // ks·power rounded, then added (as g++ compiles localTerm).
-                const __m512 term =
-                    _mm512_mul_ps(ks, _mm512_mask_mov_ps(zero, powered, _mm512_load_ps(power)));
-                for (int c = 0; c < 3; ++c) {
-                    local[c] = _mm512_mask_add_ps(local[c], specular, local[c], term);
-                }
-            }
+            localTerm16(m, cosTheta, normal, toLight, view, any & valid, local);
             for (int c = 0; c < 3; ++c) {
                 _mm512_store_ps(localOut[l][c], local[c]);
                 const __m512 il = _mm512_set1_ps(lights[l].color[c]);
