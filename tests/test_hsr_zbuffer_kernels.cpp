@@ -13,6 +13,7 @@
 #include "hsr/Coverage.h"
 #include "hsr/VisibilityBuffer.h"
 #include "hsr/ZBufferFastKernel.h"
+#include "tests/KernelResult.h"
 
 #include <gtest/gtest.h>
 
@@ -101,12 +102,7 @@ std::vector<Drawn> makeSequence(std::uint32_t seed, int count, int width, int he
     return out;
 }
 
-struct Result {
-    std::vector<std::uint32_t> ids;
-    std::vector<float> depths;
-    KernelCounts counts;
-    std::vector<std::uint8_t> covered; // per triangle and tile, in call order
-};
+using Result = test::KernelResult;
 
 Result drawAll(const std::vector<Drawn>& sequence, int width, int height, int tileSize,
                const Kernel& kernel) {
@@ -132,17 +128,7 @@ Result drawAll(const std::vector<Drawn>& sequence, int width, int height, int ti
 }
 
 void expectSame(const Result& expected, const Result& actual, const std::string& what) {
-    ASSERT_EQ(expected.ids.size(), actual.ids.size());
-    std::size_t idDiffs = 0, depthDiffs = 0;
-    for (std::size_t i = 0; i < expected.ids.size(); ++i) {
-        idDiffs += expected.ids[i] != actual.ids[i];
-        depthDiffs += std::memcmp(&expected.depths[i], &actual.depths[i], sizeof(float)) != 0;
-    }
-    EXPECT_EQ(idDiffs, 0u) << what;
-    EXPECT_EQ(depthDiffs, 0u) << what;
-    EXPECT_EQ(expected.counts.tested, actual.counts.tested) << what;
-    EXPECT_EQ(expected.counts.written, actual.counts.written) << what;
-    EXPECT_TRUE(expected.covered == actual.covered) << what;
+    test::expectSameKernelResult(expected, actual, what);
 }
 
 // The SIMD kernels this build has, by name.

@@ -14,6 +14,7 @@
 // the snapping covers); a few depth levels so many depth tests tie.
 #include "hsr/VisibilityBuffer.h"
 #include "hsr/ZBufferFastKernel.h"
+#include "tests/KernelResult.h"
 
 #include <gtest/gtest.h>
 
@@ -138,12 +139,7 @@ void classify(const SnappedTriangle& s, const TileTarget& tile, ClassCounts& c) 
 using Kernel = bool (*)(const SnappedTriangle&, const InverseDepthPlane&, std::uint32_t,
                         const TileTarget&, KernelCounts&);
 
-struct Result {
-    std::vector<std::uint32_t> ids;
-    std::vector<float> depths;
-    KernelCounts counts;
-    std::vector<std::uint8_t> covered;
-};
+using Result = test::KernelResult;
 
 // Every tile of the image drawn with `kernel`: with `local`, into one tile-sized buffer with
 // the tile's origin, cleared per tile and copied out afterwards (the fused path); else into
@@ -197,17 +193,7 @@ Result drawTiles(const std::vector<Drawn>& sequence, int width, int height, int 
 }
 
 void expectSame(const Result& expected, const Result& actual, const std::string& what) {
-    ASSERT_EQ(expected.ids.size(), actual.ids.size());
-    std::size_t idDiffs = 0, depthDiffs = 0;
-    for (std::size_t i = 0; i < expected.ids.size(); ++i) {
-        idDiffs += expected.ids[i] != actual.ids[i];
-        depthDiffs += std::memcmp(&expected.depths[i], &actual.depths[i], sizeof(float)) != 0;
-    }
-    EXPECT_EQ(idDiffs, 0u) << what;
-    EXPECT_EQ(depthDiffs, 0u) << what;
-    EXPECT_EQ(expected.counts.tested, actual.counts.tested) << what;
-    EXPECT_EQ(expected.counts.written, actual.counts.written) << what;
-    EXPECT_TRUE(expected.covered == actual.covered) << what;
+    test::expectSameKernelResult(expected, actual, what);
 }
 
 bool fastKernel(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
