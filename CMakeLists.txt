@@ -34,11 +34,7 @@ if(SIGHTLINE_PACKET_AVX2)
   target_compile_definitions(sightline_options INTERFACE SIGHTLINE_PACKET_AVX2)
 endif()
 if(SIGHTLINE_SANITIZE)
-  # Optimised (-O2) while the build type stays Debug (assertions, -g): tests hold the AVX-512
-  # lanes, with their explicit fused multiply-adds, to the scalar code bit for bit as g++
-  # compiles it optimised, contracting a·b + c into fused multiply-adds; at -O0 g++ contracts
-  # nothing, and those comparisons fail with no memory or UB error involved.
-  target_compile_options(sightline_options INTERFACE -O2 -fsanitize=address,undefined
+  target_compile_options(sightline_options INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(sightline_options INTERFACE -fsanitize=address,undefined)
 endif()
