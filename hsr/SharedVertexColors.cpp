@@ -268,15 +268,17 @@ inline void SharedVertexColors::colorOf(std::uint32_t v, const Vec3f& unitFace,
     std::uint32_t kept;
     std::memcpy(&kept, r + kKept, sizeof kept);
     kept = kept >> (16 * side) & 0xFFFF;
-    // localTerm's second test, in its form, for the lights the side keeps.
+    // localTerm's second test, in its form, for the lights the side keeps: taken for every
+    // light and masked, without a branch per light (which lights a side keeps varies from
+    // vertex to vertex, and mispredicted).
     std::uint32_t pass = 0;
-    for (std::uint32_t left = kept; left != 0; left &= left - 1) {
-        const int l = __builtin_ctz(left);
-        const float* toLight = r + kToLight + 3 * std::size_t(l);
-        if (!(glm::dot(geometric, Vec3f(toLight[0], toLight[1], toLight[2])) <= 0.0f)) {
-            pass |= std::uint32_t(1) << l;
-        }
+    for (std::size_t l = 0; l < m_lights; ++l) {
+        const float* toLight = r + kToLight + 3 * l;
+        const bool passes =
+            !(glm::dot(geometric, Vec3f(toLight[0], toLight[1], toLight[2])) <= 0.0f);
+        pass |= std::uint32_t(passes) << l;
     }
+    pass &= kept;
     if (pass == kept) {
         // Every kept light passes: the record's sum is this corner's, add for add.
         std::memcpy(&color, r + kSum + 3 * side, sizeof color);
