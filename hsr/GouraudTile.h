@@ -16,7 +16,61 @@
 #include <span>
 #include <vector>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace sightline {
+
+// ShadingPass::shadeTile's step 2, one entry at a time: each flagged (≠ 0) slot[k] of the
+// `entries` bin positions becomes its record slot (0, 1, … in increasing k) and that slot's
+// scene triangle scene[slot] = sources[list[k]]; the unflagged stay 0. Returns the number of
+// slots. The reference numberShown must equal.
+inline int numberShownScalar(std::uint32_t* slot, std::size_t entries, const std::uint32_t* list,
+                             const std::uint32_t* sources, std::uint32_t* scene) {
+    int count = 0;
+    for (std::size_t k = 0; k < entries; ++k) {
+        if (slot[k] != 0) {
+            slot[k] = std::uint32_t(count);
+            scene[std::size_t(count)] = sources[list[k]];
+            ++count;
+        }
+    }
+    return count;
+}
+
+// The same, 16 entries at a time with AVX-512: the flags as a mask, the slot numbers expanded
+// into the flagged lanes, the flagged list entries compressed (in a register: the compressing
+// store to memory is microcoded and slow on AMD's cores), then their scene triangles read in a
+// loop without a branch on the flags (which entries a tile shows is data: a branch per entry
+// mispredicts).
+inline int numberShown(std::uint32_t* slot, std::size_t entries, const std::uint32_t* list,
+                       const std::uint32_t* sources, std::uint32_t* scene) {
+#if defined(__AVX512F__)
+    const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    alignas(64) std::uint32_t shown[16];
+    int count = 0;
+    for (std::size_t k = 0; k < entries; k += 16) {
+        const std::size_t left = entries - k;
+        const __mmask16 live = left >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << left) - 1u);
+        const __m512i flags = _mm512_maskz_loadu_epi32(live, slot + k);
+        const __mmask16 flagged = _mm512_mask_test_epi32_mask(live, flags, flags);
+        const __m512i numbers =
+            _mm512_maskz_expand_epi32(flagged, _mm512_add_epi32(_mm512_set1_epi32(count), lanes));
+        _mm512_mask_storeu_epi32(slot + k, live, numbers);
+        _mm512_store_si512(
+            shown, _mm512_maskz_compress_epi32(flagged, _mm512_maskz_loadu_epi32(live, list + k)));
+        const int n = __builtin_popcount(flagged);
+        for (int i = 0; i < n; ++i) {
+            scene[std::size_t(count + i)] = sources[shown[i]];
+        }
+        count += n;
+    }
+    return count;
+#else
+    return numberShownScalar(slot, entries, list, sources, scene);
+#endif
+}
 
 struct GouraudTile {
     int x0, y0, x1, y1; // pixels [x0, x1) × [y0, y1)

@@ -64,15 +64,8 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
     std::fill(slot, slot + entries, 0u);
     // Steps 1 and 2.
     flagShown(tile.ids, pixels, slot);
-    const std::uint32_t* sources = pipeline.sources().data();
-    int count = 0;
-    for (std::size_t k = 0; k < entries; ++k) {
-        if (slot[k] != 0) {
-            slot[k] = std::uint32_t(count);
-            scratch.scene[std::size_t(count)] = sources[tile.list[k]];
-            ++count;
-        }
-    }
+    const int count = numberShown(slot, entries, tile.list.data(), pipeline.sources().data(),
+                                  scratch.scene.data());
     // Step 3, with the scene triangles of the next chunk fetched while this one is lit: in
     // screen order they are scattered cache misses, which the lighting arithmetic cannot hide
     // by itself.
