@@ -312,6 +312,51 @@ std::size_t TileBins::groupBegin(int g) const {
     return std::size_t(std::uint64_t(m_total) * std::uint64_t(g) / std::uint64_t(m_groups));
 }
 
+namespace {
+#if defined(__AVX512F__)
+constexpr bool kStreamCompiled = true;
+#else
+constexpr bool kStreamCompiled = false;
+#endif
+} // namespace
+
+template <bool kStream>
+void TileBins::scatter(int g, std::size_t tiles, std::size_t tilesX) {
+    std::uint64_t* cursor = &m_cursor[std::size_t(g) * tiles];
+    const auto copy = [&](std::uint64_t at, std::size_t t) {
+        m_lists[at] = std::uint32_t(t);
+#if defined(__AVX512F__)
+        if constexpr (kStream) {
+            // One aligned 64-byte line, written without reading it first (BinRecord is
+            // alignas(64), and so are the vectors' elements).
+            _mm512_stream_si512(reinterpret_cast<__m512i*>(&m_binned[at]),
+                                _mm512_load_si512(&m_records[t]));
+            return;
+        }
+#endif
+        m_binned[at] = m_records[t];
+    };
+    for (std::size_t t = groupBegin(g), end = groupBegin(g + 1); t < end; ++t) {
+        const TileRange r = m_ranges[t];
+        if (r.tx0 == r.tx1 && r.ty0 == r.ty1) {
+            copy(cursor[r.ty0 * tilesX + r.tx0]++, t);
+            continue;
+        }
+        for (std::size_t ty = r.ty0; ty <= r.ty1 && r.tx0 <= r.tx1; ++ty) {
+            for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
+                copy(cursor[ty * tilesX + tx]++, t);
+            }
+        }
+    }
+#if defined(__AVX512F__)
+    if constexpr (kStream) {
+        // The streamed lines visible to the threads that draw the tiles: ordered before the
+        // parallel loop's completion, which the tiles' loop waits for.
+        _mm_sfence();
+    }
+#endif
+}
+
 void TileBins::bin(tbb::task_arena& arena) {
     const auto tiles = std::size_t(tileCount());
     const auto tilesX = std::size_t(m_tilesX);
@@ -353,24 +398,14 @@ void TileBins::bin(tbb::task_arena& arena) {
     m_tileStart[tiles] = total;
     m_lists.resize(total);
     m_binned.resize(total);
+    // Copies larger than the caches go past them (TileBins.h, setStreamBytes).
+    const bool stream = kStreamCompiled && total * sizeof(BinRecord) >= m_streamBytes;
     arena.execute([&] {
         tbb::parallel_for(0, m_groups, [&](int g) {
-            std::uint64_t* cursor = &m_cursor[std::size_t(g) * tiles];
-            for (std::size_t t = groupBegin(g), end = groupBegin(g + 1); t < end; ++t) {
-                const TileRange r = m_ranges[t];
-                if (r.tx0 == r.tx1 && r.ty0 == r.ty1) {
-                    const std::uint64_t at = cursor[r.ty0 * tilesX + r.tx0]++;
-                    m_lists[at] = std::uint32_t(t);
-                    m_binned[at] = m_records[t];
-                    continue;
-                }
-                for (std::size_t ty = r.ty0; ty <= r.ty1 && r.tx0 <= r.tx1; ++ty) {
-                    for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
-                        const std::uint64_t at = cursor[ty * tilesX + tx]++;
-                        m_lists[at] = std::uint32_t(t);
-                        m_binned[at] = m_records[t];
-                    }
-                }
+            if (stream) {
+                scatter<true>(g, tiles, tilesX);
+            } else {
+                scatter<false>(g, tiles, tilesX);
             }
         });
     });

@@ -12,7 +12,8 @@
 //  2. bin(): the lists, a counting sort of triangle indices by tile. The triangles are split
 //     into consecutive groups; each group counts its entries per tile (in parallel), a prefix
 //     sum over (tile, group) gives each group its place in each tile's list, and each group
-//     writes its indices and a copy of their records there (in parallel). Every list is so in
+//     writes its indices and a copy of their records there (in parallel; copies too large
+//     for the caches with streaming stores: setStreamBytes). Every list is so in
 //     increasing index, the scene's drawing order, whatever the group count, thread count or
 //     timing; two flat arrays hold all lists (no per-bin vector to grow).
 //
@@ -65,6 +66,14 @@ public:
     // false: snap one triangle at a time even where the AVX-512 loop is compiled in (the
     // same records; for tests and timing).
     void setSimd(bool simd) { m_simd = simd; }
+    // bin() writes the record copies with streaming (non-temporal) stores where they take at
+    // least `bytes` (and the build has AVX-512): the same copies. A copy to a line not in
+    // cache costs a read of that line first; the 1M soup's 37 MB of copies, scattered over the
+    // tiles, do not stay in cache until the tiles read them anyway, so streaming them saves
+    // that read (docs/performance.md, "#10: the soup's front end and visibility"); smaller
+    // frames keep them in cache for the tiles. 0: always; ~0: never (for tests).
+    static constexpr std::uint64_t kStreamBytes = std::uint64_t(16) << 20;
+    void setStreamBytes(std::uint64_t bytes) { m_streamBytes = bytes; }
 
     // Step 1 (ProjectedSink): sizes the records for `total` triangles; records triangles
     // [first, first + count).
@@ -113,6 +122,10 @@ private:
     };
     // Triangles [first, last) of group g.
     std::size_t groupBegin(int g) const;
+    // bin()'s second pass for group g: its indices and record copies into the lists, the
+    // copies streamed with kStream.
+    template <bool kStream>
+    void scatter(int g, std::size_t tiles, std::size_t tilesX);
     // Step 1 for one triangle, the frame's triangle `at`: its record and tile range, or "not
     // binned" where `snapped` is null (no area or no candidate pixel) or it is transparent.
     void record(const ProjectedTriangle& t, std::size_t at, const SnappedTriangle* snapped);
@@ -128,6 +141,7 @@ private:
     int m_groups = 1;
     const ShadingPass* m_shading = nullptr;
     bool m_simd = true;
+    std::uint64_t m_streamBytes = kStreamBytes;
     std::size_t m_total = 0;
     std::vector<BinRecord> m_records;            // per triangle
     std::vector<TileRange> m_ranges;             // per triangle
