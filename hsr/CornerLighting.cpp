@@ -27,7 +27,7 @@ Vec3f lightCorner(const ShadingMaterial& m, const SceneShading& shading, const V
         if (!local) {
             continue;
         }
-        rgb += lights[l].color * *local;
+        rgb = addLight(rgb, lights[l].color, *local);
     }
     return rgb;
 }

@@ -12,8 +12,9 @@
 // Every step is a float (or, for p − eye, a double) add, multiply, fused multiply-add, square
 // root or division, which IEEE rounds the same in a vector lane as in a scalar register; the
 // lanes here do the scalar code's operations in its order, with the fused multiply-adds where
-// g++ contracts the scalar expressions (tests/test_hsr_corner_lighting.cpp holds the lanes to
-// lightCorner bit for bit, and whole images with and without the lanes to each other). The
+// the scalar code writes them out (core/math/Fma.h: fmaDot, fmaSub, addLight), so in any build
+// (tests/test_hsr_corner_lighting.cpp holds the lanes to lightCorner bit for bit, and whole
+// images with and without the lanes to each other). The
 // specular power is std::pow per lane (only in the lanes above the material's specularZero),
 // so it is libm's result. A lane whose normalisation would take its fallback (p at the eye or
 // at a light, a zero face or vertex normal) is left to the caller's per-corner path.

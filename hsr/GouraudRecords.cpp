@@ -2,6 +2,9 @@
 // exact, hsr/GouraudRecords.h for why the lanes give the scalar bits.
 #include "hsr/GouraudRecords.h"
 
+#include "core/math/Fma.h"
+#include "core/shading/Shading.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -17,20 +20,6 @@ namespace sightline {
 
 namespace {
 
-// glm::dot as g++ contracted it: x·x' rounded, then y·y' and z·z' fused in turn.
-inline double dotFused(const Vec3d& a, const Vec3d& b) {
-    return std::fma(a.z, b.z, std::fma(a.y, b.y, a.x * b.x));
-}
-inline float dotFused(const Vec3f& a, const Vec3f& b) {
-    return std::fma(a.z, b.z, std::fma(a.y, b.y, a.x * b.x));
-}
-
-// n / |n| or the fallback: core's normalizedOr with glm::length's contraction written out.
-inline Vec3f unitOr(const Vec3f& n, const Vec3f& fallback) {
-    const float len = std::sqrt(dotFused(n, n));
-    return len > 0.0f && std::isfinite(len) ? n * (1.0f / len) : fallback;
-}
-
 // The coefficients (A, B, C) of H·d(x, y) = A + B·u + C·v for each row H of the 3 × 3 matrix
 // `h` (columns: the per-vertex vectors h_k mixed with the vertex values), at the pixel centre
 // (x, y) = (refX + u + ½, refY + v + ½).
@@ -39,8 +28,8 @@ void affineCoefficients(const Vec3d (&h)[3], const FilmMapping& film, double ref
     const double fx = std::fma(film.kx, refX + 0.5, film.ox);
     const double fy = std::fma(film.ky, refY + 0.5, film.oy);
     for (int row = 0; row < 3; ++row) {
-        const double r = dotFused(h[row], film.right), u = dotFused(h[row], film.up);
-        a[row] = float(std::fma(fy, u, std::fma(fx, r, dotFused(h[row], film.forward))));
+        const double r = fmaDot(h[row], film.right), u = fmaDot(h[row], film.up);
+        a[row] = float(std::fma(fy, u, std::fma(fx, r, fmaDot(h[row], film.forward))));
         b[row] = float(film.kx * r);
         c[row] = float(film.ky * u);
     }
@@ -64,7 +53,7 @@ GouraudTriangle gouraudTriangle(const SceneTriangle& t, const Vec3d& origin, con
                                 double nearDistance) {
     GouraudTriangle g;
     g.objectId = t.objectId;
-    const float faceLength = std::sqrt(dotFused(t.faceNormal, t.faceNormal));
+    const float faceLength = std::sqrt(fmaDot(t.faceNormal, t.faceNormal));
     const Vec3d w = film.eye - origin;
     // n = g1 × g2, normal to the plane (g1, g2 lie in it): each component's first product
     // rounded, the second fused.
@@ -74,13 +63,13 @@ GouraudTriangle gouraudTriangle(const SceneTriangle& t, const Vec3d& origin, con
     // Not exact with the eye within the near distance of the plane, nor without a face normal:
     // see GouraudPixels.h.
     if (!(faceLength > 0.0f) || !std::isfinite(faceLength) ||
-        !(std::abs(nw) > nearDistance * std::sqrt(dotFused(n, n)))) {
+        !(std::abs(nw) > nearDistance * std::sqrt(fmaDot(n, n)))) {
         g.flags = GouraudTriangle::kExact;
         return g;
     }
     // h_k: b_k = z·(h_k·d); h_0 from b_0 = 1 − b_1 − b_2 and 1/z = −(n·d)/(n·w).
     Vec3d hk[3];
-    const double s1 = dotFused(g1, w) / nw, s2 = dotFused(g2, w) / nw;
+    const double s1 = fmaDot(g1, w) / nw, s2 = fmaDot(g2, w) / nw;
     for (int c = 0; c < 3; ++c) {
         hk[1][c] = std::fma(-s1, n[c], g1[c]);
         hk[2][c] = std::fma(-s2, n[c], g2[c]);
@@ -88,13 +77,13 @@ GouraudTriangle gouraudTriangle(const SceneTriangle& t, const Vec3d& origin, con
     }
     // The reference pixel: the one v0 projects into, where it is in front of the eye.
     const Vec3d q = origin - film.eye;
-    const double depth = dotFused(q, film.forward);
+    const double depth = fmaDot(q, film.forward);
     double refX = 0, refY = 0;
     if (depth > 0) {
         refX = std::floor(
-            std::clamp((dotFused(q, film.right) / depth - film.ox) / film.kx, -16384.0, 16384.0));
+            std::clamp((fmaDot(q, film.right) / depth - film.ox) / film.kx, -16384.0, 16384.0));
         refY = std::floor(
-            std::clamp((dotFused(q, film.up) / depth - film.oy) / film.ky, -16384.0, 16384.0));
+            std::clamp((fmaDot(q, film.up) / depth - film.oy) / film.ky, -16384.0, 16384.0));
     }
     g.refX = float(refX);
     g.refY = float(refY);
@@ -104,11 +93,11 @@ GouraudTriangle gouraudTriangle(const SceneTriangle& t, const Vec3d& origin, con
     affineCoefficients(rows, film, refX, refY, g.colorA, g.colorB, g.colorC);
     // core's faceNormals: the geometric normal on the side the eye is.
     const Vec3f unitFace = t.faceNormal * (1.0f / faceLength);
-    g.geometric = dotFused(Vec3d(unitFace), q) < 0.0 ? unitFace : -unitFace;
+    g.geometric = fmaDot(Vec3d(unitFace), q) < 0.0 ? unitFace : -unitFace;
     if (t.normal[0] == t.normal[1] && t.normal[1] == t.normal[2]) {
         g.flags = GouraudTriangle::kConstantNormal;
-        const Vec3f unit = unitOr(t.normal[0], g.geometric);
-        g.normalA = dotFused(unit, g.geometric) < 0.0f ? -unit : unit;
+        const Vec3f unit = normalizedOr(t.normal[0], g.geometric);
+        g.normalA = fmaDot(unit, g.geometric) < 0.0f ? -unit : unit;
     } else {
         const Vec3f normal[3] = {t.normal[0], t.normal[1], t.normal[2]};
         mixRows(hk, normal, rows);
@@ -245,7 +234,7 @@ inline D3 broadcast(const Vec3d& v) {
 inline D3 sub(const D3& a, const D3& b) {
     return {{_mm512_sub_pd(a[X], b[X]), _mm512_sub_pd(a[Y], b[Y]), _mm512_sub_pd(a[Z], b[Z])}};
 }
-// dotFused per lane.
+// fmaDot per lane.
 inline D dot(const D3& a, const D3& b) {
     return _mm512_fmadd_pd(a[Z], b[Z], _mm512_fmadd_pd(a[Y], b[Y], _mm512_mul_pd(a[X], b[X])));
 }

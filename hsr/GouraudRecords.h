@@ -5,8 +5,9 @@
 // Why the lanes give the same bits: every operation of the scalar record is written out with
 // explicit fused multiply-adds exactly where g++ contracted the plain glm expressions of the
 // Release build before (read from its disassembly: the dot products as x·x' rounded then y·y'
-// and z·z' fused in turn, n·w as y·y' rounded first, each cross product's components with one
-// product rounded and the other fused, which one per component as the compiler chose), and
+// and z·z' fused in turn, core/math/Fma.h's fmaDot, n·w as y·y' rounded first, each cross
+// product's components with one product rounded and the other fused, which one per component
+// as the compiler chose), and
 // nothing else is left that the compiler could contract: the remaining products feed only the
 // addends of explicit fused operations, conversions or stores. With AVX-512 the batch runs 8
 // triangles per pass in double lanes doing those very operations (divisions, square roots and

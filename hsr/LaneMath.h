@@ -1,7 +1,8 @@
-// The float operations of the per-corner and per-vertex lighting (core/shading/Shading.h, as
-// g++ compiles them) in 16 AVX-512 lanes, each lane rounding as the scalar code does: shared
-// by the corner lanes (hsr/CornerLighting.h) and the shared vertices' lanes
-// (hsr/SharedVertexColors.h). Only with AVX-512F.
+// The float operations of the per-corner and per-vertex lighting (core/shading/Shading.h, with
+// its fused multiply-adds written out: core/math/Fma.h) in 16 AVX-512 lanes, each lane rounding
+// as the scalar code does in any build, -O0 included: shared by the corner lanes
+// (hsr/CornerLighting.h) and the shared vertices' lanes (hsr/SharedVertexColors.h). Only with
+// AVX-512F.
 #pragma once
 
 #include "core/math/Math.h"
@@ -15,13 +16,13 @@
 
 namespace sightline::lanes {
 
-// glm::dot as g++ contracts it: x·x' rounded, then y·y' and z·z' fused in turn.
+// fmaDot: x·x' rounded, then y·y' and z·z' fused in turn.
 inline __m512 dot16(const __m512 (&a)[3], const __m512 (&b)[3]) {
     return _mm512_fmadd_ps(a[2], b[2], _mm512_fmadd_ps(a[1], b[1], _mm512_mul_ps(a[0], b[0])));
 }
 
-// normalizedOr without its fallback: v·(1/|v|), and in `valid` the lanes where |v| is
-// positive and finite (the others are the caller's).
+// normalizedOr without its fallback: v·(1/|v|) with |v| = fmaLength(v), and in `valid` the
+// lanes where |v| is positive and finite (the others are the caller's).
 inline void normalize16(__m512 (&v)[3], __mmask16& valid) {
     const __m512 len = _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), dot16(v, v));
     valid &= _mm512_cmp_ps_mask(len, _mm512_setzero_ps(), _CMP_GT_OQ) &
@@ -72,7 +73,7 @@ inline void localTerm16(const ShadingMaterial& m, __m512 cosTheta, const __m512 
     const __m512 twoCos = _mm512_mul_ps(_mm512_set1_ps(2.0f), cosTheta);
     __m512 r[3];
     for (int c = 0; c < 3; ++c) {
-        r[c] = _mm512_fmsub_ps(twoCos, normal[c], toLight[c]);
+        r[c] = _mm512_fmsub_ps(twoCos, normal[c], toLight[c]); // localTerm's fmaSub
     }
     const __m512 cosAlpha = dot16(r, view);
     const __mmask16 specular = specularMask & _mm512_cmp_ps_mask(cosAlpha, zero, _CMP_GT_OQ);
@@ -84,8 +85,7 @@ inline void localTerm16(const ShadingMaterial& m, __m512 cosTheta, const __m512 
         const int lane = __builtin_ctz(left);
         power[lane] = std::pow(power[lane], m.shininess);
     }
-    // ks·power rounded, then added (g++ does not fuse this one in localTerm: its product has
-    // three uses).
+    // ks·power rounded, then added (localTerm's unfused products).
     const __m512 term = _mm512_mul_ps(_mm512_set1_ps(m.ks),
                                       _mm512_mask_mov_ps(zero, powered, _mm512_load_ps(power)));
     for (int c = 0; c < 3; ++c) {

@@ -104,7 +104,7 @@ Vec3f ShadingPass::illuminate(const ShadingMaterial& m, const Vec3d& p, const Fa
                 continue;
             }
         }
-        rgb += lights[l].color * *local;
+        rgb = addLight(rgb, lights[l].color, *local);
     }
     return rgb;
 }

@@ -42,15 +42,6 @@ CornerKey cornerKey(const SceneTriangle& t, int k) {
 // (a soup) is not mapped at all.
 constexpr std::size_t kProbeCorners = 12288;
 
-// c + a·b per channel, written as ShadingPass::illuminate's sum is (rgb += Il·local), so that
-// a build contracts (fuses) both alike; the lanes fuse it, as g++ does with FMA
-// (hsr/CornerLighting.h).
-Vec3f fused(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
-    Vec3f rgb = c;
-    rgb += a * b;
-    return rgb;
-}
-
 } // namespace
 
 void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
@@ -202,7 +193,7 @@ void SharedVertexColors::lightVertex(std::uint32_t v, const Vec3d& eye,
             if (term) {
                 kept |= std::uint32_t(1) << (16 * side + l);
                 terms[side * m_lights + l] = *term;
-                sum = fused(lights[l].color, *term, sum);
+                sum = addLight(sum, lights[l].color, *term);
             }
         }
         std::memcpy(r + kSum + 3 * side, &sum, sizeof sum);
@@ -262,9 +253,9 @@ inline void SharedVertexColors::colorOf(std::uint32_t v, const Vec3f& unitFace,
     // faceNormals(faceNormal, vertex normal, dir) as the per-corner path has it: the geometric
     // normal turned to the eye, the (already normalised) shading normal turned to its side.
     const Vec3f dir(r[kDir], r[kDir + 1], r[kDir + 2]);
-    const Vec3f geometric = glm::dot(unitFace, dir) < 0.0f ? unitFace : -unitFace;
+    const Vec3f geometric = fmaDot(unitFace, dir) < 0.0f ? unitFace : -unitFace;
     const Vec3f normal(r[kNormal], r[kNormal + 1], r[kNormal + 2]);
-    const std::size_t side = glm::dot(normal, geometric) < 0.0f ? 1 : 0;
+    const std::size_t side = fmaDot(normal, geometric) < 0.0f ? 1 : 0;
     std::uint32_t kept;
     std::memcpy(&kept, r + kKept, sizeof kept);
     kept = kept >> (16 * side) & 0xFFFF;
@@ -273,7 +264,7 @@ inline void SharedVertexColors::colorOf(std::uint32_t v, const Vec3f& unitFace,
     for (std::uint32_t left = kept; left != 0; left &= left - 1) {
         const int l = __builtin_ctz(left);
         const float* toLight = r + kToLight + 3 * std::size_t(l);
-        if (!(glm::dot(geometric, Vec3f(toLight[0], toLight[1], toLight[2])) <= 0.0f)) {
+        if (!(fmaDot(geometric, Vec3f(toLight[0], toLight[1], toLight[2])) <= 0.0f)) {
             pass |= std::uint32_t(1) << l;
         }
     }
@@ -288,7 +279,7 @@ inline void SharedVertexColors::colorOf(std::uint32_t v, const Vec3f& unitFace,
     Vec3f rgb = ambientTerm(shading.ambient(), m, m.color);
     for (std::uint32_t left = pass; left != 0; left &= left - 1) {
         const int l = __builtin_ctz(left);
-        rgb = fused(lights[std::size_t(l)].color, terms[l], rgb);
+        rgb = addLight(rgb, lights[std::size_t(l)].color, terms[l]);
     }
     color = rgb;
 }

@@ -8,8 +8,13 @@
 //
 // each light term only where the light is in front of the surface by both normals. Everything
 // is float: the per-scene constants are converted once, in SceneShading.
+//
+// The dot products, R and the light sum are written with explicit fused multiply-adds, the
+// other products rounded on their own (core/math/Fma.h): hsr's SIMD lanes do these very
+// operations, and equal this code bit for bit in every build, -O0 included.
 #pragma once
 
+#include "core/math/Fma.h"
 #include "core/math/Math.h"
 #include "core/scene/Material.h"
 #include "core/scene/Scene.h"
@@ -85,7 +90,7 @@ inline Vec3f surfaceColor(const ShadingMaterial& m, const Vec3f& position,
                : m.color;
 }
 
-// #37's ambient term Ia·ka·C.
+// #37's ambient term Ia·ka·C (products only: nothing to fuse).
 inline Vec3f ambientTerm(const Vec3f& ambient, const ShadingMaterial& m, const Vec3f& color) {
     return ambient * (m.ka * color);
 }
@@ -97,21 +102,28 @@ inline Vec3f ambientTerm(const Vec3f& ambient, const ShadingMaterial& m, const V
 inline std::optional<Vec3f> localTerm(const ShadingMaterial& m, const Vec3f& color,
                                       const Vec3f& normal, const Vec3f& geometricNormal,
                                       const Vec3f& toLight, const Vec3f& view) {
-    const float cosTheta = glm::dot(normal, toLight);
-    if (cosTheta <= 0.0f || glm::dot(geometricNormal, toLight) <= 0.0f) {
+    const float cosTheta = fmaDot(normal, toLight);
+    if (cosTheta <= 0.0f || fmaDot(geometricNormal, toLight) <= 0.0f) {
         return std::nullopt;
     }
-    Vec3f local = m.kd * cosTheta * color;
+    // The diffuse and the specular products each rounded, then added (not fused).
+    const float kdCos = m.kd * cosTheta;
+    Vec3f local(unfused(kdCos * color.x), unfused(kdCos * color.y), unfused(kdCos * color.z));
     if (m.ks > 0.0f) {
-        const Vec3f r = 2.0f * cosTheta * normal - toLight; // #40: R = 2(n·L)n − L
-        const float cosAlpha = glm::dot(r, view);
+        const Vec3f r = fmaSub(2.0f * cosTheta, normal, toLight); // #40: R = 2(n·L)n − L
+        const float cosAlpha = fmaDot(r, view);
         if (cosAlpha > 0.0f) {
             // Bit for bit std::pow's result: +0 up to specularZero (specularZeroBelow).
             const float power = cosAlpha > m.specularZero ? std::pow(cosAlpha, m.shininess) : 0.0f;
-            local += Vec3f(m.ks * power);
+            local += Vec3f(unfused(m.ks * power));
         }
     }
     return local;
+}
+
+// One light's share of #37's sum, rgb + Il·local, fused per channel (the lanes' order).
+inline Vec3f addLight(const Vec3f& rgb, const Vec3f& lightColor, const Vec3f& local) {
+    return fmaAdd(lightColor, local, rgb);
 }
 
 // ---- Which way the normals face (this defines the N channel) ----
@@ -126,7 +138,7 @@ struct FacedNormals {
 
 // n / |n|, or `fallback` where n is zero or not finite.
 inline Vec3f normalizedOr(const Vec3f& n, const Vec3f& fallback) {
-    const float len = glm::length(n);
+    const float len = fmaLength(n);
     return len > 0.0f && std::isfinite(len) ? n * (1.0f / len) : fallback;
 }
 
@@ -136,7 +148,7 @@ inline Vec3f normalizedOr(const Vec3f& n, const Vec3f& fallback) {
 inline FacedNormals faceNormals(const Vec3f& outwardGeometric, const Vec3f& direction) {
     FacedNormals f;
     Vec3f geometric = normalizedOr(outwardGeometric, -direction);
-    f.entering = glm::dot(geometric, direction) < 0.0f;
+    f.entering = fmaDot(geometric, direction) < 0.0f;
     if (!f.entering) {
         geometric = -geometric;
     }
@@ -152,7 +164,7 @@ inline FacedNormals faceNormals(const Vec3f& outwardGeometric, const Vec3f& inte
                                 const Vec3f& direction) {
     FacedNormals f = faceNormals(outwardGeometric, direction);
     const Vec3f shading = normalizedOr(interpolated, f.geometricNormal);
-    f.normal = glm::dot(shading, f.geometricNormal) < 0.0f ? -shading : shading;
+    f.normal = fmaDot(shading, f.geometricNormal) < 0.0f ? -shading : shading;
     return f;
 }
 
