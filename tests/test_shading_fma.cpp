@@ -152,6 +152,19 @@ Vec3f randomUnit(std::mt19937& rng) {
     }
 }
 
+// A unit vector at right angles to v (worked out in double, then rounded to float).
+Vec3f perpendicular(const Vec3f& v, std::mt19937& rng) {
+    const Vec3d w(v);
+    for (;;) {
+        const Vec3d t(randomVector(rng));
+        const Vec3d p = t - (glm::dot(t, w) / glm::dot(w, w)) * w;
+        const double len = std::sqrt(glm::dot(p, p));
+        if (len > 1e-3 * std::sqrt(glm::dot(t, t))) {
+            return Vec3f(p / len);
+        }
+    }
+}
+
 TEST(ShadingFma, TheOracleRoundsAFusedMultiplyAddOnce) {
     // Cases worked out by hand: (1 + 2^−12)² − 1 = 2^−11 + 2^−24 exactly; rounded twice, the
     // square loses its 2^−24 first and gives 2^−11.
@@ -218,7 +231,7 @@ ShadingMaterial randomMaterial(std::mt19937& rng) {
 
 TEST(ShadingFma, LocalTermIsTheFusedOperations) {
     std::mt19937 rng(3740);
-    int cases = 0, lit = 0, specular = 0, differs = 0;
+    int cases = 0, lit = 0, specular = 0, differs = 0, litDiffers = 0;
     const Oracle fused, twice{false};
     for (int i = 0; i < 100000; ++i) {
         const ShadingMaterial m = randomMaterial(rng);
@@ -226,33 +239,49 @@ TEST(ShadingFma, LocalTermIsTheFusedOperations) {
             fused.normalizedOr(randomUnit(rng) + 0.3f * randomUnit(rng), Vec3f(0, 1, 0));
         const Vec3f geometric =
             i % 2 ? normal : fused.normalizedOr(normal + 0.2f * randomUnit(rng), normal);
-        const Vec3f toLight = randomUnit(rng);
+        // Some lights grazing the surface by one normal or the other (to float rounding),
+        // where the tests n·L > 0 and g·L > 0 depend on the last bits of their dot products.
+        const Vec3f toLight = i % 5 == 3   ? perpendicular(normal, rng)
+                              : i % 5 == 4 ? perpendicular(geometric, rng)
+                                           : randomUnit(rng);
         // Views mostly on the normal's side, so that highlights occur.
         const Vec3f view = fused.normalizedOr(randomUnit(rng) + 1.5f * normal, normal);
         const std::optional<Vec3f> got = localTerm(m, m.color, normal, geometric, toLight, view);
         const std::optional<Vec3f> want =
             fused.localTerm(m, m.color, normal, geometric, toLight, view);
         ASSERT_TRUE(sameBits(got, want)) << i;
-        differs += !sameBits(want, twice.localTerm(m, m.color, normal, geometric, toLight, view));
+        const std::optional<Vec3f> other =
+            twice.localTerm(m, m.color, normal, geometric, toLight, view);
+        differs += !sameBits(want, other);
+        litDiffers += want.has_value() != other.has_value();
         lit += want.has_value();
-        specular += want.has_value() && m.ks > 0.0f &&
-                    fused.dot(fmaSub(2.0f * fused.dot(normal, toLight), normal, toLight), view) >
-                        m.specularZero;
+        // A specular term was added: the red channel is above the diffuse product.
+        specular +=
+            want.has_value() && want->x > mulF(mulF(m.kd, fused.dot(normal, toLight)), m.color.x);
         ++cases;
     }
     EXPECT_EQ(cases, 100000);
     EXPECT_GT(lit, 30000);
-    EXPECT_GT(specular, 10000);
-    EXPECT_GT(differs, 10000);
+    EXPECT_GT(specular, 6000);
+    EXPECT_GT(differs, 15000);
+    EXPECT_GT(litDiffers, 4000);
 }
 
 TEST(ShadingFma, NormalisingAndFacingAreTheFusedOperations) {
     std::mt19937 rng(3741);
-    int cases = 0, fallbacks = 0, flipped = 0, differs = 0;
+    int cases = 0, fallbacks = 0, flipped = 0, differs = 0, enteringDiffers = 0, sideDiffers = 0;
     const Oracle fused, twice{false};
     for (int i = 0; i < 100000; ++i) {
         Vec3f outward = randomVector(rng), interpolated = outward + 0.5f * randomVector(rng);
-        const Vec3f direction = fused.normalizedOr(randomVector(rng), Vec3f(0, 0, 1));
+        Vec3f direction = fused.normalizedOr(randomVector(rng), Vec3f(0, 0, 1));
+        // A quarter of the cases grazing: the direction or the interpolated normal at right
+        // angles to the outward normal (to float rounding), where the facing tests' signs
+        // depend on the last bits of their dot products.
+        if (i % 4 == 2) {
+            direction = perpendicular(outward, rng);
+        } else if (i % 4 == 3) {
+            interpolated = perpendicular(outward, rng);
+        }
         // Now and then a zero normal: the fallbacks.
         if (i % 50 == 0) {
             outward = Vec3f(0);
@@ -274,14 +303,19 @@ TEST(ShadingFma, NormalisingAndFacingAreTheFusedOperations) {
         ASSERT_TRUE(sameBits(flat.geometricNormal, want.geometricNormal)) << i;
         ASSERT_TRUE(sameBits(flat.normal, want.geometricNormal)) << i;
         flipped += !want.entering;
-        differs +=
-            !sameBits(want.normal, twice.faceNormals(outward, interpolated, direction).normal);
+        const FacedNormals other = twice.faceNormals(outward, interpolated, direction);
+        differs += !sameBits(want.normal, other.normal);
+        enteringDiffers += want.entering != other.entering;
+        sideDiffers += sameBits(want.geometricNormal, other.geometricNormal) &&
+                       sameBits(want.normal, -other.normal);
         ++cases;
     }
     EXPECT_EQ(cases, 100000);
     EXPECT_GT(fallbacks, 1000);
     EXPECT_GT(flipped, 30000);
-    EXPECT_GT(differs, 3000);
+    EXPECT_GT(differs, 8000);
+    EXPECT_GT(enteringDiffers, 2000);
+    EXPECT_GT(sideDiffers, 2000);
 }
 
 } // namespace
