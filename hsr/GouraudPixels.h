@@ -32,6 +32,7 @@
 #pragma once
 
 #include "core/image/Framebuffer.h"
+#include "core/math/Fma.h"
 #include "core/math/Math.h"
 #include "hsr/PolygonPipeline.h"
 
@@ -78,10 +79,6 @@ void gouraudTriangles(const SceneTriangle* const* triangles, const Vec3f (*color
 inline float gouraudMix(float a, float b, float c, float u, float v) {
     return std::fma(v, c, std::fma(u, b, a));
 }
-// glm::dot as g++ contracted it: x·x' rounded, then y·y' and z·z' fused in turn.
-inline float gouraudDot(const Vec3f& a, const Vec3f& b) {
-    return std::fma(a.z, b.z, std::fma(a.y, b.y, a.x * b.x));
-}
 
 // The shading normal of the record at (u, v): the interpolated vertex normal, unit, on the
 // geometric normal's side (core's faceNormals); the geometric one where the interpolation is
@@ -93,12 +90,12 @@ inline Vec3f gouraudNormal(const GouraudTriangle& g, float u, float v) {
     const Vec3f n(gouraudMix(g.normalA.x, g.normalB.x, g.normalC.x, u, v),
                   gouraudMix(g.normalA.y, g.normalB.y, g.normalC.y, u, v),
                   gouraudMix(g.normalA.z, g.normalB.z, g.normalC.z, u, v));
-    const float len2 = gouraudDot(n, n);
+    const float len2 = fmaDot(n, n);
     if (!(len2 > 0.0f) || !std::isfinite(len2)) {
         return g.geometric;
     }
     const Vec3f unit = n * (1.0f / std::sqrt(len2));
-    return gouraudDot(unit, g.geometric) < 0.0f ? -unit : unit;
+    return fmaDot(unit, g.geometric) < 0.0f ? -unit : unit;
 }
 
 // Row y, pixels [x0, x1) of the Gouraud image: `ids` and `depths` the visibility buffer's row
