@@ -13,6 +13,7 @@
 #include "hsr/Coverage.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/TileBins.h"
+#include "tests/PipelineView.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -152,12 +153,7 @@ Scene withSheetsBesideTheEye(Scene scene, const CameraDesc& desc, int count) {
 TEST(HsrBinsFrames, PipelineFramesGiveTheBinsOfTheStoredTriangles) {
     const Scene bunny = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
     const int width = 320, height = 240;
-    struct View {
-        Scene scene;
-        double closeness;
-        std::string name;
-    };
-    std::vector<View> views;
+    std::vector<PipelineView> views;
     views.push_back({bunny, 1.0, "bunny"});
     views.push_back({bunny, 0.08, "bunny close"});
     views.push_back({soupScene(30000, false, width, height), 1.0, "soup"});
@@ -171,9 +167,8 @@ TEST(HsrBinsFrames, PipelineFramesGiveTheBinsOfTheStoredTriangles) {
     }
     int layouts = 0;
     std::uint64_t entries = 0, pieces = 0, nearVertices = 0;
-    for (const View& view : views) {
-        CameraDesc desc = view.scene.camera;
-        desc.eye = desc.lookAt + view.closeness * (desc.eye - desc.lookAt);
+    for (const PipelineView& view : views) {
+        CameraDesc desc = view.camera();
         const Camera camera(desc, width, height);
         for (const int threads : {1, 2, 3}) {
             tbb::task_arena arena(threads);

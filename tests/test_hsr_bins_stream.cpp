@@ -12,6 +12,7 @@
 #include "core/scene/SceneLoader.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/TileBins.h"
+#include "tests/PipelineView.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -58,21 +59,15 @@ Scene soupScene(long long n, int width, int height) {
 
 TEST(HsrBinsStream, StreamedCopiesOfPipelineFramesEqualThePlainOnes) {
     const int width = 320, height = 240;
-    struct View {
-        Scene scene;
-        double closeness;
-        std::string name;
-    };
-    std::vector<View> views;
+    std::vector<PipelineView> views;
     const Scene bunny = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
     views.push_back({bunny, 1.0, "bunny"});
     views.push_back({soupScene(30000, width, height), 1.0, "soup"});
     views.push_back({soupScene(30000, width, height), 0.02, "soup from inside"});
     int layouts = 0;
     std::uint64_t entries = 0;
-    for (const View& view : views) {
-        CameraDesc desc = view.scene.camera;
-        desc.eye = desc.lookAt + view.closeness * (desc.eye - desc.lookAt);
+    for (const PipelineView& view : views) {
+        CameraDesc desc = view.camera();
         const Camera camera(desc, width, height);
         for (const int threads : {1, 2}) {
             tbb::task_arena arena(threads);

@@ -10,6 +10,7 @@
 #include "hsr/TileBins.h"
 #include "tests/BinOracle.h"
 #include "tests/PipelineTriangles.h"
+#include "tests/PipelineView.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -88,12 +89,7 @@ TEST(HsrPipelineSoup, SimdCornerLoadsGiveTheScalarTriangles) {
 TEST(HsrPipelineBins, BinsFromThePipelineListEveryTriangleOfEveryTile) {
     const Scene bunny = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
     const int width = 320, height = 240;
-    struct View {
-        Scene scene;
-        double closeness;
-        std::string name;
-    };
-    std::vector<View> views;
+    std::vector<PipelineView> views;
     views.push_back({bunny, 1.0, "bunny"});
     views.push_back({bunny, 0.08, "bunny close"});
     views.push_back({soupScene(15000, false, width, height), 1.0, "soup"});
@@ -101,9 +97,8 @@ TEST(HsrPipelineBins, BinsFromThePipelineListEveryTriangleOfEveryTile) {
     tbb::task_arena arena(2);
     int layouts = 0;
     std::uint64_t checkedEntries = 0, laneTriangles = 0;
-    for (const View& view : views) {
-        CameraDesc desc = view.scene.camera;
-        desc.eye = desc.lookAt + view.closeness * (desc.eye - desc.lookAt);
+    for (const PipelineView& view : views) {
+        CameraDesc desc = view.camera();
         const Camera camera(desc, width, height);
         for (const int tileSize : {16, 50, 64}) {
             for (const bool simd : {true, false}) {

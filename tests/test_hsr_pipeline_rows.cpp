@@ -8,6 +8,7 @@
 #include "bench/Sweep.h"
 #include "core/scene/SceneLoader.h"
 #include "hsr/PolygonPipeline.h"
+#include "tests/PipelineView.h"
 
 #include <gtest/gtest.h>
 
@@ -85,21 +86,15 @@ private:
 TEST(HsrPipelineRows, SinkTakingTheRowsGetsTheStoredTriangles) {
     const int width = 320, height = 240;
     const Scene bunny = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
-    struct View {
-        Scene scene;
-        double closeness;
-        std::string name;
-    };
-    std::vector<View> views;
+    std::vector<PipelineView> views;
     views.push_back({bunny, 1.0, "bunny"});
     views.push_back({bunny, 0.08, "bunny close"}); // near and side planes clip
     views.push_back(
         {generateNamedScene({SweepGenerator::Triangles, 30011}, width, height), 0.3, "soup close"});
     int cases = 0;
     std::size_t rowTriangles = 0, laneTriangles = 0, fans = 0;
-    for (const View& view : views) {
-        CameraDesc desc = view.scene.camera;
-        desc.eye = desc.lookAt + view.closeness * (desc.eye - desc.lookAt);
+    for (const PipelineView& view : views) {
+        CameraDesc desc = view.camera();
         const Camera camera(desc, width, height);
         for (const int threads : {1, 2}) {
             for (const bool takeRows : {true, false}) {

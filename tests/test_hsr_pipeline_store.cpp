@@ -8,6 +8,7 @@
 #include "core/scene/SceneLoader.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/TileBins.h"
+#include "tests/PipelineView.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -65,15 +66,9 @@ private:
     bool m_takeLanes;
 };
 
-struct View {
-    Scene scene;
-    double closeness;
-    std::string name;
-};
-
-std::vector<View> views(int width, int height) {
+std::vector<PipelineView> views(int width, int height) {
     const Scene bunny = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
-    std::vector<View> out;
+    std::vector<PipelineView> out;
     out.push_back({bunny, 1.0, "bunny"});
     out.push_back({bunny, 0.08, "bunny close"}); // near and side planes clip
     out.push_back(
@@ -85,9 +80,8 @@ TEST(HsrPipelineStore, SinkGetsTheStoredTrianglesWithoutTheArray) {
     const int width = 320, height = 240;
     int cases = 0;
     std::size_t lanes = 0, fans = 0;
-    for (const View& view : views(width, height)) {
-        CameraDesc desc = view.scene.camera;
-        desc.eye = desc.lookAt + view.closeness * (desc.eye - desc.lookAt);
+    for (const PipelineView& view : views(width, height)) {
+        CameraDesc desc = view.camera();
         const Camera camera(desc, width, height);
         for (const int threads : {1, 2}) {
             for (const bool simd : {true, false}) {
@@ -143,9 +137,8 @@ TEST(HsrPipelineStore, BinsWithoutTheArrayEqualTheBinsWithIt) {
     tbb::task_arena arena(2);
     int cases = 0;
     std::uint64_t entries = 0;
-    for (const View& view : views(width, height)) {
-        CameraDesc desc = view.scene.camera;
-        desc.eye = desc.lookAt + view.closeness * (desc.eye - desc.lookAt);
+    for (const PipelineView& view : views(width, height)) {
+        CameraDesc desc = view.camera();
         const Camera camera(desc, width, height);
         for (const bool simd : {true, false}) {
             PolygonPipeline stored, streamed;
