@@ -3,10 +3,14 @@
 // covers far, close and inside views of the same triangles.
 #pragma once
 
+#include "bench/Sweep.h"
 #include "core/math/Camera.h"
 #include "core/scene/Scene.h"
 
+#include <algorithm>
+#include <memory>
 #include <string>
+#include <variant>
 
 namespace sightline {
 
@@ -21,5 +25,20 @@ struct PipelineView {
         return desc;
     }
 };
+
+// The random soup of the bench (gen:triangles:N, each triangle with vertices 3t, 3t + 1,
+// 3t + 2 of its own), or with `reversed` the same soup with its triangles listed back to front,
+// so the vertices are no longer in triangle order (the pipeline then reads them through the
+// index).
+inline Scene soupScene(long long n, bool reversed, int width, int height) {
+    Scene scene = generateNamedScene({SweepGenerator::Triangles, n}, width, height);
+    if (reversed) {
+        const auto& shape = std::get<MeshShape>(scene.objects.at(0).shape);
+        auto mesh = std::make_shared<TriangleMesh>(*shape.mesh);
+        std::reverse(mesh->triangles.begin(), mesh->triangles.end());
+        scene.objects[0].shape = MeshShape{mesh, shape.file, shape.smooth};
+    }
+    return scene;
+}
 
 } // namespace sightline

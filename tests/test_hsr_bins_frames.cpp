@@ -102,17 +102,6 @@ std::uint64_t expectSameBins(const TileBins& got, const TileBins& sorted,
     return entries;
 }
 
-Scene soupScene(long long n, bool reversed, int width, int height) {
-    Scene scene = generateNamedScene({SweepGenerator::Triangles, n}, width, height);
-    if (reversed) {
-        const auto& shape = std::get<MeshShape>(scene.objects.at(0).shape);
-        auto mesh = std::make_shared<TriangleMesh>(*shape.mesh);
-        std::reverse(mesh->triangles.begin(), mesh->triangles.end());
-        scene.objects[0].shape = MeshShape{mesh, shape.file, shape.smooth};
-    }
-    return scene;
-}
-
 // `scene` with large triangles added to its first mesh that pass beside the eye at a third of
 // the pipeline's near distance (sheets along the view direction at `count` angles), so the
 // near plane cuts them.

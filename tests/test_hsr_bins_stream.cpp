@@ -53,17 +53,13 @@ std::uint64_t expectSameAsPlain(const TileBins& got, const TileBins& plain,
     return entries;
 }
 
-Scene soupScene(long long n, int width, int height) {
-    return generateNamedScene({SweepGenerator::Triangles, n}, width, height);
-}
-
 TEST(HsrBinsStream, StreamedCopiesOfPipelineFramesEqualThePlainOnes) {
     const int width = 320, height = 240;
     std::vector<PipelineView> views;
     const Scene bunny = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
     views.push_back({bunny, 1.0, "bunny"});
-    views.push_back({soupScene(30000, width, height), 1.0, "soup"});
-    views.push_back({soupScene(30000, width, height), 0.02, "soup from inside"});
+    views.push_back({soupScene(30000, false, width, height), 1.0, "soup"});
+    views.push_back({soupScene(30000, false, width, height), 0.02, "soup from inside"});
     int layouts = 0;
     std::uint64_t entries = 0;
     for (const PipelineView& view : views) {

@@ -24,20 +24,6 @@
 namespace sightline {
 namespace {
 
-// The random soup of the bench (gen:triangles:N, each triangle with vertices 3t, 3t + 1,
-// 3t + 2 of its own), and the same soup with its triangles listed back to front so the vertices
-// are no longer in triangle order (the pipeline then reads them through the index).
-Scene soupScene(long long n, bool reversed, int width, int height) {
-    Scene scene = generateNamedScene({SweepGenerator::Triangles, n}, width, height);
-    if (reversed) {
-        const auto& shape = std::get<MeshShape>(scene.objects.at(0).shape);
-        auto mesh = std::make_shared<TriangleMesh>(*shape.mesh);
-        std::reverse(mesh->triangles.begin(), mesh->triangles.end());
-        scene.objects[0].shape = MeshShape{mesh, shape.file, shape.smooth};
-    }
-    return scene;
-}
-
 // The AVX-512 classification and projection of soups (corners loaded without gathers where the
 // vertices are in triangle order, gathered through the index where not) against the scalar
 // stages: the same projected triangles bit for bit, one and two threads, the whole soup in view
