@@ -112,6 +112,7 @@ std::vector<Drawn> makeSequence(std::uint32_t seed, int count, int width, int he
 // What a class of (triangle, tile) calls the stamp kernel sees.
 struct ClassCounts {
     std::uint64_t four = 0, eight = 0, sixteen = 0, tallStamps = 0, wide = 0, notExact = 0;
+    std::uint64_t partialStamp = 0; // the last step's stamp with rows past the box
 };
 
 void classify(const SnappedTriangle& s, const TileTarget& tile, ClassCounts& c) {
@@ -133,6 +134,7 @@ void classify(const SnappedTriangle& s, const TileTarget& tile, ClassCounts& c) 
         c.eight += w > 4 && w <= 8;
         c.sixteen += w > 8;
         c.tallStamps += (w <= 4 && h > 4) || (w > 4 && w <= 8 && h > 2) || (w > 8 && h > 1);
+        c.partialStamp += (w <= 4 && h % 4 != 0) || (w > 4 && w <= 8 && h % 2 != 0);
     }
 }
 
@@ -239,6 +241,7 @@ TEST(HsrZBufferStamp, StampKernelAndDispatchEqualTheScalarKernel) {
     EXPECT_GT(classes.eight, 20000u);
     EXPECT_GT(classes.sixteen, 7000u);
     EXPECT_GT(classes.tallStamps, 35000u);
+    EXPECT_GT(classes.partialStamp, 35000u);
     EXPECT_GT(classes.wide, 2500u);
     EXPECT_GT(classes.notExact, 3000u);
     EXPECT_GT(tested, 1000000u);
@@ -296,6 +299,80 @@ TEST(HsrZBufferStamp, StampKernelIsExactAtItsBound) {
     EXPECT_GT(tested[2], 40000u);
     EXPECT_GT(stamped, 400u);   // tile pieces of the 63.9-pixel triangles, stamped
     EXPECT_GT(notExact, 1200u); // of the others, to the row kernel
+}
+
+// Hand-made boxes anywhere in a 1100 × 1100 image for triangles up to 63 pixels across, near
+// them and far from them (snapTriangle's boxes never leave the triangle's bounds): the stamp
+// kernel takes a box whose first centre is less than 128 pixels from every vertex (its edge
+// values then fit 32 bits) and hands the others to the row kernel, the same pixels either way.
+// Sequences of 40 drawn into the whole image's buffer, against the scalar kernel.
+TEST(HsrZBufferStamp, StampKernelTakesBoxesNearAndFarFromTheTriangle) {
+    const int width = 1100, height = 1100;
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> vertex(0, 63 * 256), where(0, 1030 * 256), boxW(1, 16),
+        boxH(1, 64), offset(-160, 160), inside(0, 50);
+    int cases = 0, stamped = 0, far = 0;
+    std::uint64_t tested = 0;
+    Result reference, stamp;
+    for (int run = 0; run < 100; ++run) {
+        std::vector<Drawn> sequence;
+        for (int i = 0; i < 40; ++i) {
+            Drawn d{};
+            SnappedTriangle& s = d.snapped;
+            const int ox = where(rng), oy = where(rng);
+            for (int k = 0; k < 3; ++k) {
+                s.x[k] = ox + vertex(rng);
+                s.y[k] = oy + vertex(rng);
+            }
+            // The box's first pixel inside the triangle's bounds, within 160 pixels of vertex 0
+            // (near or far), or anywhere.
+            const int w = boxW(rng), h = boxH(rng);
+            auto first = [&](int origin, int v) {
+                return i % 4 < 2 ? origin / 256 + inside(rng)
+                                 : (i % 4 == 2 ? v / 256 + offset(rng) : where(rng) / 256);
+            };
+            const int bx = std::clamp(first(ox, s.x[0]), 0, width - w);
+            const int by = std::clamp(first(oy, s.y[0]), 0, height - h);
+            s.x0 = bx;
+            s.y0 = by;
+            s.x1 = bx + w;
+            s.y1 = by + h;
+            d.projected.invZ = {1e-4 * (i % 3), -2e-4 * (i % 2), 0.5 / (1 + i % 3)};
+            bool within = true;
+            for (int k = 0; k < 3; ++k) {
+                const int cx = 256 * bx + 128, cy = 256 * by + 128;
+                within = within && std::abs(cx - s.x[k]) < (1 << 15) &&
+                         std::abs(cy - s.y[k]) < (1 << 15);
+            }
+            stamped += within ? 1 : 0;
+            far += within ? 0 : 1;
+            sequence.push_back(d);
+        }
+        // The whole image as one tile, the buffers kept between runs (drawTiles' would cost a
+        // fresh 1100 × 1100 allocation per call).
+        const TileTarget image{nullptr, nullptr, std::size_t(width), 0, 0, width, height};
+        for (auto [kernel, result] : {std::pair{Kernel(drawTriangleScalar), &reference},
+                                      std::pair{Kernel(drawTriangleStamp), &stamp}}) {
+            result->ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
+            result->depths.assign(result->ids.size(), std::numeric_limits<float>::infinity());
+            result->counts = {};
+            result->covered.clear();
+            TileTarget target = image;
+            target.id = result->ids.data();
+            target.depth = result->depths.data();
+            for (std::uint32_t t = 0; t < sequence.size(); ++t) {
+                result->covered.push_back(kernel(sequence[t].snapped, sequence[t].projected.invZ, t,
+                                                 target, result->counts));
+            }
+        }
+        expectSame(reference, stamp, "run " + std::to_string(run));
+        tested += reference.counts.tested;
+        cases += int(sequence.size());
+    }
+    EXPECT_EQ(cases, 4000);
+    EXPECT_GT(stamped, 2500); // the stamp kernel's
+    EXPECT_GT(far, 900);      // the row kernel's
+    EXPECT_GT(tested, 35000u);
 }
 
 #else
