@@ -251,21 +251,6 @@ void toCameraEight(const CameraLanes& lanes, const __m256 w[3], __m512d c[3]) {
     }
 }
 
-// The camera-space corners c[corner][axis] of the eight triangles t (one per lane) of the
-// corner array in triangle order, gathered (corner k's axis a at 9·t + 3·k + a) and
-// transformed as toCameraSpace does (the same fused multiply-adds, so the same bits).
-void gatherCorners(const float* world, const CameraLanes& lanes, __m256i t, __m512d c[3][3]) {
-    const __m256i first = _mm256_mullo_epi32(t, _mm256_set1_epi32(9));
-    for (int k = 0; k < 3; ++k) {
-        const __m256i at = _mm256_add_epi32(first, _mm256_set1_epi32(3 * k));
-        __m256 w[3];
-        for (int a = 0; a < 3; ++a) {
-            w[a] = _mm256_i32gather_ps(world, _mm256_add_epi32(at, _mm256_set1_epi32(a)), 4);
-        }
-        toCameraEight(lanes, w, c[k]);
-    }
-}
-
 // The permutations that take the 72 floats of eight in-order triangles (9 each: corner k's
 // axis a at 9·lane + 3·k + a) apart: for coordinate j = 3·k + a, lanes 0–3 from the 32 floats
 // starting at lowStart(j) and lanes 4–7 from those starting at highStart(j), each window two
@@ -290,10 +275,12 @@ struct InOrderPermutes {
 };
 constexpr InOrderPermutes kInOrderPermutes{};
 
-// gatherCorners for triangles t .. t + 7 of the corner array: the same floats, so the same
-// bits, from plain loads and permutations.
-void loadCornersInOrder(const float* world, std::uint32_t t, const CameraLanes& lanes,
-                        __m512d c[3][3]) {
+// The camera-space corners c[corner][axis] of triangles t .. t + 7 of the corner array in
+// triangle order (corner k's axis a at 9·t + 3·k + a), transformed as toCameraSpace does (the
+// same fused multiply-adds, so the same bits), from plain loads and permutations. Inlined, so the
+// corners stay in registers for the outcodes (called once per eight triangles in "transform").
+[[gnu::always_inline]] inline void loadCornersInOrder(const float* world, std::uint32_t t,
+                                                      const CameraLanes& lanes, __m512d c[3][3]) {
     const float* p = world + 9 * std::size_t(t);
     const __m512 w0a = _mm512_loadu_ps(p), w0b = _mm512_loadu_ps(p + 16);
     const __m512 w4a = _mm512_loadu_ps(p + 4), w4b = _mm512_loadu_ps(p + 20);
@@ -313,6 +300,53 @@ void loadCornersInOrder(const float* world, std::uint32_t t, const CameraLanes& 
             w[a] = _mm512_maskz_extractf32x8_ps(0xFF, _mm512_mask_blend_ps(0xF0, lo, hi), 0);
         }
         toCameraEight(lanes, w, c[k]);
+    }
+}
+
+// loadCornersInOrder for the triangles source[0..8) of the corner array, in any order, repeats
+// allowed (`t`: the same sources as a vector): the same floats, so the same bits, with one
+// gather where nine (one per coordinate) took them before. Each triangle's
+// first eight floats (corners 0 and 1, corner 2's x and y) are one unaligned 256-bit load;
+// two triangles share a 512-bit register, and eight permutations transpose the 8 × 8 floats
+// into the eight coordinates' lanes; only corner 2's z is gathered.
+void loadCornersOf(const float* world, const std::uint32_t* source, __m256i t,
+                   const CameraLanes& lanes, __m512d c[3][3]) {
+    __m512 pairs[4]; // triangles 2m (floats 0..7) and 2m + 1 (floats 8..15)
+    for (int m = 0; m < 4; ++m) {
+        const __m256 low = _mm256_loadu_ps(world + 9 * std::size_t(source[2 * m]));
+        const __m256 high = _mm256_loadu_ps(world + 9 * std::size_t(source[2 * m + 1]));
+        // Masked broadcasts: GCC 12's insert and zero-extension warn (an undefined operand).
+        pairs[m] =
+            _mm512_mask_broadcast_f32x8(_mm512_maskz_broadcast_f32x8(0x00FF, low), 0xFF00, high);
+    }
+    // Stage 1: quad[q] holds coordinates 4·(q % 2) .. 4·(q % 2) + 3 of triangles
+    // 4·(q / 2) .. 4·(q / 2) + 3, word 4·j + i for coordinate j and triangle i of the four.
+    // Stage 2: columns[p] holds coordinate 2p (words 0..7) and 2p + 1 (words 8..15) of all
+    // eight triangles.
+    alignas(64) static constexpr std::int32_t kQuad[2][16] = {
+        {0, 8, 16, 24, 1, 9, 17, 25, 2, 10, 18, 26, 3, 11, 19, 27},
+        {4, 12, 20, 28, 5, 13, 21, 29, 6, 14, 22, 30, 7, 15, 23, 31}};
+    alignas(64) static constexpr std::int32_t kColumns[2][16] = {
+        {0, 1, 2, 3, 16, 17, 18, 19, 4, 5, 6, 7, 20, 21, 22, 23},
+        {8, 9, 10, 11, 24, 25, 26, 27, 12, 13, 14, 15, 28, 29, 30, 31}};
+    __m512 quad[4];
+    for (int q = 0; q < 4; ++q) {
+        const __m512i index = _mm512_load_si512(kQuad[q % 2]);
+        quad[q] = _mm512_permutex2var_ps(pairs[2 * (q / 2)], index, pairs[2 * (q / 2) + 1]);
+    }
+    __m256 w[9];
+    for (int p = 0; p < 4; ++p) {
+        const __m512i index = _mm512_load_si512(kColumns[p % 2]);
+        const __m512 both = _mm512_permutex2var_ps(quad[p / 2], index, quad[p / 2 + 2]);
+        // The masked extracts: GCC 12's cast warns (an undefined upper half).
+        w[2 * p] = _mm512_maskz_extractf32x8_ps(0xFF, both, 0);
+        w[2 * p + 1] = _mm512_maskz_extractf32x8_ps(0xFF, both, 1);
+    }
+    w[8] = _mm256_i32gather_ps(
+        world, _mm256_add_epi32(_mm256_mullo_epi32(t, _mm256_set1_epi32(9)), _mm256_set1_epi32(8)),
+        4);
+    for (int k = 0; k < 3; ++k) {
+        toCameraEight(lanes, &w[3 * k], c[k]);
     }
 }
 
@@ -346,6 +380,24 @@ std::uint32_t PolygonPipeline::classifySimd(Chunk& chunk, std::uint32_t begin,
     const CameraLanes lanes(m_eye, m_right, m_up, m_forward);
     const auto* world = reinterpret_cast<const float*>(cornersInOrder());
     static_assert(sizeof(Vec3f) == 3 * sizeof(float));
+    // The kept entries are written through `entry` into room made once for the whole range
+    // (KeptTriangle does not zero itself), eight at a time, and the list cut to what was
+    // written at the end: no capacity check per batch, no loop whose length (the kept lanes)
+    // the branch predictor must guess for a soup.
+    static_assert(sizeof(KeptTriangle) == 3 * sizeof(std::uint32_t));
+    const std::size_t listed = chunk.kept.size();
+    chunk.kept.resize(listed + (end - begin) + 8);
+    KeptTriangle* entry = chunk.kept.data() + listed;
+    // Eight entries {source, kUnclipped, 3} as 24 words: word 3i the i-th compressed source,
+    // 3i + 1 and 3i + 2 the constants (from the second operand's words 0 and 1).
+    alignas(64) static constexpr std::int32_t kEntryWords[24] = {
+        0, 16, 17, 1, 16, 17, 2, 16, 17, 3, 16, 17, 4, 16, 17, 5, 16, 17, 6, 16, 17, 7, 16, 17};
+    const __m512i entryLow = _mm512_load_si512(kEntryWords);
+    const __m512i entryHigh = _mm512_loadu_si512(kEntryWords + 8); // words 8..23 (upper 8 used)
+    const __m512i entryConstants =
+        _mm512_setr_epi32(int(kUnclipped), 3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0);
+    const __m512i laneIndex = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 0, 0, 0, 0, 0, 0, 0);
+    std::size_t wholly = 0; // wholly inside triangles listed (each emits one)
     std::uint32_t t = begin;
     for (; t + 8 <= end; t += 8) {
         __m512d c[3][3]; // [corner][x, y, z]
@@ -398,31 +450,41 @@ std::uint32_t PolygonPipeline::classifySimd(Chunk& chunk, std::uint32_t begin,
             }
         }
         if ((kept & ~unsigned(inside)) == 0) {
-            // Every kept lane wholly inside (nearly every batch of a mesh in view): appended
-            // at once, as keep() would one by one.
+            // Every kept lane wholly inside (nearly every batch of a mesh in view, most of a
+            // soup's): the kept sources compressed to the front, spread into eight entries and
+            // stored whole; the entry pointer moves by the kept count (the rest is overwritten
+            // or cut off), as keep() would one by one.
+            const __m512i sources = _mm512_maskz_compress_epi32(
+                __mmask16(kept), _mm512_add_epi32(_mm512_set1_epi32(int(t)), laneIndex));
+            auto* words = reinterpret_cast<std::int32_t*>(entry);
+            _mm512_storeu_si512(words,
+                                _mm512_permutex2var_epi32(sources, entryLow, entryConstants));
+            _mm512_mask_storeu_epi32(words + 8, __mmask16(0xFF00),
+                                     _mm512_permutex2var_epi32(sources, entryHigh, entryConstants));
             const auto n = std::size_t(std::popcount(kept));
-            const std::size_t at = chunk.kept.size();
-            chunk.kept.resize(at + n);
-            KeptTriangle* entry = chunk.kept.data() + at;
-            for (; kept != 0; kept &= kept - 1) {
-                *entry++ = {t + std::uint32_t(std::countr_zero(kept)), kUnclipped, 3};
-            }
-            chunk.triangles += n;
+            entry += n;
+            wholly += n;
             continue;
         }
         while (kept != 0) {
             const int lane = std::countr_zero(kept);
             kept &= kept - 1;
-            const bool wholly = ((inside >> lane) & 1) != 0;
-            keep(chunk, t + std::uint32_t(lane), wholly);
-            if (!wholly) {
-                for (int k = 0; k < 3; ++k) {
-                    chunk.vertices.emplace_back(straddling[k][0][lane], straddling[k][1][lane],
-                                                straddling[k][2][lane]);
-                }
+            const auto at = std::uint32_t(entry - chunk.kept.data());
+            if (((inside >> lane) & 1) != 0) {
+                *entry++ = {t + std::uint32_t(lane), kUnclipped, 3};
+                ++wholly;
+                continue;
+            }
+            chunk.pending.push_back(at); // as keep(chunk, t + lane, false)
+            *entry++ = {t + std::uint32_t(lane), kPending, 0};
+            for (int k = 0; k < 3; ++k) {
+                chunk.vertices.emplace_back(straddling[k][0][lane], straddling[k][1][lane],
+                                            straddling[k][2][lane]);
             }
         }
     }
+    chunk.kept.resize(std::size_t(entry - chunk.kept.data()));
+    chunk.triangles += wholly;
     return t;
 #else
     (void)chunk;
@@ -705,7 +767,11 @@ bool PolygonPipeline::projectRows(const std::uint32_t* source, int count, double
         // Eight consecutive triangles (a mesh in view, a run of a soup): 288 consecutive bytes.
         loadCornersInOrder(world, source[0], lanes, c);
     } else {
-        gatherCorners(world, lanes, t, c);
+        std::uint32_t sources[8]; // lanes beyond `count` repeat the last triangle
+        for (int l = 0; l < 8; ++l) {
+            sources[l] = source[std::min(l, count - 1)];
+        }
+        loadCornersOf(world, sources, t, lanes, c);
     }
     __m512d n[3];
     const __m512d one = _mm512_set1_pd(1.0);
