@@ -293,12 +293,53 @@ void TileBins::recordLanes(std::size_t first, int count, const double (*rows)[8]
                                      _mm512_or_si512(wide(tile[2], 32), wide(tile[3], 48)));
     ranges = _mm512_mask_mov_epi64(_mm512_set1_epi64(1), __mmask8(ok), ranges);
     _mm512_mask_storeu_epi64(m_ranges.data() + first, __mmask8((1u << count) - 1), ranges);
-    // The records of the binned lanes (the others are not read), the plane from rows 9–11.
-    for (unsigned binned = ok & ((1u << count) - 1); binned != 0; binned &= binned - 1) {
-        const int l = std::countr_zero(binned);
-        BinRecord& r = m_records[first + std::size_t(l)];
-        snappedLane(snapped, l, r.snapped);
-        r.invZ = {rows[9][l], rows[10][l], rows[11][l]};
+    // The records, the plane from rows 9–11, built in registers and stored as whole lines for
+    // every lane below `count` (an unbinned lane's record is never read): a record is eight
+    // 64-bit words, (x0, x1), (x2, y0), (y1, y2), (box x0, y0), (box x1, y1), a, b, c, so the
+    // snapped rows are paired into five rows of words, and the eight rows of eight lanes
+    // transposed into eight records (in place of ten scalar copies and three doubles a lane).
+    static_assert(offsetof(BinRecord, invZ) == 40 && sizeof(SnappedTriangle) == 40);
+    alignas(64) static constexpr std::int32_t kPair[16] = {0, 16, 1, 17, 2, 18, 3, 19,
+                                                           4, 20, 5, 21, 6, 22, 7, 23};
+    const __m512i pair = _mm512_load_si512(kPair);
+    __m512i word[8];
+    for (int m = 0; m < 5; ++m) {
+        // (Masked broadcasts: GCC 12's zero-extension warns, as in snapEight; the upper
+        // halves are not read.)
+        word[m] = _mm512_permutex2var_epi32(_mm512_maskz_broadcast_i32x8(0x00FF, row(2 * m)), pair,
+                                            _mm512_maskz_broadcast_i32x8(0x00FF, row(2 * m + 1)));
+    }
+    for (int m = 0; m < 3; ++m) {
+        word[5 + m] = _mm512_castpd_si512(_mm512_loadu_pd(rows[9 + m]));
+    }
+    // Words of lanes (2i, 2i + 1) side by side, then 128-bit blocks regrouped twice (the
+    // masked forms throughout: GCC 12's unmasked ones warn).
+    __m512i pairs[8], quads[8];
+    for (int m = 0; m < 4; ++m) {
+        pairs[2 * m] = _mm512_maskz_unpacklo_epi64(0xFF, word[2 * m], word[2 * m + 1]);
+        pairs[2 * m + 1] = _mm512_maskz_unpackhi_epi64(0xFF, word[2 * m], word[2 * m + 1]);
+    }
+    for (int h = 0; h < 2; ++h) {     // words 0–3, 4–7
+        for (int e = 0; e < 2; ++e) { // even, odd lanes of each pair
+            const __m512i a = pairs[4 * h + e], b = pairs[4 * h + 2 + e];
+            quads[4 * h + 2 * e] = _mm512_maskz_shuffle_i64x2(0xFF, a, b, 0x88);
+            quads[4 * h + 2 * e + 1] = _mm512_maskz_shuffle_i64x2(0xFF, a, b, 0xDD);
+        }
+    }
+    // quads[2e + s] (words 0–3) and quads[4 + 2e + s] (words 4–7) hold lanes e + 2s and
+    // e + 2s + 4.
+    BinRecord* out = m_records.data() + first;
+    for (int e = 0; e < 2; ++e) {
+        for (int s = 0; s < 2; ++s) {
+            const __m512i a = quads[2 * e + s], b = quads[4 + 2 * e + s];
+            const int l = e + 2 * s;
+            if (l < count) {
+                _mm512_store_si512(out + l, _mm512_maskz_shuffle_i64x2(0xFF, a, b, 0x88));
+            }
+            if (l + 4 < count) {
+                _mm512_store_si512(out + l + 4, _mm512_maskz_shuffle_i64x2(0xFF, a, b, 0xDD));
+            }
+        }
     }
 #else
     (void)first;
