@@ -303,18 +303,25 @@ constexpr InOrderPermutes kInOrderPermutes{};
     }
 }
 
-// loadCornersInOrder for the triangles source[0..8) of the corner array, in any order, repeats
-// allowed (`t`: the same sources as a vector): the same floats, so the same bits, with one
-// gather where nine (one per coordinate) took them before. Each triangle's
-// first eight floats (corners 0 and 1, corner 2's x and y) are one unaligned 256-bit load;
-// two triangles share a 512-bit register, and eight permutations transpose the 8 × 8 floats
-// into the eight coordinates' lanes; only corner 2's z is gathered.
-void loadCornersOf(const float* world, const std::uint32_t* source, __m256i t,
+// loadCornersInOrder for the triangles source[0..count) of the corner array, in any order,
+// repeats allowed: the same floats, so the same bits, without the nine gathers (one per coordinate)
+// that took them before. Each triangle's first eight floats (corners 0 and 1, corner 2's x and y)
+// are one unaligned 256-bit load; two triangles share a 512-bit register, and eight permutations
+// transpose the 8 × 8 floats into the eight coordinates' lanes; corner 2's z is inserted one
+// float at a time. (No vector load of `source`: its words were just stored one by one, and a
+// wide load of narrower stores waits for them to leave the store buffer.)
+void loadCornersOf(const float* world, const std::uint32_t* source, int count,
                    const CameraLanes& lanes, __m512d c[3][3]) {
+    const float* p[8]; // lanes beyond `count` repeat the last triangle (computed, not written)
+    for (int l = 0; l < 8; ++l) {
+        std::size_t s = source[std::min(l, count - 1)];
+        asm("" : "+r"(s)); // one word at a time: GCC would gather them (see above)
+        p[l] = world + 9 * s;
+    }
     __m512 pairs[4]; // triangles 2m (floats 0..7) and 2m + 1 (floats 8..15)
     for (int m = 0; m < 4; ++m) {
-        const __m256 low = _mm256_loadu_ps(world + 9 * std::size_t(source[2 * m]));
-        const __m256 high = _mm256_loadu_ps(world + 9 * std::size_t(source[2 * m + 1]));
+        const __m256 low = _mm256_loadu_ps(p[2 * m]);
+        const __m256 high = _mm256_loadu_ps(p[2 * m + 1]);
         // Masked broadcasts: GCC 12's insert and zero-extension warn (an undefined operand).
         pairs[m] =
             _mm512_mask_broadcast_f32x8(_mm512_maskz_broadcast_f32x8(0x00FF, low), 0xFF00, high);
@@ -342,9 +349,7 @@ void loadCornersOf(const float* world, const std::uint32_t* source, __m256i t,
         w[2 * p] = _mm512_maskz_extractf32x8_ps(0xFF, both, 0);
         w[2 * p + 1] = _mm512_maskz_extractf32x8_ps(0xFF, both, 1);
     }
-    w[8] = _mm256_i32gather_ps(
-        world, _mm256_add_epi32(_mm256_mullo_epi32(t, _mm256_set1_epi32(9)), _mm256_set1_epi32(8)),
-        4);
+    w[8] = _mm256_setr_ps(p[0][8], p[1][8], p[2][8], p[3][8], p[4][8], p[5][8], p[6][8], p[7][8]);
     for (int k = 0; k < 3; ++k) {
         toCameraEight(lanes, &w[3 * k], c[k]);
     }
@@ -758,20 +763,13 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
 bool PolygonPipeline::projectRows(const std::uint32_t* source, int count, double (*rows)[8]) const {
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
     const CameraLanes lanes(m_eye, m_right, m_up, m_forward);
-    // Lanes beyond `count` repeat the last triangle (computed, not written).
-    const __m256i t = _mm256_mask_loadu_epi32(_mm256_set1_epi32(int(source[count - 1])),
-                                              __mmask8((1u << count) - 1), source);
     __m512d c[3][3];
     const auto* world = reinterpret_cast<const float*>(cornersInOrder());
     if (count == 8 && source[7] == source[0] + 7) {
         // Eight consecutive triangles (a mesh in view, a run of a soup): 288 consecutive bytes.
         loadCornersInOrder(world, source[0], lanes, c);
     } else {
-        std::uint32_t sources[8]; // lanes beyond `count` repeat the last triangle
-        for (int l = 0; l < 8; ++l) {
-            sources[l] = source[std::min(l, count - 1)];
-        }
-        loadCornersOf(world, sources, t, lanes, c);
+        loadCornersOf(world, source, count, lanes, c);
     }
     __m512d n[3];
     const __m512d one = _mm512_set1_pd(1.0);
