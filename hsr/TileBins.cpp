@@ -93,13 +93,15 @@ struct SnappedRows {
 
 // snapTriangle for triangles t[0..8) with AVX-512, the same integers: `rows` and whether the
 // lane has area and a candidate pixel (bit lane of the result). The raster coordinates are
-// gathered from t, or, where `lanes` is given, loaded from it (ProjectedSink::lanes' layout).
+// gathered from t (lanes from `count` on repeat triangle count − 1: the array may end there),
+// or, where `lanes` is given, loaded from it (ProjectedSink::lanes' layout).
 unsigned snapEight(const ProjectedTriangle* t, const double (*lanes)[8], int width, int height,
-                   SnappedRows& rows) {
+                   SnappedRows& rows, int count = 8) {
     static_assert(sizeof(ProjectedTriangle) % sizeof(double) == 0);
     constexpr long long kStride = sizeof(ProjectedTriangle) / sizeof(double);
-    const __m512i lane =
-        _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_epi64(kStride));
+    const __m512i lane = _mm512_mullo_epi64(
+        _mm512_min_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_epi64(count - 1)),
+        _mm512_set1_epi64(kStride));
     const auto* base = reinterpret_cast<const double*>(t);
     const __m512d grid = _mm512_set1_pd(double(kCoverageSubpixels));
     const __m512d half = _mm512_set1_pd(0.5), minusHalf = _mm512_set1_pd(-0.5);
@@ -197,10 +199,14 @@ void TileBins::record(const ProjectedTriangle& t, std::size_t at, const SnappedT
 void TileBins::chunk(const ProjectedTriangle* triangles, std::size_t first, std::size_t count) {
     std::size_t i = 0;
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-    for (; m_simd && i + 8 <= count; i += 8) {
+    // Eight at a time, and a tail of two to seven too (a clipped triangle's fan, the few
+    // triangles before a SIMD batch: most of what comes here in a soup's frame), the lanes
+    // beyond it repeating its last triangle.
+    for (int n = 8; m_simd && i + 2 <= count; i += std::size_t(n)) {
+        n = int(std::min<std::size_t>(8, count - i));
         SnappedRows rows;
-        const unsigned ok = snapEight(triangles + i, nullptr, m_width, m_height, rows);
-        for (int l = 0; l < 8; ++l) {
+        const unsigned ok = snapEight(triangles + i, nullptr, m_width, m_height, rows, n);
+        for (int l = 0; l < n; ++l) {
             SnappedTriangle snapped;
             snappedLane(rows, l, snapped);
             record(triangles[i + std::size_t(l)], first + i + std::size_t(l),
