@@ -664,12 +664,16 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
     // Runs of wholly inside triangles go through projectRows, eight at a time, and what is
     // left of a run before a clipped triangle (so the order stays) too where it is three or
     // more (the lanes beyond it not written); the rest one at a time.
-    std::uint32_t batch[8];
+    // A batch's sources are collected where they go, at `source` in sources() (each of its
+    // triangles emits one, in order): no copy after, and no wide load (memmove) of words just
+    // stored one by one, which waits for them to leave the store buffer. The one-at-a-time
+    // path writes the same words there again.
     const KeptTriangle* batchKept[8];
     int pending = 0;
     alignas(64) double lanes[12][8];
     const auto eight = [&](int count) {
         makeRoom();
+        const std::uint32_t* const batch = source;
         if (!projectRows(batch, count, lanes)) {
             return false;
         }
@@ -687,7 +691,6 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
                 given = at + std::size_t(count);
                 windowStart = given;
                 out = base;
-                std::copy(batch, batch + count, source);
                 source += count;
                 pending = 0;
                 return true;
@@ -698,7 +701,6 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
             giveUpTo(at);
             given = at + std::size_t(count);
         }
-        std::copy(batch, batch + count, source);
         out += count;
         source += count;
         pending = 0;
@@ -750,7 +752,7 @@ void PolygonPipeline::projectChunk(const Chunk& chunk, ProjectedSink* sink) {
             project(kept, nullptr);
             continue;
         }
-        batch[pending] = kept.source;
+        source[pending] = kept.source;
         batchKept[pending++] = &kept;
         if (pending == 8 && !eight(8)) {
             flush();
