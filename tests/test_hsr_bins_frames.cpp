@@ -5,7 +5,8 @@
 // bunny, a soup, both from close up and from inside the soup (straddling triangles clipped by
 // the near and side planes into fans), stored and streamed triangles, SIMD and scalar, 1, 2 and
 // 3 threads, several group counts and tile sizes; and arrays of made-up triangles with group
-// counts from one to more groups than triangles (empty groups).
+// counts from one to more groups than triangles (empty groups), and handed over in pieces of
+// every length.
 #include "tests/BinOracle.h"
 
 #include "bench/Sweep.h"
@@ -25,6 +26,9 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 namespace sightline {
 namespace {
@@ -224,14 +228,11 @@ TEST(HsrBinsFrames, PipelineFramesGiveTheBinsOfTheStoredTriangles) {
     EXPECT_GT(nearVertices, 10u); // cut by the near plane
 }
 
-// Made-up triangles (small ones in runs, large ones over many tiles, some without area, some
-// outside the image, boxes from tile border to tile border) binned as arrays with 2 to 5000
-// groups (more groups than triangles: empty groups) against one group and the brute force
-// (BinOracle.h's too, tile by tile); tile sizes that are and are not a power of two.
-TEST(HsrBinsFrames, ArraysWithEveryGroupCountGiveTheBinsOfOneGroup) {
-    constexpr int kWidth = 203, kHeight = 141;
+// Made-up triangles in a width × height image: small ones in runs, large ones over many tiles,
+// some without area, some outside the image, boxes from tile border to tile border.
+std::vector<ProjectedTriangle> madeUpTriangles(int width, int height) {
     std::mt19937 rng(29);
-    std::uniform_real_distribution<double> x(-10, kWidth + 10), y(-10, kHeight + 10), unit(-1, 1);
+    std::uniform_real_distribution<double> x(-10, width + 10), y(-10, height + 10), unit(-1, 1);
     std::uniform_int_distribution<int> kind(0, 9), run(1, 30);
     std::vector<ProjectedTriangle> triangles;
     while (triangles.size() < 3000) {
@@ -255,6 +256,15 @@ TEST(HsrBinsFrames, ArraysWithEveryGroupCountGiveTheBinsOfOneGroup) {
             triangles.push_back(p);
         }
     }
+    return triangles;
+}
+
+// The made-up triangles binned as arrays with 2 to 5000 groups (more groups than triangles:
+// empty groups) against one group and the brute force (BinOracle.h's too, tile by tile); tile
+// sizes that are and are not a power of two.
+TEST(HsrBinsFrames, ArraysWithEveryGroupCountGiveTheBinsOfOneGroup) {
+    constexpr int kWidth = 203, kHeight = 141;
+    const std::vector<ProjectedTriangle> triangles = madeUpTriangles(kWidth, kHeight);
     tbb::task_arena arena(2);
     int layouts = 0;
     std::uint64_t entries = 0;
@@ -283,6 +293,50 @@ TEST(HsrBinsFrames, ArraysWithEveryGroupCountGiveTheBinsOfOneGroup) {
     }
     EXPECT_EQ(layouts, 20);
     EXPECT_GT(entries, 60000u);
+}
+
+// The made-up triangles handed to the bins in pieces of 1 to 17 (ProjectedSink::chunk, as the
+// pipeline gives a clipped triangle's fan and the few triangles before a SIMD batch: the
+// eight-lane snapping of a tail of two to seven), each piece copied to the very end of a page
+// that is followed by an inaccessible one, so a read past a piece faults; every tile against
+// the brute force, SIMD and scalar snapping.
+TEST(HsrBinsFrames, PiecesOfEveryLengthGiveTheBruteForceBins) {
+    constexpr int kWidth = 203, kHeight = 141;
+    const std::vector<ProjectedTriangle> triangles = madeUpTriangles(kWidth, kHeight);
+    const auto page = std::size_t(sysconf(_SC_PAGESIZE));
+    void* mapped =
+        mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    ASSERT_NE(mapped, MAP_FAILED);
+    auto* bytes = static_cast<unsigned char*>(mapped);
+    ASSERT_EQ(mprotect(bytes + page, page, PROT_NONE), 0);
+    static_assert(17 * sizeof(ProjectedTriangle) <= 4096 && alignof(ProjectedTriangle) <= 8);
+    tbb::task_arena arena(2);
+    std::size_t tails = 0;
+    for (const bool simd : {true, false}) {
+        for (const int tileSize : {16, 64}) {
+            const std::string what =
+                std::string(simd ? "SIMD" : "scalar") + ", tile " + std::to_string(tileSize);
+            TileBins bins;
+            bins.configure(kWidth, kHeight, tileSize, 3);
+            bins.setSimd(simd);
+            bins.begin(triangles.size());
+            for (std::size_t first = 0, n = 1; first < triangles.size();
+                 first += n, n = n % 17 + 1) {
+                n = std::min(n, triangles.size() - first);
+                auto* piece = reinterpret_cast<ProjectedTriangle*>(bytes + page) - n;
+                std::copy_n(triangles.begin() + std::ptrdiff_t(first), n, piece);
+                bins.chunk(piece, first, n);
+                tails += simd && n % 8 >= 2 ? 1 : 0;
+            }
+            bins.bin(arena);
+            for (int tile = 0; tile < bins.tileCount(); ++tile) {
+                expectTileAsBruteForce(bins, tile, triangles, kWidth, kHeight, what);
+            }
+            ASSERT_FALSE(::testing::Test::HasFailure()) << what;
+        }
+    }
+    munmap(mapped, 2 * page);
+    EXPECT_GT(tails, 400u); // pieces with a tail of two to seven, SIMD
 }
 
 } // namespace
