@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -192,6 +193,136 @@ TEST(HsrZBufferKernels, SimdKernelsEqualTheScalarKernelOnSmallTriangles) {
     EXPECT_GT(oneGroup, 1000u);
     EXPECT_GT(severalGroups, 500u);
     EXPECT_GT(hidden, 100000u); // depth tests that failed: ties and occlusion were exercised
+}
+
+// Every tile of the image drawn with `kernel` into one tile-sized buffer with the tile's origin,
+// cleared per tile and copied out afterwards, as the fused path draws (hsr/ZBufferFast.cpp).
+Result drawTileBuffers(const std::vector<Drawn>& sequence, int width, int height, int tileSize,
+                       const Kernel& kernel) {
+    Result r;
+    r.ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
+    r.depths.assign(r.ids.size(), std::numeric_limits<float>::infinity());
+    std::vector<std::uint32_t> ids(std::size_t(tileSize) * std::size_t(tileSize));
+    std::vector<float> depths(ids.size());
+    for (int ty = 0; ty < height; ty += tileSize) {
+        for (int tx = 0; tx < width; tx += tileSize) {
+            TileTarget tile{ids.data(),
+                            depths.data(),
+                            std::size_t(std::min(width, tx + tileSize) - tx),
+                            tx,
+                            ty,
+                            std::min(width, tx + tileSize),
+                            std::min(height, ty + tileSize)};
+            tile.originX = tx;
+            tile.originY = ty;
+            std::fill(ids.begin(), ids.end(), VisibilityBuffer::kNone);
+            std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
+            for (std::uint32_t t = 0; t < sequence.size(); ++t) {
+                r.covered.push_back(
+                    kernel(sequence[t].snapped, sequence[t].projected.invZ, t, tile, r.counts));
+            }
+            for (int j = tile.y0; j < tile.y1; ++j) {
+                for (int i = tile.x0; i < tile.x1; ++i) {
+                    const std::size_t from = tile.rowStart(j) + std::size_t(i - tx);
+                    const std::size_t to = std::size_t(j) * std::size_t(width) + std::size_t(i);
+                    r.ids[to] = ids[from];
+                    r.depths[to] = depths[from];
+                }
+            }
+        }
+    }
+    return r;
+}
+
+// The rows a row kernel meets, counted with hsr/Coverage.h's covers() over each triangle's
+// box clipped to each tile: rows with no covered centre where the triangle has a horizontal
+// edge (the AVX-512 kernel's flat-edge skip) or not (an empty span), rows covered over more
+// than four groups of eight, rows whose covered run is not a whole number of groups.
+struct RowClasses {
+    std::uint64_t flatEmpty = 0, empty = 0, longRows = 0, partial = 0, wideBoxes = 0;
+};
+
+void classifyRows(const Drawn& d, int width, int height, int tileSize, RowClasses& c) {
+    TriangleCoverage cover;
+    if (!setupCoverage(d.projected, width, height, cover)) {
+        return;
+    }
+    const bool flat = cover.edge[0].a == 0 || cover.edge[1].a == 0 || cover.edge[2].a == 0;
+    for (int ty = 0; ty < height; ty += tileSize) {
+        for (int tx = 0; tx < width; tx += tileSize) {
+            const int x0 = std::max(cover.x0, tx), x1 = std::min({cover.x1, tx + tileSize, width});
+            const int y0 = std::max(cover.y0, ty), y1 = std::min({cover.y1, ty + tileSize, height});
+            if (x0 >= x1 || y0 >= y1) {
+                continue;
+            }
+            c.wideBoxes += x1 - x0 > 16;
+            for (int j = y0; j < y1; ++j) {
+                int run = 0;
+                for (int i = x0; i < x1; ++i) {
+                    run += cover.covers(i, j);
+                }
+                c.flatEmpty += run == 0 && flat;
+                c.empty += run == 0 && !flat;
+                c.longRows += run > 32;
+                c.partial += run > 0 && run % 8 != 0;
+            }
+        }
+    }
+}
+
+// Wide and tall triangles (up to 300 pixels across, the bunny floor's and the mirror ball's
+// kind, which the stamp kernel hands to the row kernel) drawn into tile buffers with their
+// origin and into the whole image's buffer, each SIMD kernel against the scalar kernel bit for
+// bit: half-pixel and grid vertices, horizontal and vertical edges, pieces off the image,
+// three depth levels (ties) with slopes, and planes through the eye.
+TEST(HsrZBufferKernels, SimdKernelsEqualTheScalarKernelOnWideTrianglesInTileBuffers) {
+    const auto kernels = simdKernels();
+    if (kernels.empty()) {
+        GTEST_SKIP() << "built without AVX-512 or AVX2: only the scalar kernel exists";
+    }
+    const int width = 330, height = 200, tileSize = 64; // partial tiles at the right and bottom
+    std::mt19937 rng(61);
+    std::uniform_real_distribution<double> cx(-40, width + 40), cy(-40, height + 40), unit(0, 1);
+    std::vector<Drawn> sequence;
+    for (int i = 0; sequence.size() < 1000; ++i) {
+        ProjectedTriangle p =
+            randomTriangle(rng, cx(rng), cy(rng), 16 + 300 * unit(rng), i % 2 == 0 ? 2 : 256);
+        if (i % 3 == 1) {
+            p.raster[1].y = p.raster[0].y; // a horizontal edge
+        } else if (i % 3 == 2) {
+            p.raster[2].x = p.raster[0].x; // a vertical edge
+        }
+        const double level = 1.0 / (2 + int(3 * unit(rng)));
+        if (i % 11 == 5) {
+            p.invZ = {0.01, 0.0, -0.01 * p.raster[0].x + 0.001}; // 1/z ≤ 0 left of vertex 0
+        } else {
+            p.invZ = {i % 2 == 0 ? 0.0 : 1e-4, i % 4 < 2 ? 0.0 : -2e-4, level};
+        }
+        SnappedTriangle s;
+        if (snapTriangle(p, width, height, s)) {
+            sequence.push_back({p, s});
+        }
+    }
+    RowClasses classes;
+    for (const Drawn& d : sequence) {
+        classifyRows(d, width, height, tileSize, classes);
+    }
+    // (Seed 61: 2,516 wide boxes, 14,048 rows empty with a horizontal edge and 37,499
+    // without, 15,617 long rows, 59,193 partial runs.)
+    EXPECT_GT(classes.wideBoxes, 2000u);
+    EXPECT_GT(classes.flatEmpty, 10000u);
+    EXPECT_GT(classes.empty, 25000u);
+    EXPECT_GT(classes.longRows, 10000u);
+    EXPECT_GT(classes.partial, 40000u);
+    const Result whole = drawAll(sequence, width, height, tileSize, drawTriangleScalar);
+    const Result local = drawTileBuffers(sequence, width, height, tileSize, drawTriangleScalar);
+    ASSERT_GT(whole.counts.written, 100000u);
+    EXPECT_GT(whole.counts.tested - whole.counts.written, 100000u); // occlusion and ties
+    for (const auto& [name, kernel] : kernels) {
+        expectSame(whole, drawAll(sequence, width, height, tileSize, kernel), name + ", whole");
+        expectSame(local, drawTileBuffers(sequence, width, height, tileSize, kernel),
+                   name + ", tile buffers");
+    }
 }
 
 // Each SIMD kernel's coverage of one triangle at a time against brute force (setupCoverage and

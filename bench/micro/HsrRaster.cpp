@@ -196,7 +196,9 @@ const FrameBins& soupBins() {
 
 // Kernel 0 scalar, 1 this build's row kernel, 2 the AVX2 row kernel, 3 the fast path's choice,
 // 4 the choice before the stamp kernels (scalar for boxes of at most 12 pixels, else the row
-// kernel), 5 the AVX-512 stamp kernel.
+// kernel), 5 the AVX-512 stamp kernel, 6 this build's row kernel on the entries the stamp kernel
+// hands to it for their clipped box (wider than 16 or taller than 64 pixels; the others
+// skipped: the row kernel's share of a frame).
 bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane& invZ,
                    std::uint32_t t, const TileTarget& tile, KernelCounts& counts) {
     switch (kernel) {
@@ -209,6 +211,12 @@ bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane
 #if defined(SIGHTLINE_ZFAST_STAMP)
     case 5:
         return drawTriangleStamp(s, invZ, t, tile, counts);
+    case 6:
+        if (std::min(s.x1, tile.x1) - std::max(s.x0, tile.x0) > 16 ||
+            std::min(s.y1, tile.y1) - std::max(s.y0, tile.y0) > 64) {
+            return drawTriangleSimd(s, invZ, t, tile, counts);
+        }
+        return false;
 #endif
 #if defined(SIGHTLINE_ZFAST_SIMD)
     case 4:
@@ -238,7 +246,7 @@ void drawTiles(benchmark::State& state, const FrameBins& frame) {
     }
 #endif
 #if !defined(SIGHTLINE_ZFAST_STAMP)
-    if (kernel == 5) {
+    if (kernel >= 5) {
         state.SkipWithError("no stamp kernel in this build");
         return;
     }
@@ -280,8 +288,8 @@ void HsrTile_Bunny(benchmark::State& state) {
 void HsrTile_Soup(benchmark::State& state) {
     drawTiles(state, soupBins());
 }
-BENCHMARK(HsrTile_Bunny)->DenseRange(0, 5)->ArgName("kernel");
-BENCHMARK(HsrTile_Soup)->DenseRange(0, 5)->ArgName("kernel")->Unit(benchmark::kMillisecond);
+BENCHMARK(HsrTile_Bunny)->DenseRange(0, 6)->ArgName("kernel");
+BENCHMARK(HsrTile_Soup)->DenseRange(0, 6)->ArgName("kernel")->Unit(benchmark::kMillisecond);
 
 Scene soup(std::int64_t n) {
     return generateSweepScene(SweepGenerator::Triangles, n, kWidth, kHeight);
