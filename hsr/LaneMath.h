@@ -7,6 +7,7 @@
 
 #include "core/math/Math.h"
 #include "core/shading/Shading.h"
+#include "hsr/LanePow.h"
 
 #include <cmath>
 #include <cstdint>
@@ -56,9 +57,9 @@ inline __m512 minusInDouble(const float* p, double e) {
 // localTerm's value for one light (#37's diffuse kd·(n·L)·C, #40's specular ks·(R·V)^shininess
 // with R = 2(n·L)n − L where R·V > 0) in 16 lanes, for the unit shading normal `normal`,
 // cosTheta = normal·toLight, the unit `toLight` and `view`; the specular term only in the lanes
-// of `specularMask` (the lanes that keep the light), libm's powf per lane only above the
-// material's specularZero (+0 below: localTerm's shortcut). Lanes outside the mask hold the
-// diffuse term alone.
+// of `specularMask` (the lanes that keep the light), libm's powf (in lanes: hsr/LanePow.h) only
+// above the material's specularZero (+0 below: localTerm's shortcut). Lanes outside the mask hold
+// the diffuse term alone.
 inline void localTerm16(const ShadingMaterial& m, __m512 cosTheta, const __m512 (&normal)[3],
                         const __m512 (&toLight)[3], const __m512 (&view)[3], __mmask16 specularMask,
                         __m512 (&local)[3]) {
@@ -77,17 +78,12 @@ inline void localTerm16(const ShadingMaterial& m, __m512 cosTheta, const __m512 
     }
     const __m512 cosAlpha = dot16(r, view);
     const __mmask16 specular = specularMask & _mm512_cmp_ps_mask(cosAlpha, zero, _CMP_GT_OQ);
-    alignas(64) float power[16];
-    _mm512_store_ps(power, cosAlpha);
     const __mmask16 powered =
         specular & _mm512_cmp_ps_mask(cosAlpha, _mm512_set1_ps(m.specularZero), _CMP_GT_OQ);
-    for (std::uint32_t left = powered; left != 0; left &= left - 1) {
-        const int lane = __builtin_ctz(left);
-        power[lane] = std::pow(power[lane], m.shininess);
-    }
+    // libm's powf bits, in lanes where hsr/LanePow.h can vouch for them.
+    const __m512 power = powered != 0 ? pow16(cosAlpha, m.shininess, powered) : zero;
     // ks·power rounded, then added (localTerm's unfused products).
-    const __m512 term = _mm512_mul_ps(_mm512_set1_ps(m.ks),
-                                      _mm512_mask_mov_ps(zero, powered, _mm512_load_ps(power)));
+    const __m512 term = _mm512_mul_ps(_mm512_set1_ps(m.ks), power);
     for (int c = 0; c < 3; ++c) {
         local[c] = _mm512_mask_add_ps(local[c], specular, local[c], term);
     }
