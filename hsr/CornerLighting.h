@@ -15,9 +15,10 @@
 // the scalar code writes them out (core/math/Fma.h: fmaDot, fmaSub, addLight), so in any build
 // (tests/test_hsr_corner_lighting.cpp holds the lanes to lightCorner bit for bit, and whole
 // images with and without the lanes to each other). The
-// specular power is std::pow per lane (only in the lanes above the material's specularZero),
-// so it is libm's result. A lane whose normalisation would take its fallback (p at the eye or
-// at a light, a zero face or vertex normal) is left to the caller's per-corner path.
+// specular power (only in the lanes above the material's specularZero) is libm's powf result
+// bit for bit, computed in the lanes (hsr/LanePow.h; std::pow per lane where it cannot vouch). A
+// lane whose normalisation would take its fallback (p at the eye or at a light, a zero face or
+// vertex normal) is left to the caller's per-corner path.
 //
 // Not for checker materials (the colour depends on the point) nor with shadows (each light's
 // term needs the shadow map's look-up): the caller keeps the per-corner path for those.
