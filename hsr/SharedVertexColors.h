@@ -22,11 +22,11 @@
 //
 // Every vertex is lit at the start of each frame (light(), any partition over threads), in
 // SIMD lanes where the build has AVX-512 (hsr/LaneMath.h: each lane does the scalar
-// operations in their order, libm's powf per lane): sequential, no marks, no claims. The
-// vertices are the distinct (position, normal, material) triples of the scene's corners, found
-// once per scene and numbered by material, then in the order of their first corners (so the
-// vertices of neighbouring triangles lie close together in memory). Sharing is off for scenes
-// whose corners are mostly distinct (a triangle soup: nothing to share) or with more than
+// operations in their order, with libm's powf bits: hsr/LanePow.h): sequential, no marks, no
+// claims. The vertices are the distinct (position, normal, material) triples of the scene's
+// corners, found once per scene and numbered by material, then in the order of their first corners
+// (so the vertices of neighbouring triangles lie close together in memory). Sharing is off for
+// scenes whose corners are mostly distinct (a triangle soup: nothing to share) or with more than
 // kMaxLights lights.
 #pragma once
 

@@ -1,7 +1,8 @@
 // The shared vertices lit 16 at a time (SharedVertexColors::light; see SharedVertexColors.h):
 // each lane does SharedVertexColors::lightVertex's operations in its order (hsr/LaneMath.h),
-// libm's powf per lane, so the records get the same bits. A lane where a normalisation would
-// take its fallback (the vertex at the eye or at a light) goes to lightVertex.
+// with libm's powf bits per lane (hsr/LanePow.h), so the records get the same bits. A lane
+// where a normalisation would take its fallback (the vertex at the eye or at a light) goes to
+// lightVertex.
 #include "hsr/SharedVertexColors.h"
 
 #include "hsr/LaneMath.h"
