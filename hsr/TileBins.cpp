@@ -355,6 +355,113 @@ void TileBins::recordLanes(std::size_t first, int count, const double (*rows)[8]
 #endif
 }
 
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+// GCC 12's unmasked AVX-512 intrinsics warn (see snapEight).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
+template <class Entry>
+std::uint64_t TileBins::forEachEntry(std::size_t begin, std::size_t end, std::size_t tilesX,
+                                     const Entry& entry) const {
+    std::uint64_t binned = 0;
+    const auto rectangle = [&](std::size_t t) {
+        const TileRange r = m_ranges[t];
+        if (r.tx0 > r.tx1) {
+            return;
+        }
+        ++binned;
+        for (std::size_t ty = r.ty0; ty <= r.ty1; ++ty) {
+            for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
+                entry(t, ty * tilesX + tx);
+            }
+        }
+    };
+    std::size_t t = begin;
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+    // Eight triangles at a time, without a branch per triangle: a soup's triangles are binned
+    // or not, in one tile or in two to four, at random, so the branches of the rectangle loop
+    // above (is it binned, one tile, the loops' ends) were mispredicted for about one triangle
+    // in three, in both passes. A triangle over at most 2 × 2 tiles has four candidate tiles
+    // (first column and row, the next column, the next row, both); each lane's tiles are
+    // interleaved in order, the absent ones dropped by one compression, and the entries of up
+    // to kBatches batches buffered, then handed to `entry` in one loop. A batch with a larger
+    // triangle goes through the rectangle loop, after the buffered entries (the order stays).
+    constexpr int kBatches = 8;
+    alignas(64) std::uint32_t triangles[kBatches * 32 + 16], tiles[kBatches * 32 + 16];
+    const __m512i field = _mm512_set1_epi64(0xFFFF), one = _mm512_set1_epi64(1);
+    const __m512i absent = _mm512_set1_epi64(0xFFFFFFFF);
+    const __m512i columns = _mm512_set1_epi64(std::int64_t(tilesX));
+    // Lanes 4i + s of the two halves: candidate s of triangle i (0–3) and i + 4 (4–7), from the
+    // four candidates' rows [s0 | s1] and [s2 | s3] (eight 32-bit lanes each).
+    alignas(64) static constexpr std::int32_t kInterleave[2][16] = {
+        {0, 8, 16, 24, 1, 9, 17, 25, 2, 10, 18, 26, 3, 11, 19, 27},
+        {4, 12, 20, 28, 5, 13, 21, 29, 6, 14, 22, 30, 7, 15, 23, 31}};
+    const __m512i interleave[2] = {_mm512_load_si512(kInterleave[0]),
+                                   _mm512_load_si512(kInterleave[1])};
+    const __m512i laneOf[2] = {_mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3),
+                               _mm512_setr_epi32(4, 4, 4, 4, 5, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 7)};
+    while (t + 8 <= end) {
+        int n = 0;
+        bool large = false;
+        for (int b = 0; b < kBatches && t + 8 <= end; ++b) {
+            static_assert(sizeof(TileRange) == sizeof(std::uint64_t));
+            const __m512i r = _mm512_loadu_si512(m_ranges.data() + t);
+            const __m512i tx0 = _mm512_and_si512(r, field);
+            const __m512i ty0 = _mm512_and_si512(_mm512_srli_epi64(r, 16), field);
+            // Width and height less one: −1 for "not binned" ({1, 0, 0, 0}).
+            const __m512i w =
+                _mm512_sub_epi64(_mm512_and_si512(_mm512_srli_epi64(r, 32), field), tx0);
+            const __m512i h = _mm512_sub_epi64(_mm512_srli_epi64(r, 48), ty0);
+            if ((_mm512_cmpgt_epi64_mask(w, one) | _mm512_cmpgt_epi64_mask(h, one)) != 0) {
+                large = true;
+                break;
+            }
+            const __mmask8 in = _mm512_cmpge_epi64_mask(w, _mm512_setzero_si512());
+            const __mmask8 right = _mm512_cmpeq_epi64_mask(w, one);
+            const __mmask8 below = _mm512_mask_cmpeq_epi64_mask(in, h, one);
+            const __m512i first = _mm512_add_epi64(_mm512_mullo_epi64(ty0, columns), tx0);
+            const auto candidate = [&](__mmask8 present, __m512i offset) {
+                return _mm512_cvtepi64_epi32(_mm512_mask_add_epi64(absent, present, first, offset));
+            };
+            const __m256i c0 = candidate(in, _mm512_setzero_si512());
+            const __m256i c1 = candidate(right, one);
+            const __m256i c2 = candidate(below, columns);
+            const __m256i c3 = candidate(right & below, _mm512_add_epi64(columns, one));
+            const __m512i c01 = _mm512_inserti64x4(_mm512_castsi256_si512(c0), c1, 1);
+            const __m512i c23 = _mm512_inserti64x4(_mm512_castsi256_si512(c2), c3, 1);
+            const __m512i base = _mm512_set1_epi32(int(t));
+            for (int half = 0; half < 2; ++half) {
+                const __m512i tile = _mm512_permutex2var_epi32(c01, interleave[half], c23);
+                const __mmask16 present = _mm512_cmpneq_epi32_mask(tile, _mm512_set1_epi32(-1));
+                _mm512_storeu_si512(tiles + n, _mm512_maskz_compress_epi32(present, tile));
+                _mm512_storeu_si512(
+                    triangles + n,
+                    _mm512_maskz_compress_epi32(present, _mm512_add_epi32(base, laneOf[half])));
+                n += std::popcount(unsigned(present));
+            }
+            binned += unsigned(std::popcount(unsigned(in)));
+            t += 8;
+        }
+        for (int i = 0; i < n; ++i) {
+            entry(std::size_t(triangles[i]), std::size_t(tiles[i]));
+        }
+        if (large) {
+            for (std::size_t last = t + 8; t < last; ++t) {
+                rectangle(t);
+            }
+        }
+    }
+#endif
+    for (; t < end; ++t) {
+        rectangle(t);
+    }
+    return binned;
+}
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+#pragma GCC diagnostic pop
+#endif
+
 std::size_t TileBins::groupBegin(int g) const {
     return std::size_t(std::uint64_t(m_total) * std::uint64_t(g) / std::uint64_t(m_groups));
 }
@@ -383,18 +490,8 @@ void TileBins::scatter(int g, std::size_t tiles, std::size_t tilesX) {
 #endif
         m_binned[at] = m_records[t];
     };
-    for (std::size_t t = groupBegin(g), end = groupBegin(g + 1); t < end; ++t) {
-        const TileRange r = m_ranges[t];
-        if (r.tx0 == r.tx1 && r.ty0 == r.ty1) {
-            copy(cursor[r.ty0 * tilesX + r.tx0]++, t);
-            continue;
-        }
-        for (std::size_t ty = r.ty0; ty <= r.ty1 && r.tx0 <= r.tx1; ++ty) {
-            for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
-                copy(cursor[ty * tilesX + tx]++, t);
-            }
-        }
-    }
+    forEachEntry(groupBegin(g), groupBegin(g + 1), tilesX,
+                 [&](std::size_t t, std::size_t tile) { copy(cursor[tile]++, t); });
 #if defined(__AVX512F__)
     if constexpr (kStream) {
         // The streamed lines visible to the threads that draw the tiles: ordered before the
@@ -412,23 +509,9 @@ void TileBins::bin(tbb::task_arena& arena) {
         tbb::parallel_for(0, m_groups, [&](int g) {
             std::uint64_t* count = &m_cursor[std::size_t(g) * tiles];
             std::fill(count, count + tiles, 0);
-            std::uint64_t binned = 0;
-            for (std::size_t t = groupBegin(g), end = groupBegin(g + 1); t < end; ++t) {
-                const TileRange r = m_ranges[t];
-                if (r.tx0 > r.tx1) {
-                    continue;
-                }
-                ++binned;
-                if (r.tx0 == r.tx1 && r.ty0 == r.ty1) {
-                    ++count[r.ty0 * tilesX + r.tx0]; // one tile: the common case
-                    continue;
-                }
-                for (std::size_t ty = r.ty0; ty <= r.ty1; ++ty) {
-                    for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
-                        ++count[ty * tilesX + tx];
-                    }
-                }
-            }
+            const std::uint64_t binned =
+                forEachEntry(groupBegin(g), groupBegin(g + 1), tilesX,
+                             [&](std::size_t, std::size_t tile) { ++count[tile]; });
             m_groupTriangles[std::size_t(g)] = binned;
         });
     });

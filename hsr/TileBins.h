@@ -122,6 +122,12 @@ private:
     };
     // Triangles [first, last) of group g.
     std::size_t groupBegin(int g) const;
+    // entry(t, tile) for every bin entry of triangles [begin, end), in order (t increasing, a
+    // triangle's tiles row by row); returns how many of them are binned. Both passes of bin()
+    // go through it, so they see the same entries.
+    template <class Entry>
+    std::uint64_t forEachEntry(std::size_t begin, std::size_t end, std::size_t tilesX,
+                               const Entry& entry) const;
     // bin()'s second pass for group g: its indices and record copies into the lists, the
     // copies streamed with kStream.
     template <bool kStream>
