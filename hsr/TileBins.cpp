@@ -380,13 +380,13 @@ std::uint64_t TileBins::forEachEntry(std::size_t begin, std::size_t end, std::si
     std::size_t t = begin;
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
     // Eight triangles at a time, without a branch per triangle: a soup's triangles are binned
-    // or not, in one tile or in two to four, at random, so the branches of the rectangle loop
-    // above (is it binned, one tile, the loops' ends) were mispredicted for about one triangle
-    // in three, in both passes. A triangle over at most 2 × 2 tiles has four candidate tiles
-    // (first column and row, the next column, the next row, both); each lane's tiles are
-    // interleaved in order, the absent ones dropped by one compression, and the entries of up
-    // to kBatches batches buffered, then handed to `entry` in one loop. A batch with a larger
-    // triangle goes through the rectangle loop, after the buffered entries (the order stays).
+    // or not (about 10 %), in one tile or in two to four (about 20 %), at random, so the
+    // branches of the rectangle loop above (binned? one tile? the loops' ends) mispredict
+    // often. A triangle over at most 2 × 2 tiles has four candidate tiles (its first column and
+    // row, the next column, the next row, both); each lane's are interleaved in order, the
+    // absent ones dropped by one compression, and the entries of up to kBatches batches
+    // buffered, then handed to `entry` in one loop. A batch with a larger triangle goes through
+    // the rectangle loop after the buffered entries, so the order stays.
     constexpr int kBatches = 8;
     alignas(64) std::uint32_t triangles[kBatches * 32 + 16], tiles[kBatches * 32 + 16];
     const __m512i field = _mm512_set1_epi64(0xFFFF), one = _mm512_set1_epi64(1);
@@ -490,8 +490,18 @@ void TileBins::scatter(int g, std::size_t tiles, std::size_t tilesX) {
 #endif
         m_binned[at] = m_records[t];
     };
-    forEachEntry(groupBegin(g), groupBegin(g + 1), tilesX,
-                 [&](std::size_t t, std::size_t tile) { copy(cursor[tile]++, t); });
+    for (std::size_t t = groupBegin(g), end = groupBegin(g + 1); t < end; ++t) {
+        const TileRange r = m_ranges[t];
+        if (r.tx0 == r.tx1 && r.ty0 == r.ty1) {
+            copy(cursor[r.ty0 * tilesX + r.tx0]++, t);
+            continue;
+        }
+        for (std::size_t ty = r.ty0; ty <= r.ty1 && r.tx0 <= r.tx1; ++ty) {
+            for (std::size_t tx = r.tx0; tx <= r.tx1; ++tx) {
+                copy(cursor[ty * tilesX + tx]++, t);
+            }
+        }
+    }
 #if defined(__AVX512F__)
     if constexpr (kStream) {
         // The streamed lines visible to the threads that draw the tiles: ordered before the
