@@ -124,8 +124,8 @@ private:
     std::size_t groupBegin(int g) const;
     // entry(t, tile) for every bin entry of triangles [begin, end), in order (t increasing, a
     // triangle's tiles row by row); returns how many of them are binned. bin()'s count pass;
-    // the scatter keeps its own loop (docs/performance.md, "#10: the soup's binning, session
-    // 12": buffering its entries bunched the copies' stores, and it was no faster).
+    // the scatter keeps its own loop (docs/performance.md, "#10: the soup's front end and
+    // binning (… session 12)": buffered entries bunched its streamed copies: no faster).
     template <class Entry>
     std::uint64_t forEachEntry(std::size_t begin, std::size_t end, std::size_t tilesX,
                                const Entry& entry) const;
