@@ -137,6 +137,45 @@ inline void storeVec3(float* out, __m512 x, __m512 y, __m512 z) {
     }
 }
 
+// A record with objectId 0: what a pixel showing no triangle reads in the transposed blocks
+// below, so its lane takes the background as the scalar loop's null record does.
+alignas(64) const GouraudTriangle kMissRecord{};
+
+// Record floats [4·chunk, 4·chunk + 4) of 16 pixels' records, one field per register, lane i
+// pixel i's: out[c] lane i = float 4·chunk + c of *rec[i]. Four records' four floats go into the
+// four 128-bit lanes of each register (a load and three inserts) so that an in-lane 4 × 4
+// transpose leaves pixel 4k + j in lane 4k + j: register j takes records j, 4 + j, 8 + j,
+// 12 + j.
+inline void transposeChunk(const GouraudTriangle* const rec[16], int chunk, __m512 out[4]) {
+    // (The masked forms: the unmasked ones trip g++ 12's -Wmaybe-uninitialized.)
+    constexpr __mmask16 kAll = 0xFFFF;
+    __m512 a[4];
+    for (int j = 0; j < 4; ++j) {
+        const auto at = [&](int i) { return reinterpret_cast<const float*>(rec[i]) + 4 * chunk; };
+        __m512 r = _mm512_maskz_broadcast_f32x4(kAll, _mm_loadu_ps(at(j)));
+        r = _mm512_insertf32x4(r, _mm_loadu_ps(at(4 + j)), 1);
+        r = _mm512_insertf32x4(r, _mm_loadu_ps(at(8 + j)), 2);
+        a[j] = _mm512_insertf32x4(r, _mm_loadu_ps(at(12 + j)), 3);
+    }
+    // Per 128-bit lane: (x0 y0 z0 w0) … (x3 y3 z3 w3) → (x0 x1 x2 x3) … (w0 w1 w2 w3).
+    const __m512 t0 = _mm512_mask_unpacklo_ps(a[0], kAll, a[0], a[1]);
+    const __m512 t1 = _mm512_mask_unpackhi_ps(a[0], kAll, a[0], a[1]);
+    const __m512 t2 = _mm512_mask_unpacklo_ps(a[2], kAll, a[2], a[3]);
+    const __m512 t3 = _mm512_mask_unpackhi_ps(a[2], kAll, a[2], a[3]);
+    const auto lo = [](__m512 p, __m512 q) {
+        const __m512d pd = _mm512_castps_pd(p);
+        return _mm512_castpd_ps(_mm512_mask_unpacklo_pd(pd, 0xFF, pd, _mm512_castps_pd(q)));
+    };
+    const auto hi = [](__m512 p, __m512 q) {
+        const __m512d pd = _mm512_castps_pd(p);
+        return _mm512_castpd_ps(_mm512_mask_unpackhi_pd(pd, 0xFF, pd, _mm512_castps_pd(q)));
+    };
+    out[0] = lo(t0, t2);
+    out[1] = hi(t0, t2);
+    out[2] = lo(t1, t3);
+    out[3] = hi(t1, t3);
+}
+
 // The row loop, 16 pixels at a time: see shadeGouraudRow. (Masked forms of some intrinsics
 // with an all-ones or the live mask: the unmasked ones trip g++ 12's -Wmaybe-uninitialized.)
 template <bool kNormals, bool kObjects>
@@ -155,73 +194,86 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
         int((kNormals ? offsetof(GouraudTriangle, normalC) : offsetof(GouraudTriangle, colorC)) /
             sizeof(float)) +
         3;
-    // Above this many runs in a block the scalar loop is cheaper: the break-even falls with the
-    // number of fields each run broadcasts (docs/performance.md, "#10: the shading pass").
-    constexpr int kMaxRuns = kNormals ? 4 : 8;
+    // Up to this many runs in a block, each run broadcasts its record's fields into its lanes;
+    // above it, the block reads its 16 pixels' records whole and transposes them, at a cost
+    // that does not grow with the runs. With the N plane (25 fields a run) every block is
+    // transposed: measured cheaper at any run count (docs/performance.md, "#10: the fused
+    // tiles' pixel loop").
+    constexpr int kMaxRuns = kNormals ? 0 : 8;
+    // The fields in whole chunks of four floats, as the transposed blocks fill them.
+    constexpr int kSlots = (kFields + 3) / 4 * 4;
     const __m512 missR = _mm512_set1_ps(background.x), missG = _mm512_set1_ps(background.y),
                  missB = _mm512_set1_ps(background.z);
     const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
     const __m512 infinity = _mm512_set1_ps(kInfinity);
     const __m512 fy = _mm512_set1_ps(float(y));
-    // A row made mostly of short runs (a soup of one- or two-pixel triangles) goes to the scalar
-    // loop whole: it is cheaper there, and it prefetches the records ahead along the row.
-    int runs = 0, blocks = 0;
-    for (int b = x0; b + 16 <= x1; b += 16, ++blocks) {
-        const __m512i id = _mm512_loadu_si512(ids + b);
-        const __m512i previous =
-            _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[b])), 15);
-        runs += std::popcount(std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u);
-    }
-    if (runs > kMaxRuns * blocks) {
-        return shadeRowScalar<kNormals, kObjects>(y, x0, x1, ids, depths, sources, records,
-                                                  background, target, base);
-    }
+    const __m512i exact = _mm512_set1_epi32(int(GouraudTriangle::kExact));
     int x = x0;
     for (; x + 16 <= x1; x += 16) {
         const __m512i id = _mm512_loadu_si512(ids + x);
-        // The lanes' record fields, one run of equal ids at a time (a run starts where a
-        // pixel's id differs from its left neighbour's): broadcast loads into the run's lanes,
-        // far cheaper than gathers, since a block holds a few runs.
+        // A run of equal ids starts where a pixel's id differs from its left neighbour's.
         const __m512i previous =
             _mm512_mask_alignr_epi32(id, __mmask16(0xFFFF), id, _mm512_set1_epi32(int(ids[x])), 15);
         std::uint32_t starts = std::uint32_t(_mm512_cmpneq_epu32_mask(id, previous)) | 1u;
-        if (std::popcount(starts) > kMaxRuns) {
-            // Many short runs (triangles of a pixel or two): broadcasting every run's fields
-            // costs more than the scalar loop, which gives the same bits.
-            const int end = shadeRowScalar<kNormals, kObjects>(y, x, x + 16, ids, depths, sources,
-                                                               records, background, target, base);
-            if (end < x + 16) {
-                return end;
-            }
-            continue;
-        }
-        __m512 f[kFields];
-        for (int k = 0; k < kFields; ++k) {
-            f[k] = zero;
-        }
+        __m512 f[kSlots];
         __mmask16 hit = 0;
         bool exactRecord = false;
-        while (starts != 0) {
-            const int first = __builtin_ctz(starts);
-            starts &= starts - 1;
-            const int end = starts != 0 ? __builtin_ctz(starts) : 16;
-            const std::uint32_t t = ids[x + first];
-            if (t == VisibilityBuffer::kNone) {
-                continue;
+        if (std::popcount(starts) > kMaxRuns) {
+            // Many short runs (triangles of a pixel or two): every pixel's record, a miss
+            // reading kMissRecord, four floats at a time into the lanes.
+            const GouraudTriangle* rec[16];
+            for (int i = 0; i < 16; ++i) {
+                const std::uint32_t t = ids[x + i];
+                rec[i] = t == VisibilityBuffer::kNone ? &kMissRecord : &records[sources[t]];
             }
-            const GouraudTriangle& g = records[sources[t]];
-            if (g.objectId == 0) {
-                continue;
+            transposeChunk(rec, 0, f);
+            const __m512i objectId = _mm512_castps_si512(f[2]);
+            hit = _mm512_mask_test_epi32_mask(__mmask16(0xFFFF), objectId, objectId);
+            exactRecord = _mm512_mask_test_epi32_mask(hit, _mm512_castps_si512(f[3]), exact) != 0;
+            // The normals' chunks past normalA only where a lane's normal is interpolated.
+            constexpr int kFlat = kNormals ? 5 : kSlots / 4;
+            if (!exactRecord) {
+                for (int chunk = 1; chunk < kFlat; ++chunk) {
+                    transposeChunk(rec, chunk, f + 4 * chunk);
+                }
+                if (kNormals && _mm512_mask_testn_epi32_mask(hit, _mm512_castps_si512(f[3]),
+                                                             constantNormal) != 0) {
+                    for (int chunk = kFlat; chunk < kSlots / 4; ++chunk) {
+                        transposeChunk(rec, chunk, f + 4 * chunk);
+                    }
+                } else {
+                    for (int k = 4 * kFlat; k < kSlots; ++k) {
+                        f[k] = zero; // not read: no lane interpolates its normal
+                    }
+                }
             }
-            if (g.flags & GouraudTriangle::kExact) {
-                exactRecord = true;
-                break;
-            }
-            const __mmask16 run = __mmask16(((1u << end) - 1u) & ~((1u << first) - 1u));
-            hit |= run;
-            const float* r = reinterpret_cast<const float*>(&g);
+        } else {
+            // A few runs: broadcast loads into each run's lanes, far cheaper than gathers.
             for (int k = 0; k < kFields; ++k) {
-                f[k] = _mm512_mask_mov_ps(f[k], run, _mm512_set1_ps(r[k]));
+                f[k] = zero;
+            }
+            while (starts != 0) {
+                const int first = __builtin_ctz(starts);
+                starts &= starts - 1;
+                const int end = starts != 0 ? __builtin_ctz(starts) : 16;
+                const std::uint32_t t = ids[x + first];
+                if (t == VisibilityBuffer::kNone) {
+                    continue;
+                }
+                const GouraudTriangle& g = records[sources[t]];
+                if (g.objectId == 0) {
+                    continue;
+                }
+                if (g.flags & GouraudTriangle::kExact) {
+                    exactRecord = true;
+                    break;
+                }
+                const __mmask16 run = __mmask16(((1u << end) - 1u) & ~((1u << first) - 1u));
+                hit |= run;
+                const float* r = reinterpret_cast<const float*>(&g);
+                for (int k = 0; k < kFields; ++k) {
+                    f[k] = _mm512_mask_mov_ps(f[k], run, _mm512_set1_ps(r[k]));
+                }
             }
         }
         if (exactRecord) {
@@ -265,7 +317,8 @@ int shadeRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depth
             __m512 n[3], g[3] = {zero, zero, zero};
             for (int c = 0; c < 3; ++c) {
                 const std::size_t at = sizeof(float) * std::size_t(c);
-                n[c] = field(offsetof(GouraudTriangle, normalA) + at);
+                // (Masked: a transposed block's missed lanes hold other records' fields.)
+                n[c] = _mm512_maskz_mov_ps(hit, field(offsetof(GouraudTriangle, normalA) + at));
                 if (smooth != 0) {
                     const __m512 b = field(offsetof(GouraudTriangle, normalB) + at);
                     const __m512 cc = field(offsetof(GouraudTriangle, normalC) + at);

@@ -237,8 +237,9 @@ TEST(HsrGouraudPixels, TheRowLoopEqualsTheScalarLoopBitForBit) {
             for (int x = 0; x < kRowWidth;) {
                 const std::uint32_t id =
                     unit(rng) < 0.2f ? VisibilityBuffer::kNone : projected(rng);
-                // Every fourth row of one- and two-pixel runs (a soup: the row loop hands
-                // such rows to the scalar loop whole), the others of runs up to 12 pixels.
+                // Every fourth row of one- and two-pixel runs (a soup: the row loop reads
+                // such blocks' records whole and transposes them), the others of runs up to 12
+                // pixels (their runs broadcast, but with the N plane).
                 const int run = 1 + int(unit(rng) * (y % 4 == 3 ? 2 : 12));
                 for (int k = 0; k < run && x < kRowWidth; ++k, ++x) {
                     ids[std::size_t(x)] = id;
