@@ -41,14 +41,15 @@ inline int numberShownScalar(std::uint32_t* slot, std::size_t entries, const std
 
 // The same, 16 entries at a time with AVX-512: the flags as a mask, the slot numbers expanded
 // into the flagged lanes, the flagged list entries compressed (in a register: the compressing
-// store to memory is microcoded and slow on AMD's cores), then their scene triangles read in a
-// loop without a branch on the flags (which entries a tile shows is data: a branch per entry
-// mispredicts).
+// store to memory is microcoded and slow on AMD's cores) and stored to their slots with a
+// masked store; then, in a second loop, each slot's projected triangle replaced by its scene
+// triangle. The look-ups sources[·] are scattered cache misses: in a loop of their own they
+// are independent of each other and of any branch (which entries a tile shows is data: a
+// branch on it, or on their count per 16 entries, mispredicts), so they overlap.
 inline int numberShown(std::uint32_t* slot, std::size_t entries, const std::uint32_t* list,
                        const std::uint32_t* sources, std::uint32_t* scene) {
 #if defined(__AVX512F__)
     const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    alignas(64) std::uint32_t shown[16];
     int count = 0;
     for (std::size_t k = 0; k < entries; k += 16) {
         const std::size_t left = entries - k;
@@ -58,13 +59,14 @@ inline int numberShown(std::uint32_t* slot, std::size_t entries, const std::uint
         const __m512i numbers =
             _mm512_maskz_expand_epi32(flagged, _mm512_add_epi32(_mm512_set1_epi32(count), lanes));
         _mm512_mask_storeu_epi32(slot + k, live, numbers);
-        _mm512_store_si512(
-            shown, _mm512_maskz_compress_epi32(flagged, _mm512_maskz_loadu_epi32(live, list + k)));
         const int n = __builtin_popcount(flagged);
-        for (int i = 0; i < n; ++i) {
-            scene[std::size_t(count + i)] = sources[shown[i]];
-        }
+        _mm512_mask_storeu_epi32(
+            scene + count, __mmask16((1u << n) - 1u),
+            _mm512_maskz_compress_epi32(flagged, _mm512_maskz_loadu_epi32(live, list + k)));
         count += n;
+    }
+    for (int i = 0; i < count; ++i) {
+        scene[i] = sources[scene[i]];
     }
     return count;
 #else
