@@ -104,9 +104,11 @@ inline Vec3f gouraudNormal(const GouraudTriangle& g, float u, float v) {
 // tile's bin position → record slot), `records` per record index (only the shown ones are
 // read). Returns the first pixel it could not shade (a kExact record) or x1; the caller
 // shades that pixel otherwise and calls again from the next one.
-// With AVX-512, 16 pixels at a time (each run of equal ids in the block broadcasts its record's
-// fields into its lanes; the planes written with permutes), each lane doing the scalar loop's
-// very operations; a block with a kExact record is left to the scalar loop.
+// With AVX-512, 16 pixels at a time (each run of equal ids in a block of a few runs broadcasts
+// its record's fields into its lanes; a block of many runs, and every block with the N plane,
+// reads its 16 pixels' records and transposes them into the lanes; the planes written with
+// permutes), each lane doing the scalar loop's very operations; a block with a kExact record
+// is left to the scalar loop.
 int shadeGouraudRow(int y, int x0, int x1, const std::uint32_t* ids, const float* depths,
                     const std::uint32_t* sources, const GouraudTriangle* records,
                     const Vec3f& background, Framebuffer& target, int base = 0);
