@@ -307,14 +307,20 @@ void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonP
         }
         batch.count = 0;
     };
+    // The shared corners of the whole chunk at once (in lanes where the build has AVX-512).
+    std::uint16_t sharedDone[3] = {0, 0, 0};
+    if (shared) {
+        m_sharedColors.chunkColors(chunk, n, triangles.data(), m_shading, colors, sharedDone);
+    }
     for (int i = 0; i < n; ++i) {
         laneCorners[i] = 0;
         const std::uint32_t t = chunk[i];
         const SceneTriangle& tri = triangles[std::size_t(t)];
         const bool laneMaterial =
             lanes && !m_shading.materials()[std::size_t(tri.material)].checker;
-        const unsigned done =
-            shared ? m_sharedColors.triangleColors(t, tri.faceNormal, m_shading, colors[i]) : 0u;
+        const unsigned done = unsigned(sharedDone[0] >> i & 1) |
+                              unsigned(sharedDone[1] >> i & 1) << 1 |
+                              unsigned(sharedDone[2] >> i & 1) << 2;
         for (int k = 0; k < 3; ++k) {
             if ((done >> k & 1) != 0) {
                 continue;

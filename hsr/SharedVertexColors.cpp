@@ -118,12 +118,17 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
     }
     m_corner = std::move(corner);
     m_stride = kToLight + 3 * m_lights;
+    // chunkColors' gathers take 32-bit float indices: 23·t + 20 into the scene triangles,
+    // v·stride + stride − 1 into the records.
+    constexpr std::size_t kIndexLimit = std::size_t(1) << 31;
+    m_gathers = (sizeof(SceneTriangle) / sizeof(float)) * triangles.size() < kIndexLimit &&
+                count * m_stride < kIndexLimit;
     m_padded = (count + 15) / 16 * 16 + 16;
     m_position.assign(3 * m_padded, 0.0f);
     m_normal.assign(3 * m_padded, 0.0f);
     m_material.resize(count);
     m_records.assign(count * m_stride, 0.0f);
-    m_local.assign(count * 2 * m_lights, Vec3f(0));
+    m_local.assign(count * m_lights, Vec3f(0));
     m_end.assign(shading.materials().size(), 0);
     for (std::uint32_t v = 0; v < count; ++v) {
         const std::uint32_t from = order[v];
@@ -191,8 +196,13 @@ void SharedVertexColors::lightVertex(std::uint32_t v, const Vec3d& eye,
             const std::optional<Vec3f> term =
                 localTerm(m, m.color, normal, normal, toLight[l], view);
             if (term) {
+                if ((kept >> l & 1) != 0) {
+                    // Both sides keep it (their dots are negatives: never): per corner.
+                    r[kDir] = r[kDir + 1] = r[kDir + 2] = 0.0f;
+                    return;
+                }
                 kept |= std::uint32_t(1) << (16 * side + l);
-                terms[side * m_lights + l] = *term;
+                terms[l] = *term;
                 sum = addLight(sum, lights[l].color, *term);
             }
         }
@@ -247,6 +257,19 @@ unsigned SharedVertexColors::triangleColors(std::uint32_t t, const Vec3f& faceNo
     return done;
 }
 
+void SharedVertexColors::chunkColorsScalar(const std::uint32_t* t, int n,
+                                           const SceneTriangle* triangles,
+                                           const SceneShading& shading, Vec3f (*color)[3],
+                                           std::uint16_t (&done)[3]) const {
+    done[0] = done[1] = done[2] = 0;
+    for (int i = 0; i < n; ++i) {
+        const unsigned bits = triangleColors(t[i], triangles[t[i]].faceNormal, shading, color[i]);
+        for (int k = 0; k < 3; ++k) {
+            done[k] = std::uint16_t(done[k] | (bits >> k & 1) << i);
+        }
+    }
+}
+
 inline void SharedVertexColors::colorOf(std::uint32_t v, const Vec3f& unitFace,
                                         const SceneShading& shading, Vec3f& color) const {
     const float* r = record(v);
@@ -274,15 +297,20 @@ inline void SharedVertexColors::colorOf(std::uint32_t v, const Vec3f& unitFace,
         std::memcpy(&color, r + kSum + 3 * side, sizeof color);
         return;
     }
+    color = partialColor(v, pass, shading);
+}
+
+Vec3f SharedVertexColors::partialColor(std::uint32_t v, std::uint32_t pass,
+                                       const SceneShading& shading) const {
     const ShadingMaterial& m = shading.materials()[std::size_t(m_material[v])];
     const std::vector<ShadingLight>& lights = shading.lights();
-    const Vec3f* terms = local(v) + side * m_lights;
+    const Vec3f* terms = local(v);
     Vec3f rgb = ambientTerm(shading.ambient(), m, m.color);
     for (std::uint32_t left = pass; left != 0; left &= left - 1) {
         const int l = __builtin_ctz(left);
         rgb = addLight(rgb, lights[std::size_t(l)].color, terms[l]);
     }
-    color = rgb;
+    return rgb;
 }
 
 } // namespace sightline

@@ -66,6 +66,18 @@ public:
     unsigned triangleColors(std::uint32_t t, const Vec3f& faceNormal, const SceneShading& shading,
                             Vec3f (&color)[3]) const;
 
+    // The corners of the n ≤ 16 scene triangles t[0 .. n) (of `triangles`, the scene's), as
+    // triangleColors would colour them, 16 triangles per corner index in SIMD lanes where the
+    // build has AVX-512: bit i of done[k] set where color[i][k] was set (the others' colours
+    // hold anything: the caller's).
+    void chunkColors(const std::uint32_t* t, int n, const SceneTriangle* triangles,
+                     const SceneShading& shading, Vec3f (*color)[3],
+                     std::uint16_t (&done)[3]) const;
+    // chunkColors one triangle at a time (triangleColors): what it must equal bit for bit.
+    void chunkColorsScalar(const std::uint32_t* t, int n, const SceneTriangle* triangles,
+                           const SceneShading& shading, Vec3f (*color)[3],
+                           std::uint16_t (&done)[3]) const;
+
     // Cache hints for corners that come in screen order (scattered in the scene): triangle t's
     // corner → vertex entries, and (once those are in cache) its vertices' records.
     void prefetchCorners(std::uint32_t t) const {
@@ -84,11 +96,10 @@ private:
     const float* record(std::uint32_t v) const {
         return m_records.data() + std::size_t(v) * m_stride;
     }
-    // The cold terms of vertex v: local_l of side s at [s·lights + l].
-    Vec3f* local(std::uint32_t v) { return m_local.data() + std::size_t(v) * 2 * m_lights; }
-    const Vec3f* local(std::uint32_t v) const {
-        return m_local.data() + std::size_t(v) * 2 * m_lights;
-    }
+    // The cold terms of vertex v: local_l at [l], of the side that keeps light l (n·L and
+    // (−n)·L are negatives, so at most one side keeps it; a light neither keeps: not read).
+    Vec3f* local(std::uint32_t v) { return m_local.data() + std::size_t(v) * m_lights; }
+    const Vec3f* local(std::uint32_t v) const { return m_local.data() + std::size_t(v) * m_lights; }
     // light()'s body for one vertex.
     void lightVertex(std::uint32_t v, const Vec3d& eye, const SceneShading& shading);
     // light() in SIMD lanes for the vertices [begin, end) of one material: returns false where
@@ -99,6 +110,11 @@ private:
     void colorOf(std::uint32_t v, const Vec3f& unitFace, const SceneShading& shading,
                  Vec3f& color) const;
 
+    // The colour of a corner of vertex v whose side keeps a light the face's own test drops:
+    // the ambient term plus the terms of the lights in `pass`, in light order.
+    Vec3f partialColor(std::uint32_t v, std::uint32_t pass, const SceneShading& shading) const;
+
+    bool m_gathers = false; // whether chunkColors' 32-bit gather indices reach every entry
     std::size_t m_lights = 0;
     std::size_t m_stride = 0;            // floats per hot record
     std::vector<std::uint32_t> m_corner; // 3 per scene triangle: vertex or kNoVertex

@@ -8,11 +8,69 @@
 #include "hsr/LaneMath.h"
 
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 namespace sightline {
 
 #if defined(__AVX512F__)
+
+// g++ 12's unmasked AVX-512 intrinsics (unpacks, shuffles) start from an "undefined" vector,
+// which its -Wmaybe-uninitialized (-Wuninitialized where it is sure) reports once they are
+// inlined here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+
+namespace {
+
+// The 16 × 16 floats r[field][lane] → r[lane][field]: pairs interleaved, then quadruples (a
+// 4 × 4 transpose inside each 128-bit lane), then the 128-bit lanes exchanged twice.
+[[gnu::always_inline]] inline void transpose16(__m512 (&r)[16]) {
+    __m512 t[16], u[16];
+    for (int k = 0; k < 8; ++k) {
+        t[2 * k] = _mm512_unpacklo_ps(r[2 * k], r[2 * k + 1]);
+        t[2 * k + 1] = _mm512_unpackhi_ps(r[2 * k], r[2 * k + 1]);
+    }
+    // u[4g + m], 128-bit lane L: element 4L + m of rows 4g .. 4g + 3.
+    for (int g = 0; g < 4; ++g) {
+        const auto pd = [](__m512 v) { return _mm512_castps_pd(v); };
+        u[4 * g + 0] = _mm512_castpd_ps(_mm512_unpacklo_pd(pd(t[4 * g]), pd(t[4 * g + 2])));
+        u[4 * g + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(pd(t[4 * g]), pd(t[4 * g + 2])));
+        u[4 * g + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(pd(t[4 * g + 1]), pd(t[4 * g + 3])));
+        u[4 * g + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(pd(t[4 * g + 1]), pd(t[4 * g + 3])));
+    }
+    for (int m = 0; m < 4; ++m) {
+        const __m512 even01 = _mm512_shuffle_f32x4(u[m], u[4 + m], 0x88);
+        const __m512 odd01 = _mm512_shuffle_f32x4(u[m], u[4 + m], 0xDD);
+        const __m512 even23 = _mm512_shuffle_f32x4(u[8 + m], u[12 + m], 0x88);
+        const __m512 odd23 = _mm512_shuffle_f32x4(u[8 + m], u[12 + m], 0xDD);
+        r[m] = _mm512_shuffle_f32x4(even01, even23, 0x88);
+        r[4 + m] = _mm512_shuffle_f32x4(odd01, odd23, 0x88);
+        r[8 + m] = _mm512_shuffle_f32x4(even01, even23, 0xDD);
+        r[12 + m] = _mm512_shuffle_f32x4(odd01, odd23, 0xDD);
+    }
+}
+
+// Lanes [0, count) of the columns column[0 .. fields) as `count` rows of `fields` floats from
+// `out` on (columns up to the next multiple of 16 are read, not stored).
+[[gnu::always_inline]] inline void storeRows(const float (*column)[16], std::size_t fields,
+                                             int count, float* out) {
+    for (std::size_t block = 0; block < fields; block += 16) {
+        __m512 r[16];
+        for (int f = 0; f < 16; ++f) {
+            r[f] = _mm512_load_ps(column[block + std::size_t(f)]);
+        }
+        transpose16(r);
+        const std::size_t n = std::min<std::size_t>(16, fields - block);
+        const __mmask16 mask = __mmask16((1u << n) - 1u);
+        for (int lane = 0; lane < count; ++lane) {
+            _mm512_mask_storeu_ps(out + std::size_t(lane) * fields + block, mask, r[lane]);
+        }
+    }
+}
+
+} // namespace
 
 bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
                                     const SceneShading& shading) {
@@ -119,21 +177,133 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
             }
             Vec3f* terms = local(v);
             for (std::uint32_t left = keptOut[lane]; left != 0; left &= left - 1) {
-                const int bit = __builtin_ctz(left);
-                const std::size_t side = std::size_t(bit) / 16, l = std::size_t(bit) % 16;
-                terms[side * m_lights + l] =
-                    Vec3f(localOut[l][0][lane], localOut[l][1][lane], localOut[l][2][lane]);
+                const std::size_t l = std::size_t(__builtin_ctz(left)) % 16;
+                terms[l] = Vec3f(localOut[l][0][lane], localOut[l][1][lane], localOut[l][2][lane]);
             }
         }
     }
     return true;
 }
 
+void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneTriangle* triangles,
+                                     const SceneShading& shading, Vec3f (*color)[3],
+                                     std::uint16_t (&done)[3]) const {
+    // triangleColors (colorOf) with triangle i of the chunk in lane i, one corner index at a
+    // time, the record's fields gathered (scattered lines the caller prefetched): the same
+    // operations lane by lane, its branches as masks. The corners whose side keeps a light the
+    // face's own test drops (about 3 % of the bunny's) go to partialColor one at a time.
+    using namespace lanes;
+    if (!m_gathers) {
+        chunkColorsScalar(t, n, triangles, shading, color, done);
+        return;
+    }
+    const __m512 zero = _mm512_setzero_ps();
+    const __mmask16 all = 0xFFFF, live = __mmask16((1u << n) - 1u);
+    const __m512i scene = _mm512_maskz_loadu_epi32(live, t);
+    const auto plus = [](__m512i a, std::size_t b) {
+        return _mm512_add_epi32(a, _mm512_set1_epi32(std::int32_t(b)));
+    };
+    // faceNormals' normalisation of the face normal, once for the three corners (never its
+    // fallback: prepare() shares no corner of a triangle without a face normal).
+    constexpr std::size_t kTriangleFloats = sizeof(SceneTriangle) / sizeof(float);
+    constexpr std::size_t kFace = offsetof(SceneTriangle, faceNormal) / sizeof(float);
+    const __m512i faceAt =
+        plus(_mm512_mullo_epi32(scene, _mm512_set1_epi32(kTriangleFloats)), kFace);
+    const float* triangleFloats = reinterpret_cast<const float*>(triangles);
+    __m512 face[3];
+    for (int c = 0; c < 3; ++c) {
+        face[c] =
+            _mm512_mask_i32gather_ps(zero, live, plus(faceAt, std::size_t(c)), triangleFloats, 4);
+    }
+    __mmask16 faced = live;
+    normalize16(face, faced);
+    const float* records = m_records.data();
+    const auto gather = [&](__mmask16 mask, __m512i at, std::size_t field) {
+        return _mm512_mask_i32gather_ps(zero, mask, plus(at, field), records, 4);
+    };
+    // The colours as columns (corner k's component c at 3k + c), then rows of 9 floats: the
+    // chunk's color[i].
+    alignas(64) float column[16][16];
+    for (int f = 9; f < 16; ++f) {
+        _mm512_store_ps(column[f], zero);
+    }
+    alignas(64) std::uint32_t vertexOut[3][16], passOut[3][16];
+    __mmask16 partial[3];
+    for (int k = 0; k < 3; ++k) {
+        const __m512i corner =
+            plus(_mm512_mullo_epi32(scene, _mm512_set1_epi32(3)), std::size_t(k));
+        const __m512i v =
+            _mm512_mask_i32gather_epi32(_mm512_set1_epi32(-1), live, corner, m_corner.data(), 4);
+        __mmask16 ok =
+            _mm512_mask_cmpneq_epi32_mask(live, v, _mm512_set1_epi32(std::int32_t(kNoVertex)));
+        const __m512i at = _mm512_mullo_epi32(v, _mm512_set1_epi32(std::int32_t(m_stride)));
+        __m512 dir[3], normal[3], geometric[3];
+        for (int c = 0; c < 3; ++c) {
+            dir[c] = gather(ok, at, kDir + std::size_t(c));
+        }
+        // A zero dir: a normalisation's fallback, per corner (NaN ≠ 0, as in the scalar test).
+        ok &= _mm512_cmp_ps_mask(dir[0], zero, _CMP_NEQ_UQ) |
+              _mm512_cmp_ps_mask(dir[1], zero, _CMP_NEQ_UQ) |
+              _mm512_cmp_ps_mask(dir[2], zero, _CMP_NEQ_UQ);
+        // The geometric normal turned to the eye, and the side the shading normal is turned to.
+        const __mmask16 towards = _mm512_cmp_ps_mask(dot16(face, dir), zero, _CMP_LT_OQ);
+        for (int c = 0; c < 3; ++c) {
+            geometric[c] = _mm512_mask_mov_ps(negate16(face[c], all), towards, face[c]);
+            normal[c] = gather(ok, at, kNormal + std::size_t(c));
+        }
+        const __mmask16 back = _mm512_cmp_ps_mask(dot16(normal, geometric), zero, _CMP_LT_OQ);
+        const __m512i keptBoth = _mm512_castps_si512(gather(ok, at, kKept));
+        const __m512i kept = _mm512_and_si512(
+            _mm512_srlv_epi32(keptBoth, _mm512_maskz_mov_epi32(back, _mm512_set1_epi32(16))),
+            _mm512_set1_epi32(0xFFFF));
+        // localTerm's second test for every light, masked with the kept ones.
+        __m512i pass = _mm512_setzero_si512();
+        for (std::size_t l = 0; l < m_lights; ++l) {
+            __m512 toLight[3];
+            for (int c = 0; c < 3; ++c) {
+                toLight[c] = gather(ok, at, kToLight + 3 * l + std::size_t(c));
+            }
+            const __mmask16 passes =
+                _mm512_cmp_ps_mask(dot16(geometric, toLight), zero, _CMP_NLE_UQ);
+            pass =
+                _mm512_mask_or_epi32(pass, passes, pass, _mm512_set1_epi32(std::int32_t(1u << l)));
+        }
+        pass = _mm512_and_si512(pass, kept);
+        // Every kept light passes: the side's sum from the record.
+        const __mmask16 whole = ok & _mm512_cmpeq_epi32_mask(pass, kept);
+        const __m512i sumAt = _mm512_mask_add_epi32(at, back, at, _mm512_set1_epi32(3));
+        for (int c = 0; c < 3; ++c) {
+            _mm512_store_ps(column[3 * k + c], gather(whole, sumAt, kSum + std::size_t(c)));
+        }
+        partial[k] = ok & ~whole;
+        if (partial[k] != 0) {
+            _mm512_store_si512(vertexOut[k], v);
+            _mm512_store_si512(passOut[k], pass);
+        }
+        done[k] = ok;
+    }
+    storeRows(column, 9, n, &color[0][0].x);
+    for (int k = 0; k < 3; ++k) {
+        for (std::uint32_t left = partial[k]; left != 0; left &= left - 1) {
+            const int i = __builtin_ctz(left);
+            color[i][k] = partialColor(vertexOut[k][i], passOut[k][i], shading);
+        }
+    }
+}
+
+#pragma GCC diagnostic pop
+
 #else
 
 bool SharedVertexColors::lightLanes(std::uint32_t, std::uint32_t, const Vec3d&,
                                     const SceneShading&) {
     return false; // one vertex at a time
+}
+
+void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneTriangle* triangles,
+                                     const SceneShading& shading, Vec3f (*color)[3],
+                                     std::uint16_t (&done)[3]) const {
+    chunkColorsScalar(t, n, triangles, shading, color, done);
 }
 
 #endif

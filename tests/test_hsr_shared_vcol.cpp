@@ -211,6 +211,79 @@ TEST(HsrSharedVertexLanes, RecordsGiveLightCornerBitForBit) {
     EXPECT_GT(fallbacks, 20u); // the corners at the eye or at a light
 }
 
+// chunkColors (16 triangles per corner index in lanes) on random chunks of 1–16 triangles in
+// random order, repeats included: each corner it colours against lightCorner bit for bit, the
+// corners it leaves against those triangleColors leaves, and the scalar chunk form likewise.
+TEST(HsrSharedVertexLanes, ChunkColorsGiveLightCornerBitForBit) {
+    std::mt19937 rng(9127);
+    std::uniform_real_distribution<float> u(-1, 1), pos(0, 1);
+    std::size_t compared = 0, left = 0, grazing = 0, partialChunks = 0;
+    for (int round = 0; round < 60; ++round) {
+        const std::vector<SceneTriangle> triangles = randomMesh(rng, 10 + round % 7);
+        const int special = round % 5; // 1: a light at a vertex, 2: the eye at one
+        const Vec3f& vertex = triangles[std::size_t(round) % triangles.size()].position[1];
+        const int lights = round % 8 == 7 ? 16 : 1 + round % 5;
+        const Scene scene = randomShadingScene(rng, lights, special == 1 ? &vertex : nullptr);
+        const SceneShading shading(scene);
+        const Vec3d eye =
+            special == 2 ? Vec3d(vertex) : Vec3d(Vec3f(5 * u(rng), 3 * u(rng), 5 * u(rng) - 2));
+        SharedVertexColors shared;
+        shared.prepare(triangles, shading, true);
+        ASSERT_TRUE(shared.active()) << round;
+        shared.light(0, std::uint32_t(shared.vertexCount()), eye, shading, true);
+        std::uniform_int_distribution<std::uint32_t> pick(0, std::uint32_t(triangles.size() - 1));
+        for (int chunk = 0; chunk < 200; ++chunk) {
+            const int n = 1 + int(pos(rng) * 16.0f) % 16;
+            std::uint32_t t[16];
+            for (int i = 0; i < n; ++i) {
+                t[i] = pick(rng);
+            }
+            Vec3f fromLanes[16][3], fromScalar[16][3];
+            std::uint16_t doneLanes[3], doneScalar[3];
+            shared.chunkColors(t, n, triangles.data(), shading, fromLanes, doneLanes);
+            shared.chunkColorsScalar(t, n, triangles.data(), shading, fromScalar, doneScalar);
+            bool anyGrazing = false;
+            for (int i = 0; i < n; ++i) {
+                const SceneTriangle& tri = triangles[t[i]];
+                const ShadingMaterial& m = shading.materials()[std::size_t(tri.material)];
+                Vec3f one[3];
+                const unsigned bits = shared.triangleColors(t[i], tri.faceNormal, shading, one);
+                for (int k = 0; k < 3; ++k) {
+                    const bool done = (doneLanes[k] >> i & 1) != 0;
+                    EXPECT_EQ(done, (bits >> k & 1) != 0) << round << " " << t[i] << " " << k;
+                    EXPECT_EQ(done, (doneScalar[k] >> i & 1) != 0);
+                    if (!done) {
+                        ++left;
+                        continue;
+                    }
+                    const Vec3f expected = lightCorner(m, shading, tri.position[k], tri.faceNormal,
+                                                       tri.normal[k], eye);
+                    EXPECT_TRUE(sameBits(fromLanes[i][k], expected))
+                        << round << " " << t[i] << " " << k << ": " << fromLanes[i][k].x << " "
+                        << expected.x;
+                    EXPECT_TRUE(sameBits(fromScalar[i][k], expected));
+                    ++compared;
+                    const Vec3f dir = glm::normalize(Vec3f(Vec3d(tri.position[k]) - eye));
+                    const FacedNormals f = faceNormals(tri.faceNormal, tri.normal[k], dir);
+                    for (const ShadingLight& light : shading.lights()) {
+                        const Vec3f toLight = glm::normalize(light.position - tri.position[k]);
+                        if (glm::dot(f.normal, toLight) > 0 &&
+                            glm::dot(f.geometricNormal, toLight) <= 0) {
+                            ++grazing;
+                            anyGrazing = true;
+                        }
+                    }
+                }
+            }
+            partialChunks += anyGrazing ? 1 : 0;
+        }
+    }
+    EXPECT_GT(compared, 200000u);
+    EXPECT_GT(left, 20000u);   // checkers, zero normals, fallbacks
+    EXPECT_GT(grazing, 8000u); // corners the face's own test drops a kept light of
+    EXPECT_GT(partialChunks, 2000u);
+}
+
 TEST(HsrSharedVertexLanes, MoreThanSixteenLightsOrOnlyCheckersShareNothing) {
     std::mt19937 rng(17);
     std::vector<SceneTriangle> triangles = randomMesh(rng, 8);
