@@ -57,4 +57,36 @@ expectTileAsBruteForce(const TileBins& bins, int tile,
     return got;
 }
 
+// Every tile of `bins` against the brute force (expectTileAsBruteForce), then the frame's
+// totals: bins.entries() the lists' length, bins.triangles() the triangles some list holds, and
+// some triangle left out (the tests' frames put some off screen). Returns per triangle the
+// number of lists holding it; `onList` sees each tile's list; `entries` gets the lists' length.
+template <typename OnList>
+std::vector<int> expectBinsAsBruteForce(const TileBins& bins,
+                                        const std::vector<ProjectedTriangle>& triangles, int width,
+                                        int height, const std::string& what, std::uint64_t& entries,
+                                        OnList&& onList) {
+    std::vector<int> tilesOf(triangles.size(), 0);
+    entries = 0;
+    for (int tile = 0; tile < bins.tileCount(); ++tile) {
+        const std::span<const std::uint32_t> got =
+            expectTileAsBruteForce(bins, tile, triangles, width, height, what);
+        if (::testing::Test::HasFailure()) {
+            ADD_FAILURE() << what << ", tile " << tile;
+            return {};
+        }
+        for (const std::uint32_t t : got) {
+            ++tilesOf[t];
+        }
+        onList(got);
+        entries += got.size();
+    }
+    EXPECT_EQ(bins.entries(), entries) << what;
+    const std::uint64_t binned =
+        std::uint64_t(std::count_if(tilesOf.begin(), tilesOf.end(), [](int n) { return n > 0; }));
+    EXPECT_EQ(bins.triangles(), binned) << what;
+    EXPECT_LT(binned, triangles.size()) << what; // some are left out
+    return tilesOf;
+}
+
 } // namespace sightline

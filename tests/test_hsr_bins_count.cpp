@@ -95,27 +95,15 @@ TEST(HsrBinsCount, EveryKindOfTileRangeInEveryLaneGivesTheBruteForceBins) {
                 TileBins bins;
                 bins.configure(kWidth, kHeight, tileSize, groups);
                 bins.bin(triangles, arena);
-                std::vector<int> tilesOf(triangles.size(), 0);
                 std::uint64_t entries = 0;
-                for (int tile = 0; tile < bins.tileCount(); ++tile) {
-                    const std::span<const std::uint32_t> got =
-                        expectTileAsBruteForce(bins, tile, triangles, kWidth, kHeight, what);
-                    ASSERT_FALSE(::testing::Test::HasFailure()) << what << ", tile " << tile;
-                    for (const std::uint32_t t : got) {
-                        ++tilesOf[t];
-                    }
-                    entries += got.size();
-                }
-                EXPECT_EQ(bins.entries(), entries) << what;
-                std::uint64_t binned = 0;
+                const std::vector<int> tilesOf = expectBinsAsBruteForce(
+                    bins, triangles, kWidth, kHeight, what, entries, [](auto) {});
+                ASSERT_FALSE(tilesOf.empty()) << what;
                 for (const int n : tilesOf) {
-                    binned += n > 0 ? 1 : 0;
                     if (n > 0) {
                         ++byTiles[std::min(n, 5) - 1];
                     }
                 }
-                EXPECT_EQ(bins.triangles(), binned) << what;
-                EXPECT_LT(binned, triangles.size()) << what; // some are left out
                 entriesChecked += entries;
                 ++layouts;
             }

@@ -91,28 +91,19 @@ TEST(HsrBinsRuns, RunsOfOneTileEndedEveryWayListEveryTriangleOfEveryTile) {
                 TileBins bins;
                 bins.configure(kWidth, kHeight, tileSize, groups);
                 bins.bin(triangles, arena);
-                std::vector<int> tilesOf(triangles.size(), 0);
-                std::uint64_t entries = 0;
-                for (int tile = 0; tile < bins.tileCount(); ++tile) {
-                    const std::span<const std::uint32_t> got =
-                        expectTileAsBruteForce(bins, tile, triangles, kWidth, kHeight, what);
-                    ASSERT_FALSE(::testing::Test::HasFailure()) << what << ", tile " << tile;
-                    for (std::size_t k = 0; k < got.size(); ++k) {
-                        const std::uint32_t t = got[k];
-                        // An entry whose predecessor in the frame is in this tile too: a run.
-                        runEntries += k > 0 && got[k - 1] + 1 == t ? 1 : 0;
-                        ++tilesOf[t];
+                // An entry whose predecessor in the frame is in this tile too: a run.
+                const auto countRuns = [&](std::span<const std::uint32_t> got) {
+                    for (std::size_t k = 1; k < got.size(); ++k) {
+                        runEntries += got[k - 1] + 1 == got[k] ? 1 : 0;
                     }
-                    entries += got.size();
-                }
-                EXPECT_EQ(bins.entries(), entries) << what;
-                std::uint64_t binned = 0;
+                };
+                std::uint64_t entries = 0;
+                const std::vector<int> tilesOf = expectBinsAsBruteForce(
+                    bins, triangles, kWidth, kHeight, what, entries, countRuns);
+                ASSERT_FALSE(tilesOf.empty()) << what;
                 for (const int n : tilesOf) {
-                    binned += n > 0 ? 1 : 0;
                     multiTile += n > 1 ? 1 : 0;
                 }
-                EXPECT_EQ(bins.triangles(), binned) << what;
-                EXPECT_LT(binned, triangles.size()) << what; // some are left out
                 entriesChecked += entries;
                 ++layouts;
             }

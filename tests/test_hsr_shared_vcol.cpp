@@ -127,20 +127,40 @@ std::size_t distinctShareable(const std::vector<SceneTriangle>& triangles, const
     return seen.size();
 }
 
+// One round of the lanes' tests: a random mesh of 10–16 triangles, a scene of 1–5 lights (16
+// every eighth round) and an eye; round % 5 == 1 puts a light at a vertex, == 2 the eye there.
+struct RandomRound {
+    RandomRound(std::mt19937& rng, int round)
+        : triangles(randomMesh(rng, 10 + round % 7)),
+          vertex(triangles[std::size_t(round) % triangles.size()].position[1]),
+          scene(randomShadingScene(rng, round % 8 == 7 ? 16 : 1 + round % 5,
+                                   round % 5 == 1 ? &vertex : nullptr)),
+          shading(scene), eye(round % 5 == 2 ? Vec3d(vertex) : randomEye(rng)) {}
+    RandomRound(const RandomRound&) = delete; // shading refers to scene
+
+    static Vec3d randomEye(std::mt19937& rng) {
+        std::uniform_real_distribution<float> u(-1, 1);
+        return Vec3d(Vec3f(5 * u(rng), 3 * u(rng), 5 * u(rng) - 2));
+    }
+
+    const std::vector<SceneTriangle> triangles;
+    const Vec3f vertex;
+    const Scene scene;
+    const SceneShading shading;
+    const Vec3d eye;
+};
+
 TEST(HsrSharedVertexLanes, RecordsGiveLightCornerBitForBit) {
     std::mt19937 rng(3840);
-    std::uniform_real_distribution<float> u(-1, 1), pos(0, 1);
+    std::uniform_real_distribution<float> pos(0, 1);
     std::size_t compared = 0, grazing = 0, backSide = 0, specular = 0, fallbacks = 0;
     std::size_t checkers = 0, rounds = 0;
     for (int round = 0; round < 160; ++round) {
-        const std::vector<SceneTriangle> triangles = randomMesh(rng, 10 + round % 7);
-        const int special = round % 5; // 1: a light at a vertex, 2: the eye at one
-        const Vec3f& vertex = triangles[std::size_t(round) % triangles.size()].position[1];
-        const int lights = round % 8 == 7 ? 16 : 1 + round % 5;
-        const Scene scene = randomShadingScene(rng, lights, special == 1 ? &vertex : nullptr);
-        const SceneShading shading(scene);
-        const Vec3d eye =
-            special == 2 ? Vec3d(vertex) : Vec3d(Vec3f(5 * u(rng), 3 * u(rng), 5 * u(rng) - 2));
+        const RandomRound r(rng, round);
+        const std::vector<SceneTriangle>& triangles = r.triangles;
+        const Scene& scene = r.scene;
+        const SceneShading& shading = r.shading;
+        const Vec3d& eye = r.eye;
         SharedVertexColors lanes, scalar;
         lanes.prepare(triangles, shading, true);
         scalar.prepare(triangles, shading, true);
@@ -216,17 +236,13 @@ TEST(HsrSharedVertexLanes, RecordsGiveLightCornerBitForBit) {
 // corners it leaves against those triangleColors leaves, and the scalar chunk form likewise.
 TEST(HsrSharedVertexLanes, ChunkColorsGiveLightCornerBitForBit) {
     std::mt19937 rng(9127);
-    std::uniform_real_distribution<float> u(-1, 1), pos(0, 1);
+    std::uniform_real_distribution<float> pos(0, 1);
     std::size_t compared = 0, left = 0, grazing = 0, partialChunks = 0;
     for (int round = 0; round < 60; ++round) {
-        const std::vector<SceneTriangle> triangles = randomMesh(rng, 10 + round % 7);
-        const int special = round % 5; // 1: a light at a vertex, 2: the eye at one
-        const Vec3f& vertex = triangles[std::size_t(round) % triangles.size()].position[1];
-        const int lights = round % 8 == 7 ? 16 : 1 + round % 5;
-        const Scene scene = randomShadingScene(rng, lights, special == 1 ? &vertex : nullptr);
-        const SceneShading shading(scene);
-        const Vec3d eye =
-            special == 2 ? Vec3d(vertex) : Vec3d(Vec3f(5 * u(rng), 3 * u(rng), 5 * u(rng) - 2));
+        const RandomRound r(rng, round);
+        const std::vector<SceneTriangle>& triangles = r.triangles;
+        const SceneShading& shading = r.shading;
+        const Vec3d& eye = r.eye;
         SharedVertexColors shared;
         shared.prepare(triangles, shading, true);
         ASSERT_TRUE(shared.active()) << round;
