@@ -1,15 +1,19 @@
 // What a run of a fast Z-buffer kernel over a triangle sequence leaves (the whole image's ids
-// and depths, the counters, each call's answer), and the bit-for-bit comparison of two runs:
-// shared by the kernel tests (tests/test_hsr_zbuffer_kernels.cpp) and the stamp kernel's
-// (tests/test_hsr_zbuffer_stamp.cpp).
+// and depths, the counters, each call's answer), the run itself tile by tile, and the
+// bit-for-bit comparison of two runs: shared by the kernel tests
+// (tests/test_hsr_zbuffer_kernels.cpp) and the stamp kernel's (tests/test_hsr_zbuffer_stamp.cpp).
 #pragma once
 
+#include "hsr/PolygonPipeline.h"
+#include "hsr/VisibilityBuffer.h"
 #include "hsr/ZBufferFastKernel.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -21,6 +25,65 @@ struct KernelResult {
     KernelCounts counts;
     std::vector<std::uint8_t> covered; // per triangle and tile, in call order
 };
+
+// One triangle of a test's sequence: its projection (the 1/z plane) and its snapped record.
+struct KernelTriangle {
+    ProjectedTriangle projected;
+    SnappedTriangle snapped;
+};
+
+// Every tile of a width × height image drawn with `kernel`, the sequence in order: with
+// `local`, into one tile-sized buffer with the tile's origin, cleared per tile and copied out
+// afterwards (the fused path, hsr/ZBufferFast.cpp); else into the whole image's buffer (the
+// two-phase path). `beforeCall(triangle, tile)` runs before each kernel call.
+template <typename Kernel, typename BeforeCall>
+KernelResult drawKernelTiles(const std::vector<KernelTriangle>& sequence, int width, int height,
+                             int tileSize, bool local, const Kernel& kernel,
+                             BeforeCall&& beforeCall) {
+    KernelResult r;
+    r.ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
+    r.depths.assign(r.ids.size(), std::numeric_limits<float>::infinity());
+    std::vector<std::uint32_t> tileIds(std::size_t(tileSize) * std::size_t(tileSize));
+    std::vector<float> tileDepths(tileIds.size());
+    for (int ty = 0; ty < height; ty += tileSize) {
+        for (int tx = 0; tx < width; tx += tileSize) {
+            TileTarget tile{r.ids.data(),
+                            r.depths.data(),
+                            std::size_t(width),
+                            tx,
+                            ty,
+                            std::min(width, tx + tileSize),
+                            std::min(height, ty + tileSize)};
+            if (local) {
+                tile.stride = std::size_t(tile.x1 - tile.x0);
+                tile.originX = tile.x0;
+                tile.originY = tile.y0;
+                tile.id = tileIds.data();
+                tile.depth = tileDepths.data();
+                std::fill(tileIds.begin(), tileIds.end(), VisibilityBuffer::kNone);
+                std::fill(tileDepths.begin(), tileDepths.end(),
+                          std::numeric_limits<float>::infinity());
+            }
+            for (std::uint32_t t = 0; t < sequence.size(); ++t) {
+                beforeCall(sequence[t], tile);
+                r.covered.push_back(
+                    kernel(sequence[t].snapped, sequence[t].projected.invZ, t, tile, r.counts));
+            }
+            if (!local) {
+                continue;
+            }
+            for (int j = tile.y0; j < tile.y1; ++j) {
+                for (int i = tile.x0; i < tile.x1; ++i) {
+                    const std::size_t from = tile.rowStart(j) + std::size_t(i - tile.x0);
+                    const std::size_t to = std::size_t(j) * std::size_t(width) + std::size_t(i);
+                    r.ids[to] = tileIds[from];
+                    r.depths[to] = tileDepths[from];
+                }
+            }
+        }
+    }
+    return r;
+}
 
 // `actual` against `expected` in every id, every depth's bits, both counters and every answer.
 inline void expectSameKernelResult(const KernelResult& expected, const KernelResult& actual,

@@ -33,10 +33,7 @@ namespace {
 using Kernel = std::function<bool(const SnappedTriangle&, const InverseDepthPlane&, std::uint32_t,
                                   const TileTarget&, KernelCounts&)>;
 
-struct Drawn {
-    ProjectedTriangle projected;
-    SnappedTriangle snapped;
-};
+using Drawn = test::KernelTriangle;
 
 // A random small triangle around (cx, cy) of about `size` pixels, its vertices on a lattice
 // of 1/`lattice` pixel (2: half pixels, where centres fall on edges; 256: the grid itself).
@@ -199,39 +196,8 @@ TEST(HsrZBufferKernels, SimdKernelsEqualTheScalarKernelOnSmallTriangles) {
 // cleared per tile and copied out afterwards, as the fused path draws (hsr/ZBufferFast.cpp).
 Result drawTileBuffers(const std::vector<Drawn>& sequence, int width, int height, int tileSize,
                        const Kernel& kernel) {
-    Result r;
-    r.ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
-    r.depths.assign(r.ids.size(), std::numeric_limits<float>::infinity());
-    std::vector<std::uint32_t> ids(std::size_t(tileSize) * std::size_t(tileSize));
-    std::vector<float> depths(ids.size());
-    for (int ty = 0; ty < height; ty += tileSize) {
-        for (int tx = 0; tx < width; tx += tileSize) {
-            TileTarget tile{ids.data(),
-                            depths.data(),
-                            std::size_t(std::min(width, tx + tileSize) - tx),
-                            tx,
-                            ty,
-                            std::min(width, tx + tileSize),
-                            std::min(height, ty + tileSize)};
-            tile.originX = tx;
-            tile.originY = ty;
-            std::fill(ids.begin(), ids.end(), VisibilityBuffer::kNone);
-            std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
-            for (std::uint32_t t = 0; t < sequence.size(); ++t) {
-                r.covered.push_back(
-                    kernel(sequence[t].snapped, sequence[t].projected.invZ, t, tile, r.counts));
-            }
-            for (int j = tile.y0; j < tile.y1; ++j) {
-                for (int i = tile.x0; i < tile.x1; ++i) {
-                    const std::size_t from = tile.rowStart(j) + std::size_t(i - tx);
-                    const std::size_t to = std::size_t(j) * std::size_t(width) + std::size_t(i);
-                    r.ids[to] = ids[from];
-                    r.depths[to] = depths[from];
-                }
-            }
-        }
-    }
-    return r;
+    return test::drawKernelTiles(sequence, width, height, tileSize, true, kernel,
+                                 [](const Drawn&, const TileTarget&) {});
 }
 
 // The rows a row kernel meets, counted with hsr/Coverage.h's covers() over each triangle's

@@ -32,10 +32,7 @@ namespace {
 
 #if defined(SIGHTLINE_ZFAST_STAMP)
 
-struct Drawn {
-    ProjectedTriangle projected;
-    SnappedTriangle snapped;
-};
+using Drawn = test::KernelTriangle;
 
 double onLattice(double v, int lattice) {
     return lattice > 0 ? std::round(v * lattice) / lattice : v;
@@ -148,50 +145,12 @@ using Result = test::KernelResult;
 // the whole image's buffer (the two-phase path).
 Result drawTiles(const std::vector<Drawn>& sequence, int width, int height, int tileSize,
                  bool local, Kernel kernel, ClassCounts* classes) {
-    Result r;
-    r.ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
-    r.depths.assign(r.ids.size(), std::numeric_limits<float>::infinity());
-    std::vector<std::uint32_t> tileIds(std::size_t(tileSize) * std::size_t(tileSize));
-    std::vector<float> tileDepths(tileIds.size());
-    for (int ty = 0; ty < height; ty += tileSize) {
-        for (int tx = 0; tx < width; tx += tileSize) {
-            TileTarget tile{r.ids.data(),
-                            r.depths.data(),
-                            std::size_t(width),
-                            tx,
-                            ty,
-                            std::min(width, tx + tileSize),
-                            std::min(height, ty + tileSize)};
-            if (local) {
-                tile.stride = std::size_t(tile.x1 - tile.x0);
-                tile.originX = tile.x0;
-                tile.originY = tile.y0;
-                tile.id = tileIds.data();
-                tile.depth = tileDepths.data();
-                std::fill(tileIds.begin(), tileIds.end(), VisibilityBuffer::kNone);
-                std::fill(tileDepths.begin(), tileDepths.end(),
-                          std::numeric_limits<float>::infinity());
-            }
-            for (std::uint32_t t = 0; t < sequence.size(); ++t) {
-                if (classes != nullptr) {
-                    classify(sequence[t].snapped, tile, *classes);
-                }
-                r.covered.push_back(
-                    kernel(sequence[t].snapped, sequence[t].projected.invZ, t, tile, r.counts));
-            }
-            if (local) {
-                for (int j = tile.y0; j < tile.y1; ++j) {
-                    for (int i = tile.x0; i < tile.x1; ++i) {
-                        const std::size_t from = tile.rowStart(j) + std::size_t(i - tile.x0);
-                        r.ids[std::size_t(j) * std::size_t(width) + std::size_t(i)] = tileIds[from];
-                        r.depths[std::size_t(j) * std::size_t(width) + std::size_t(i)] =
-                            tileDepths[from];
-                    }
-                }
-            }
-        }
-    }
-    return r;
+    return test::drawKernelTiles(sequence, width, height, tileSize, local, kernel,
+                                 [&](const Drawn& d, const TileTarget& tile) {
+                                     if (classes != nullptr) {
+                                         classify(d.snapped, tile, *classes);
+                                     }
+                                 });
 }
 
 void expectSame(const Result& expected, const Result& actual, const std::string& what) {
