@@ -32,6 +32,18 @@ struct KernelTriangle {
     SnappedTriangle snapped;
 };
 
+// The tile of `tileSize` pixels at (tx, ty) of a width × height image, drawn into the whole
+// image's buffers of `r`.
+inline TileTarget imageTile(KernelResult& r, int width, int height, int tx, int ty, int tileSize) {
+    return TileTarget{r.ids.data(),
+                      r.depths.data(),
+                      std::size_t(width),
+                      tx,
+                      ty,
+                      std::min(width, tx + tileSize),
+                      std::min(height, ty + tileSize)};
+}
+
 // Every tile of a width × height image drawn with `kernel`, the sequence in order: with
 // `local`, into one tile-sized buffer with the tile's origin, cleared per tile and copied out
 // afterwards (the fused path, hsr/ZBufferFast.cpp); else into the whole image's buffer (the
@@ -47,13 +59,7 @@ KernelResult drawKernelTiles(const std::vector<KernelTriangle>& sequence, int wi
     std::vector<float> tileDepths(tileIds.size());
     for (int ty = 0; ty < height; ty += tileSize) {
         for (int tx = 0; tx < width; tx += tileSize) {
-            TileTarget tile{r.ids.data(),
-                            r.depths.data(),
-                            std::size_t(width),
-                            tx,
-                            ty,
-                            std::min(width, tx + tileSize),
-                            std::min(height, ty + tileSize)};
+            TileTarget tile = imageTile(r, width, height, tx, ty, tileSize);
             if (local) {
                 tile.stride = std::size_t(tile.x1 - tile.x0);
                 tile.originX = tile.x0;

@@ -110,13 +110,7 @@ Result drawAll(const std::vector<Drawn>& sequence, int width, int height, int ti
     for (std::uint32_t t = 0; t < sequence.size(); ++t) {
         for (int ty = 0; ty < height; ty += tileSize) {
             for (int tx = 0; tx < width; tx += tileSize) {
-                const TileTarget tile{r.ids.data(),
-                                      r.depths.data(),
-                                      std::size_t(width),
-                                      tx,
-                                      ty,
-                                      std::min(width, tx + tileSize),
-                                      std::min(height, ty + tileSize)};
+                const TileTarget tile = test::imageTile(r, width, height, tx, ty, tileSize);
                 r.covered.push_back(
                     kernel(sequence[t].snapped, sequence[t].projected.invZ, t, tile, r.counts));
             }
