@@ -70,9 +70,12 @@ public:
     // least `bytes` (and the build has AVX-512): the same copies. A copy to a line not in
     // cache costs a read of that line first; the 1M soup's 37 MB of copies, scattered over the
     // tiles, do not stay in cache until the tiles read them anyway, so streaming them saves
-    // that read (docs/performance.md, "#10: the soup's front end and visibility"); smaller
-    // frames keep them in cache for the tiles. 0: always; ~0: never (for tests).
-    static constexpr std::uint64_t kStreamBytes = std::uint64_t(16) << 20;
+    // that read (docs/performance.md, "#10: the soup's front end and visibility"). The
+    // bunny's 4.8 MB and a 30,000-triangle soup's 1.6 MB are streamed too: their scatter is
+    // about a quarter cheaper and the tiles read them back no slower (docs/performance.md,
+    // "#10: the front end and binning (… session 13)"); copies that fit one core's 1 MiB L2
+    // keep plain stores, so they stay in cache for the tiles. 0: always; ~0: never (for tests).
+    static constexpr std::uint64_t kStreamBytes = std::uint64_t(1) << 20;
     void setStreamBytes(std::uint64_t bytes) { m_streamBytes = bytes; }
 
     // Step 1 (ProjectedSink): sizes the records for `total` triangles; records triangles
