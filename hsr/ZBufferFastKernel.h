@@ -2,8 +2,9 @@
 // the visibility buffer, #32 step 3 restricted to the tile. Every kernel gives the same result
 // bit for bit: a scalar one (64-bit integer edge functions, as hsr/Coverage.h), where the
 // build targets AVX-512 (or else AVX2 with FMA) a SIMD row kernel, eight pixels of a row at a
-// time, and with AVX-512 a stamp kernel drawing boxes up to 16 pixels wide whole, 16 pixels a
-// step in 32-bit integer lanes (hsr/ZBufferFastStamp512.cpp, which says why that is exact).
+// time, and with AVX-512 a stamp kernel drawing boxes up to 16 pixels wide whole (up to 64 in
+// strips of 16), 16 pixels a step in 32-bit integer lanes (hsr/ZBufferFastStamp512.cpp, which
+// says why that is exact).
 //
 // Why the row kernel is exact: the edge functions a·px + b·py + c have integer coefficients on
 // the 1/256-pixel grid with |a|, |b| < 2^24 and |px|, |py|, |c| < 2^47 for images up to 2^16
@@ -79,8 +80,8 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
 #if SIGHTLINE_ZFAST_SIMD == 512
 #define SIGHTLINE_ZFAST_STAMP 1
 // The AVX-512 stamp kernel (hsr/ZBufferFastStamp512.cpp): a clipped box of at most 16 × 64
-// pixels drawn whole, 16 centres a step in 32-bit integer lanes; anything else by the row
-// kernel (images up to 2^16 pixels a side).
+// pixels drawn whole, 16 centres a step in 32-bit integer lanes, one up to 64 × 64 in strips
+// of 16 columns; anything else by the row kernel (images up to 2^16 pixels a side).
 bool drawTriangleStamp(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
                        const TileTarget& tile, KernelCounts& counts);
 #endif

@@ -9,7 +9,8 @@
 // are not), the row's end a compare of x, the counters masked adds in vector lanes. The row's
 // span (which groups of eight can hold a covered centre, widened by a pixel as
 // zfast::rowSpan) from the three edges in one vector; it only skips groups, the edge functions
-// decide each centre.
+// decide each centre. A box covered whole (session 13: the bunny's floor tiles) is drawn
+// without spans or edge tests (docs/performance.md, "#10: the visibility kernels, part 6").
 #include "hsr/ZBufferFastKernel.h"
 
 #if SIGHTLINE_ZFAST_SIMD == 512
@@ -73,6 +74,45 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
     const std::size_t stride = tile.stride;
     const int originX = tile.originX;
     std::size_t rowAt = tile.rowStart(y0);
+    // A box whose four corner centres are inside every edge is covered whole (E is linear:
+    // its least value over the box's centres is at a corner; exact, as the row values): every
+    // row then draws [x0, x1) without spans or edge tests (large triangles' inner tiles, as
+    // the bunny's floor).
+    const __m256d top = row;
+    const __m256d bottom =
+        _mm256_fmadd_pd(b, _mm256_set1_pd(double(TriangleCoverage::centre(y1 - 1))), c);
+    const __m256d leftX = _mm256_set1_pd(double(TriangleCoverage::centre(x0)));
+    const __m256d rightX = _mm256_set1_pd(double(TriangleCoverage::centre(x1 - 1)));
+    const __m256d corners = _mm256_min_pd(
+        _mm256_min_pd(_mm256_fmadd_pd(a, leftX, top), _mm256_fmadd_pd(a, rightX, top)),
+        _mm256_min_pd(_mm256_fmadd_pd(a, leftX, bottom), _mm256_fmadd_pd(a, rightX, bottom)));
+    if (_mm256_cmp_pd_mask(corners, zero4, _CMP_LT_OQ) == 0) {
+        const __m512d limit = _mm512_set1_pd(double(x1));
+        for (int j = y0; j < y1; ++j, rowAt += stride) {
+            __m512d x = _mm512_add_pd(_mm512_set1_pd(x0 + 0.5), lane);
+            const __m512d by = _mm512_set1_pd(invZ.b * (j + 0.5));
+            const std::size_t at = rowAt + std::size_t(x0 - originX);
+            float* const d = depth + at;
+            std::uint32_t* const n = id + at;
+            for (int i = 0; i < x1 - x0; i += 8) {
+                const __mmask8 m = _mm512_cmp_pd_mask(x, limit, _CMP_LT_OQ);
+                tested = _mm512_mask_sub_epi64(tested, m, tested, minusOne);
+                const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, x, by), planeC);
+                x = _mm512_add_pd(x, eight);
+                const __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, zero, _CMP_GT_OQ);
+                const __m256 held = _mm256_maskz_loadu_ps(m, d + i);
+                const __m256 z = _mm512_cvtpd_ps(_mm512_div_pd(one, w));
+                const __mmask8 nearer = _mm256_mask_cmp_ps_mask(front, z, held, _CMP_LT_OQ);
+                _mm256_mask_storeu_ps(d + i, nearer, z);
+                _mm256_mask_storeu_epi32(n + i, nearer, ids);
+                written = _mm512_mask_sub_epi64(written, nearer, written, minusOne);
+            }
+        }
+        const auto testedCount = std::uint64_t(_mm512_reduce_add_epi64(tested));
+        counts.tested += testedCount;
+        counts.written += std::uint64_t(_mm512_reduce_add_epi64(written));
+        return testedCount > 0;
+    }
     for (int j = y0; j < y1; ++j, rowAt += stride, row = _mm256_add_pd(row, rowStep)) {
         // The span: the largest left-edge pixel, the smallest right-edge pixel + 2, within
         // [x0, x1); a flat edge negative on the row covers nothing of it.

@@ -1,6 +1,9 @@
 // The fast Z-buffer's AVX-512 stamp kernel (hsr/ZBufferFastKernel.h): a candidate box of at
 // most 16 pixels across drawn whole, 16 pixel centres per step in 32-bit integer lanes, with
-// no branch inside a step that depends on which pixels are covered. The same #32 step 3 as the
+// no branch inside a step that depends on which pixels are covered; a box 17–64 wide as
+// strips of 16 columns side by side, each such a box with its own first centre (so exact by
+// the argument below; the soup's kernel 7 % faster than handing them to the row kernel,
+// docs/performance.md "#10: the visibility kernels, part 6"). The same #32 step 3 as the
 // scalar kernel, bit for bit; triangles it cannot take exactly go to the row kernel.
 //
 // The stamps: a box up to 4 wide is drawn 4 × 4 pixels a step, up to 8 wide 8 × 2, up to 16
@@ -25,6 +28,7 @@
 
 #include <immintrin.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -45,6 +49,8 @@ namespace {
 constexpr std::int64_t kMaxCoefficient = std::int64_t(1) << 14;
 constexpr std::int64_t kMaxOffset = 2 * kMaxCoefficient;
 constexpr int kMaxStampWidth = 16, kMaxStampHeight = 64;
+// Boxes up to this many 16-wide strips are stamped strip by strip.
+constexpr int kMaxStripsWide = 4;
 
 // The three edge functions at the box's first centre (x0, y0) and their per-pixel steps,
 // edges in lanes 0–2 (lane 3 unused); kept in registers.
@@ -137,9 +143,12 @@ void storeHalf(T* at, std::size_t row0, std::size_t row1, __mmask8 mask, __m256i
 // Each step's two halves of eight lanes are divided, compared and stored apart (no 512-bit
 // merge of the depths); the held depths are loaded with the box's lanes (masked-off lanes are
 // not accessed), independent of the coverage and depth chains.
+// Forced inline: with a second call site g++ stops inlining it, and the edges then pass
+// through memory (docs/performance.md, "#10: the visibility kernels, part 5").
 template <int kCols>
-bool drawStamps(const StampEdges& e, const InverseDepthPlane& invZ, std::uint32_t t,
-                const TileTarget& tile, int x0, int y0, int x1, int y1, KernelCounts& counts) {
+[[gnu::always_inline]] inline bool drawStamps(const StampEdges& e, const InverseDepthPlane& invZ,
+                                              std::uint32_t t, const TileTarget& tile, int x0,
+                                              int y0, int x1, int y1, KernelCounts& counts) {
     constexpr int kRows = 16 / kCols;
     constexpr int kShift = std::countr_zero(unsigned(kCols));
     constexpr int kGridShift = std::countr_zero(unsigned(kCoverageSubpixels));
@@ -253,8 +262,30 @@ bool drawTriangleStamp(const SnappedTriangle& s, const InverseDepthPlane& invZ, 
     if (!zfast::clipToTile(s, tile, x0, y0, x1, y1)) {
         return false;
     }
+    const int w = x1 - x0;
+    if (w > kMaxStripsWide * kMaxStampWidth || y1 - y0 > kMaxStampHeight) {
+        return drawTriangleSimd(s, invZ, t, tile, counts);
+    }
+    if (w > kMaxStampWidth) {
+        // Strips of 16 columns side by side, each a box of 16 × 1 stamps (exact as one: the
+        // file comment), or all by the row kernel. Each pixel is drawn once either way.
+        StampEdges strips[kMaxStripsWide];
+        const int n = (w + kMaxStampWidth - 1) / kMaxStampWidth;
+        for (int i = 0; i < n; ++i) {
+            if (!stampEdges(s, x0 + i * kMaxStampWidth, y0, strips[i])) {
+                return drawTriangleSimd(s, invZ, t, tile, counts);
+            }
+        }
+        bool hit = false;
+        for (int i = 0; i < n; ++i) {
+            const int from = x0 + i * kMaxStampWidth;
+            hit |= drawStamps<16>(strips[i], invZ, t, tile, from, y0,
+                                  std::min(from + kMaxStampWidth, x1), y1, counts);
+        }
+        return hit;
+    }
     StampEdges e;
-    if (x1 - x0 > kMaxStampWidth || y1 - y0 > kMaxStampHeight || !stampEdges(s, x0, y0, e)) {
+    if (!stampEdges(s, x0, y0, e)) {
         return drawTriangleSimd(s, invZ, t, tile, counts);
     }
     if (x1 - x0 <= 4) {

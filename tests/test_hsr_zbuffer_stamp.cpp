@@ -3,15 +3,18 @@
 // and tests/test_hsr_zbuffer_depth.cpp hold to brute-force coverage, the rule's depth and the
 // notes path): bit for bit the same ids and depths at every pixel, the same counters and the
 // same "covered" answer per call, on thousands of random triangles of every stamp class (boxes
-// up to 4, 8 and 16 wide, one stamp and several stamps tall, and the ones it hands to the row
-// kernel: wider boxes, and narrow boxes of triangles spanning 64 pixels or more, where 32-bit
-// edge values would not be exact), drawn tile by tile into tile-local buffers with an origin as
-// the fused tiles draw them (tiles of 8, 16 and 64, so boxes are cut at tile edges) and into a
-// whole-image buffer as the two-phase path draws them. The triangles: vertices on the
-// half-pixel lattice (edges exactly through centres, the top-left rule deciding), on the
-// 1/256-pixel grid and at random; twins drawn one after the other (the first at a depth keeps
-// the pixel); slivers; depth planes reaching the eye inside the triangle (1/z ≤ 0 at centres
-// the snapping covers); a few depth levels so many depth tests tie.
+// up to 4, 8 and 16 wide, one stamp and several stamps tall, boxes 17–64 wide in strips of 16
+// columns, and the ones it hands to the row kernel: boxes past 64 wide, and boxes of triangles
+// spanning 64 pixels or more, where 32-bit edge values would not be exact, many of them
+// covered whole, which the row kernel draws without edge tests), drawn tile by tile into
+// tile-local buffers with an origin as the fused tiles draw them (tiles of 8, 16, 64 and 128,
+// so boxes are cut at tile edges) and into a whole-image buffer as the two-phase path draws
+// them. The triangles: vertices on the half-pixel lattice (edges exactly through centres, the
+// top-left rule deciding), on the 1/256-pixel grid and at random; twins drawn one after the
+// other (the first at a depth keeps the pixel); slivers; depth planes reaching the eye inside
+// the triangle (1/z ≤ 0 at centres the snapping covers); a few depth levels so many depth
+// tests tie.
+#include "hsr/Coverage.h"
 #include "hsr/VisibilityBuffer.h"
 #include "hsr/ZBufferFastKernel.h"
 #include "tests/KernelResult.h"
@@ -62,7 +65,7 @@ std::vector<Drawn> makeSequence(std::uint32_t seed, int count, int width, int he
             } else if (kind < 6) {
                 sx = sy = 5 + 12 * unit(rng); // up to 8 and 16 wide
             } else if (kind == 6) {
-                sx = sy = 15 + 6 * unit(rng); // around 16 wide: both sides of the row kernel's
+                sx = sy = 15 + 6 * unit(rng); // around 16 wide: one stamp or strips
             } else if (kind == 7) {
                 sx = sy = 20 + 70 * unit(rng); // the row kernel's
             } else if (kind == 8) {
@@ -110,9 +113,31 @@ std::vector<Drawn> makeSequence(std::uint32_t seed, int count, int width, int he
 struct ClassCounts {
     std::uint64_t four = 0, eight = 0, sixteen = 0, tallStamps = 0, wide = 0, notExact = 0;
     std::uint64_t partialStamp = 0; // the last step's stamp with rows past the box
+    std::uint64_t strips = 0;       // boxes 17–64 wide, stamped in strips of 16 columns
+    std::uint64_t partialStrip = 0; // of those, with a last strip narrower than 16
+    std::uint64_t coveredWhole = 0; // the row kernel's boxes with every centre covered
 };
 
-void classify(const SnappedTriangle& s, const TileTarget& tile, ClassCounts& c) {
+// Whether every centre of the box [x0, x1) × [y0, y1) is covered by `p` (hsr/Coverage.h's
+// rule, centre by centre).
+bool coversWhole(const ProjectedTriangle& p, int width, int height, int x0, int y0, int x1,
+                 int y1) {
+    TriangleCoverage coverage;
+    if (!setupCoverage(p, width, height, coverage)) {
+        return false;
+    }
+    for (int j = y0; j < y1; ++j) {
+        for (int i = x0; i < x1; ++i) {
+            if (!coverage.covers(i, j)) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+void classify(const Drawn& d, const TileTarget& tile, int width, int height, ClassCounts& c) {
+    const SnappedTriangle& s = d.snapped;
     const int x0 = std::max(s.x0, tile.x0), x1 = std::min(s.x1, tile.x1);
     const int y0 = std::max(s.y0, tile.y0), y1 = std::min(s.y1, tile.y1);
     if (x0 >= x1 || y0 >= y1) {
@@ -122,10 +147,13 @@ void classify(const SnappedTriangle& s, const TileTarget& tile, ClassCounts& c) 
     const auto [minX, maxX] = std::minmax({s.x[0], s.x[1], s.x[2]});
     const auto [minY, maxY] = std::minmax({s.y[0], s.y[1], s.y[2]});
     const bool exact = maxX - minX < 64 * 256 && maxY - minY < 64 * 256;
-    if (w > 16) {
-        ++c.wide;
-    } else if (!exact) {
-        ++c.notExact;
+    if (w > 64 || !exact) {
+        c.wide += w > 64 ? 1 : 0;
+        c.notExact += w > 64 ? 0 : 1;
+        c.coveredWhole += coversWhole(d.projected, width, height, x0, y0, x1, y1) ? 1 : 0;
+    } else if (w > 16) {
+        ++c.strips;
+        c.partialStrip += w % 16 != 0 ? 1 : 0;
     } else {
         c.four += w <= 4;
         c.eight += w > 4 && w <= 8;
@@ -148,7 +176,7 @@ Result drawTiles(const std::vector<Drawn>& sequence, int width, int height, int 
     return test::drawKernelTiles(sequence, width, height, tileSize, local, kernel,
                                  [&](const Drawn& d, const TileTarget& tile) {
                                      if (classes != nullptr) {
-                                         classify(d.snapped, tile, *classes);
+                                         classify(d, tile, width, height, *classes);
                                      }
                                  });
 }
@@ -169,7 +197,7 @@ TEST(HsrZBufferStamp, StampKernelAndDispatchEqualTheScalarKernel) {
     std::uint64_t hidden = 0, tested = 0, behindEye = 0;
     for (std::uint32_t seed = 1; seed <= 4; ++seed) {
         const std::vector<Drawn> sequence = makeSequence(seed, 3000, width, height);
-        for (int tileSize : {8, 16, 64}) {
+        for (int tileSize : {8, 16, 64, 128}) {
             for (bool local : {true, false}) {
                 if (!local && tileSize != 64) {
                     continue; // the two-phase path's tiles are the bins' 64
@@ -194,15 +222,18 @@ TEST(HsrZBufferStamp, StampKernelAndDispatchEqualTheScalarKernel) {
             behindEye += d.projected.invZ.c <= 0 ? 1 : 0;
         }
     }
-    EXPECT_EQ(runs, 16);
+    EXPECT_EQ(runs, 20);
     // Every class the kernel has (per triangle and tile it meets), many times.
     EXPECT_GT(classes.four, 40000u);
     EXPECT_GT(classes.eight, 20000u);
     EXPECT_GT(classes.sixteen, 7000u);
     EXPECT_GT(classes.tallStamps, 35000u);
     EXPECT_GT(classes.partialStamp, 35000u);
-    EXPECT_GT(classes.wide, 2500u);
-    EXPECT_GT(classes.notExact, 3000u);
+    EXPECT_GT(classes.strips, 2000u);
+    EXPECT_GT(classes.partialStrip, 1900u);
+    EXPECT_GT(classes.wide, 300u); // boxes past 64 wide (tiles of 128)
+    EXPECT_GT(classes.notExact, 90000u);
+    EXPECT_GT(classes.coveredWhole, 20000u); // the row kernel's boxes covered whole
     EXPECT_GT(tested, 1000000u);
     EXPECT_GT(hidden, 600000u); // failed depth tests: ties (twins, levels) and occlusion
     EXPECT_GT(behindEye, 300u);
@@ -258,6 +289,48 @@ TEST(HsrZBufferStamp, StampKernelIsExactAtItsBound) {
     EXPECT_GT(tested[2], 40000u);
     EXPECT_GT(stamped, 400u);   // tile pieces of the 63.9-pixel triangles, stamped
     EXPECT_GT(notExact, 1200u); // of the others, to the row kernel
+}
+
+// The same bound across: flat triangles 63.9 pixels wide (their boxes in tiles of 64, up to 64
+// wide, stamped in strips of 16 columns, the last strip's edge values the largest) and 64
+// pixels wide (handed to the row kernel), each drawn alone into a whole-image buffer, against
+// the scalar kernel.
+TEST(HsrZBufferStamp, StampKernelIsExactAtItsBoundInStrips) {
+    const int width = 140, height = 40;
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> unit(0, 1);
+    int cases[2] = {0, 0};
+    std::uint64_t tested[2] = {0, 0};
+    std::uint64_t strips = 0, notExact = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const int kind = trial % 2;
+        const double x = 2 + 60 * unit(rng), y = 4 + 22 * unit(rng);
+        const double wide = kind == 0 ? 63.9 : 64.0;
+        ProjectedTriangle p{};
+        p.raster[0] = Vec3d(x, y, 1);
+        p.raster[1] = Vec3d(x + wide, y + 3.9 * unit(rng), 1);
+        p.raster[2] = Vec3d(x + wide * unit(rng), y - 3.9 * unit(rng), 1);
+        p.invZ = {2e-3, 1e-3, 0.25};
+        SnappedTriangle s;
+        if (!snapTriangle(p, width, height, s)) {
+            continue;
+        }
+        const std::vector<Drawn> one = {{p, s}};
+        ClassCounts c;
+        const Result reference = drawTiles(one, width, height, 64, false, drawTriangleScalar, &c);
+        expectSame(reference, drawTiles(one, width, height, 64, false, drawTriangleStamp, nullptr),
+                   "trial " + std::to_string(trial));
+        tested[kind] += reference.counts.tested;
+        strips += kind == 0 ? c.strips : 0;
+        notExact += kind == 1 ? c.notExact : 0;
+        ++cases[kind];
+    }
+    EXPECT_GT(cases[0], 190);
+    EXPECT_GT(cases[1], 190);
+    EXPECT_GT(tested[0], 12000u);
+    EXPECT_GT(tested[1], 12000u);
+    EXPECT_GT(strips, 250u);   // tile pieces of the 63.9-pixel triangles, in strips
+    EXPECT_GT(notExact, 250u); // of the others, to the row kernel
 }
 
 // Hand-made boxes anywhere in a 1100 × 1100 image for triangles up to 63 pixels across, near

@@ -196,9 +196,10 @@ const FrameBins& soupBins() {
 
 // Kernel 0 scalar, 1 this build's row kernel, 2 the AVX2 row kernel, 3 the fast path's choice,
 // 4 the choice before the stamp kernels (scalar for boxes of at most 12 pixels, else the row
-// kernel), 5 the AVX-512 stamp kernel, 6 this build's row kernel on the entries the stamp kernel
-// hands to it for their clipped box (wider than 16 or taller than 64 pixels; the others
-// skipped: the row kernel's share of a frame).
+// kernel), 5 the AVX-512 stamp kernel, 6 this build's row kernel on the entries whose clipped
+// box is wider than 16 or taller than 64 pixels (the others skipped: what the stamp kernel
+// handed to it before session 13's strips), 7 the stamp kernel with those boxes by the row
+// kernel (as before the strips; against 5 in one binary).
 bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane& invZ,
                    std::uint32_t t, const TileTarget& tile, KernelCounts& counts) {
     switch (kernel) {
@@ -217,6 +218,11 @@ bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane
             return drawTriangleSimd(s, invZ, t, tile, counts);
         }
         return false;
+    case 7:
+        if (std::min(s.x1, tile.x1) - std::max(s.x0, tile.x0) > 16) {
+            return drawTriangleSimd(s, invZ, t, tile, counts);
+        }
+        return drawTriangleStamp(s, invZ, t, tile, counts);
 #endif
 #if defined(SIGHTLINE_ZFAST_SIMD)
     case 4:
@@ -288,8 +294,8 @@ void HsrTile_Bunny(benchmark::State& state) {
 void HsrTile_Soup(benchmark::State& state) {
     drawTiles(state, soupBins());
 }
-BENCHMARK(HsrTile_Bunny)->DenseRange(0, 6)->ArgName("kernel");
-BENCHMARK(HsrTile_Soup)->DenseRange(0, 6)->ArgName("kernel")->Unit(benchmark::kMillisecond);
+BENCHMARK(HsrTile_Bunny)->DenseRange(0, 7)->ArgName("kernel");
+BENCHMARK(HsrTile_Soup)->DenseRange(0, 7)->ArgName("kernel")->Unit(benchmark::kMillisecond);
 
 Scene soup(std::int64_t n) {
     return generateSweepScene(SweepGenerator::Triangles, n, kWidth, kHeight);
