@@ -2,6 +2,7 @@
 #include "hsr/ShadingPass.h"
 
 #include "hsr/RunStarts.h"
+#include "hsr/SpatialOrder.h"
 
 #include <algorithm>
 #include <atomic>
@@ -41,6 +42,8 @@ std::uint64_t ShadingPass::bytes() const {
     return m_frames.capacity() * sizeof(BarycentricFrame) +
            m_gouraud.capacity() * sizeof(GouraudTriangle) + m_transparentTriangle.capacity() +
            m_shown.capacity() + m_transparency.bytes() + m_sharedColors.bytes() +
+           m_spatial.capacity() * sizeof(SceneTriangle) +
+           (m_slotOf.capacity() + m_sceneOf.capacity()) * sizeof(std::uint32_t) +
            (m_options.shadows ? m_shadowMap.bytes() : 0);
 }
 
@@ -63,8 +66,18 @@ void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
         m_transparentTriangle[t] = m_transparentMaterial[std::size_t(triangles[t].material)];
         m_anyTransparent = m_anyTransparent || m_transparentTriangle[t] != 0;
     }
+    // A copy of the scene triangles in a spatial storage order for the per-shown-triangle reads
+    // (hsr/SpatialOrder.h; the shared vertices numbered in that order too): a tile's triangles,
+    // met in draw order, then lie in a few short runs of memory, not all over the scene.
+    m_sceneOf = spatialOrder(triangles);
+    m_slotOf.resize(triangles.size());
+    m_spatial.resize(triangles.size());
+    for (std::size_t slot = 0; slot < triangles.size(); ++slot) {
+        m_slotOf[m_sceneOf[slot]] = std::uint32_t(slot);
+        m_spatial[slot] = triangles[m_sceneOf[slot]];
+    }
     // The shadow map's bias takes each triangle's geometric normal: no sharing with shadows.
-    m_sharedColors.prepare(triangles, m_shading,
+    m_sharedColors.prepare(m_spatial, m_shading,
                            m_options.mode == ShadingMode::Gouraud && !m_options.shadows &&
                                m_options.sharedVertexColors);
 }
@@ -227,7 +240,7 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                 for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count);
                      ++i) {
                     const char* tri =
-                        reinterpret_cast<const char*>(&triangles[std::size_t(list[i])]);
+                        reinterpret_cast<const char*>(&m_spatial[m_slotOf[std::size_t(list[i])]]);
                     __builtin_prefetch(tri); // every line of its 92 bytes (up to three)
                     __builtin_prefetch(tri + sizeof(SceneTriangle) / 2);
                     __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
@@ -237,11 +250,11 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                     __builtin_prefetch(record + 64, 1);
                 }
                 for (int i = 0; i < n; ++i) {
-                    chunk[i] = std::uint32_t(list[first + i]);
+                    chunk[i] = m_slotOf[std::size_t(list[first + i])];
                 }
                 chunkRecords(chunk, n, pipeline, batch, colors, made, laneCorners, tally);
                 for (int i = 0; i < n; ++i) {
-                    const std::uint32_t t = chunk[i];
+                    const std::uint32_t t = std::uint32_t(list[first + i]);
                     // The frame's colours are read only by the general path: pixels of kExact
                     // records and, with transparent pieces, every pixel.
                     if ((made[i].flags & GouraudTriangle::kExact) != 0 || m_anyTransparent) {
@@ -271,7 +284,7 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
 void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline,
                                CornerBatch& batch, Vec3f (*colors)[3], GouraudTriangle* made,
                                std::uint8_t* laneCorners, CornerTally& tally) {
-    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    const std::vector<SceneTriangle>& triangles = m_spatial;
     const FilmMapping& film = pipeline.film();
     const Vec3d& eye = film.eye;
     const bool shared = m_sharedColors.active();

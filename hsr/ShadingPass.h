@@ -140,10 +140,10 @@ private:
     bool cornerLanes() const {
         return m_options.simdVertexColors && !m_options.shadows && cornerLanesAvailable();
     }
-    // For the n ≤ kRecordChunk scene triangles chunk[i]: colors[i] their vertex colours (shared,
-    // in lanes, or per corner), made[i] their GouraudTriangle, laneCorners[i] how many of their
-    // corners the lanes lit. The shared vertices must be lit (shadeVertices's light pass, or
-    // beginTiles in the fused tiles). `batch`: scratch.
+    // For the n ≤ kRecordChunk scene triangles stored at slots chunk[i] of m_spatial: colors[i]
+    // their vertex colours (shared, in lanes, or per corner), made[i] their GouraudTriangle,
+    // laneCorners[i] how many of their corners the lanes lit. The shared vertices must be lit
+    // (shadeVertices's light pass, or beginTiles in the fused tiles). `batch`: scratch.
     void chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline,
                       CornerBatch& batch, Vec3f (*colors)[3], GouraudTriangle* made,
                       std::uint8_t* laneCorners, CornerTally& tally);
@@ -159,7 +159,12 @@ private:
     SceneShading m_shading;
     ShadowMap m_shadowMap;
     SharedVertexColors m_sharedColors; // gouraud without shadows, where the mesh shares vertices
-    std::vector<BarycentricFrame> m_frames;          // per scene triangle, built at the first frame
+    std::vector<BarycentricFrame> m_frames; // per scene triangle, built at the first frame
+    // The scene triangles in a spatial storage order (hsr/SpatialOrder.h): m_spatial[slot] is
+    // scene triangle m_sceneOf[slot], m_slotOf[t] its slot. chunkRecords and the shared vertex
+    // colours index them by slot.
+    std::vector<SceneTriangle> m_spatial;
+    std::vector<std::uint32_t> m_slotOf, m_sceneOf;
     std::vector<GouraudTriangle> m_gouraud;          // gouraud: per scene triangle, per frame
     std::vector<std::uint8_t> m_transparentMaterial; // per scene material
     std::vector<std::uint8_t> m_transparentTriangle; // per scene triangle

@@ -6,7 +6,8 @@
 // (SharedVertexColors::light, in parallel, before the tiles), a tile right after its
 // visibility step, while its buffer is in cache:
 //  1. its shown bin entries: the run starts of its ids flag their bin positions (as markRow);
-//  2. those entries numbered in increasing bin position: a record slot each;
+//  2. those entries numbered in increasing bin position: a record slot each, its scene
+//     triangle then replaced by that triangle's slot in the spatial storage (m_spatial);
 //  3. their vertex colours and records into the tile's own record array, kRecordChunk at a
 //     time through chunkRecords (the code shadeVertices runs);
 //  4. the tile's pixels through shadeGouraudRow with the tile's buffers and the bin position →
@@ -66,10 +67,14 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
     flagShown(tile.ids, pixels, slot);
     const int count = numberShown(slot, entries, tile.list.data(), pipeline.sources().data(),
                                   scratch.scene.data());
+    // Scene triangle → its slot in the spatial storage (hsr/SpatialOrder.h).
+    for (int i = 0; i < count; ++i) {
+        scratch.scene[std::size_t(i)] = m_slotOf[scratch.scene[std::size_t(i)]];
+    }
     // Step 3, with the scene triangles of the next chunk fetched while this one is lit: in
     // screen order they are scattered cache misses, which the lighting arithmetic cannot hide
     // by itself.
-    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    const std::vector<SceneTriangle>& triangles = m_spatial;
     const std::uint32_t* scene = scratch.scene.data();
     const bool lanes = cornerLanes();
     CornerTally tally;
@@ -129,7 +134,7 @@ void ShadingPass::shadeTile(const GouraudTile& tile, const PolygonPipeline& pipe
             if (x < tile.x1) {
                 // A kExact record: the general path, with this frame's colours from the tile.
                 const std::uint32_t s = slot[ids[x - tile.x0]];
-                BarycentricFrame f = m_frames[scene[s]];
+                BarycentricFrame f = m_frames[m_sceneOf[scene[s]]];
                 std::copy(scratch.colors[s], scratch.colors[s] + 3, f.color);
                 shadeGouraudPixel(x, y, f, depths[x - tile.x0], film, target);
                 ++x;

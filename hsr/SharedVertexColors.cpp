@@ -99,8 +99,9 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
         return;
     }
     // Numbered by material (the lanes light one material at a time), each material's in the
-    // order of their first corners (the scene's triangle order, in which a tile meets its
-    // triangles too: neighbouring triangles' vertices lie close together in memory). A
+    // order of their first corners (the order of `triangles`: the shading pass passes them in
+    // its spatial storage order, hsr/SpatialOrder.h, so a tile's vertices lie close together
+    // in memory). A
     // vertex's colour does not depend on its number. (A Morton order over the positions was
     // measured slower: docs/performance.md.)
     const std::size_t count = positions.size();
