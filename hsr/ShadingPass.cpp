@@ -320,6 +320,49 @@ void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonP
         }
         batch.count = 0;
     };
+    // No shared vertices and one lit material for the whole chunk (a soup's usual chunk): corner
+    // k of every triangle in lane i of one batch, without the per-corner bookkeeping below (a
+    // corner's colour does not depend on its lane or its batch).
+    if (!shared && lanes && n > 0) {
+        const int material = triangles[std::size_t(chunk[0])].material;
+        bool one = !m_shading.materials()[std::size_t(material)].checker;
+        for (int i = 1; i < n; ++i) {
+            one = one && triangles[std::size_t(chunk[i])].material == material;
+        }
+        if (one) {
+            const ShadingMaterial& m = m_shading.materials()[std::size_t(material)];
+            for (int i = 0; i < n; ++i) {
+                laneCorners[i] = 0;
+            }
+            for (int k = 0; k < 3; ++k) {
+                for (int i = 0; i < n; ++i) {
+                    const SceneTriangle& tri = triangles[std::size_t(chunk[i])];
+                    for (int c = 0; c < 3; ++c) {
+                        batch.position[c][i] = tri.position[k][c];
+                        batch.face[c][i] = tri.faceNormal[c];
+                        batch.normal[c][i] = tri.normal[k][c];
+                    }
+                }
+                batch.count = n;
+                const std::uint32_t left = lightCorners(batch, m, m_shading, eye);
+                for (int i = 0; i < n; ++i) {
+                    if ((left >> i & 1) != 0) {
+                        colors[i][k] = perCorner(triangles[std::size_t(chunk[i])], k);
+                    } else {
+                        colors[i][k] = batch.colorAt(i);
+                        ++laneCorners[i];
+                    }
+                }
+            }
+            batch.count = 0;
+            const SceneTriangle* chunkTriangles[kRecordChunk];
+            for (int i = 0; i < n; ++i) {
+                chunkTriangles[i] = &triangles[std::size_t(chunk[i])];
+            }
+            gouraudTriangles(chunkTriangles, colors, n, film, pipeline.nearDistance(), made);
+            return;
+        }
+    }
     // The shared corners of the whole chunk at once (in lanes where the build has AVX-512).
     std::uint16_t sharedDone[3] = {0, 0, 0};
     if (shared) {
