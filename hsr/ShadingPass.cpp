@@ -2,6 +2,7 @@
 #include "hsr/ShadingPass.h"
 
 #include "hsr/RunStarts.h"
+#include "hsr/SpatialOrder.h"
 
 #include <algorithm>
 #include <atomic>
@@ -41,6 +42,8 @@ std::uint64_t ShadingPass::bytes() const {
     return m_frames.capacity() * sizeof(BarycentricFrame) +
            m_gouraud.capacity() * sizeof(GouraudTriangle) + m_transparentTriangle.capacity() +
            m_shown.capacity() + m_transparency.bytes() + m_sharedColors.bytes() +
+           m_spatial.capacity() * sizeof(SceneTriangle) +
+           (m_slotOf.capacity() + m_sceneOf.capacity()) * sizeof(std::uint32_t) +
            (m_options.shadows ? m_shadowMap.bytes() : 0);
 }
 
@@ -63,8 +66,18 @@ void ShadingPass::prepareScene(const PolygonPipeline& pipeline) {
         m_transparentTriangle[t] = m_transparentMaterial[std::size_t(triangles[t].material)];
         m_anyTransparent = m_anyTransparent || m_transparentTriangle[t] != 0;
     }
+    // A copy of the scene triangles in a spatial storage order for the per-shown-triangle reads
+    // (hsr/SpatialOrder.h; the shared vertices numbered in that order too): a tile's triangles,
+    // met in draw order, then lie in a few short runs of memory, not all over the scene.
+    m_sceneOf = spatialOrder(triangles);
+    m_slotOf.resize(triangles.size());
+    m_spatial.resize(triangles.size());
+    for (std::size_t slot = 0; slot < triangles.size(); ++slot) {
+        m_slotOf[m_sceneOf[slot]] = std::uint32_t(slot);
+        m_spatial[slot] = triangles[m_sceneOf[slot]];
+    }
     // The shadow map's bias takes each triangle's geometric normal: no sharing with shadows.
-    m_sharedColors.prepare(triangles, m_shading,
+    m_sharedColors.prepare(m_spatial, m_shading,
                            m_options.mode == ShadingMode::Gouraud && !m_options.shadows &&
                                m_options.sharedVertexColors);
 }
@@ -227,7 +240,7 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                 for (int i = first + kRecordChunk; i < std::min(first + 2 * kRecordChunk, count);
                      ++i) {
                     const char* tri =
-                        reinterpret_cast<const char*>(&triangles[std::size_t(list[i])]);
+                        reinterpret_cast<const char*>(&m_spatial[m_slotOf[std::size_t(list[i])]]);
                     __builtin_prefetch(tri); // every line of its 92 bytes (up to three)
                     __builtin_prefetch(tri + sizeof(SceneTriangle) / 2);
                     __builtin_prefetch(tri + sizeof(SceneTriangle) - 1);
@@ -237,11 +250,11 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
                     __builtin_prefetch(record + 64, 1);
                 }
                 for (int i = 0; i < n; ++i) {
-                    chunk[i] = std::uint32_t(list[first + i]);
+                    chunk[i] = m_slotOf[std::size_t(list[first + i])];
                 }
                 chunkRecords(chunk, n, pipeline, batch, colors, made, laneCorners, tally);
                 for (int i = 0; i < n; ++i) {
-                    const std::uint32_t t = chunk[i];
+                    const std::uint32_t t = std::uint32_t(list[first + i]);
                     // The frame's colours are read only by the general path: pixels of kExact
                     // records and, with transparent pieces, every pixel.
                     if ((made[i].flags & GouraudTriangle::kExact) != 0 || m_anyTransparent) {
@@ -271,7 +284,7 @@ void ShadingPass::shadeVertices(const PolygonPipeline& pipeline, FrameStats& sta
 void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonPipeline& pipeline,
                                CornerBatch& batch, Vec3f (*colors)[3], GouraudTriangle* made,
                                std::uint8_t* laneCorners, CornerTally& tally) {
-    const std::vector<SceneTriangle>& triangles = pipeline.sceneTriangles();
+    const std::vector<SceneTriangle>& triangles = m_spatial;
     const FilmMapping& film = pipeline.film();
     const Vec3d& eye = film.eye;
     const bool shared = m_sharedColors.active();
@@ -307,6 +320,49 @@ void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonP
         }
         batch.count = 0;
     };
+    // No shared vertices and one lit material for the whole chunk (a soup's usual chunk): corner
+    // k of every triangle in lane i of one batch, without the per-corner bookkeeping below (a
+    // corner's colour does not depend on its lane or its batch).
+    if (!shared && lanes && n > 0) {
+        const int material = triangles[std::size_t(chunk[0])].material;
+        bool one = !m_shading.materials()[std::size_t(material)].checker;
+        for (int i = 1; i < n; ++i) {
+            one = one && triangles[std::size_t(chunk[i])].material == material;
+        }
+        if (one) {
+            const ShadingMaterial& m = m_shading.materials()[std::size_t(material)];
+            for (int i = 0; i < n; ++i) {
+                laneCorners[i] = 0;
+            }
+            for (int k = 0; k < 3; ++k) {
+                for (int i = 0; i < n; ++i) {
+                    const SceneTriangle& tri = triangles[std::size_t(chunk[i])];
+                    for (int c = 0; c < 3; ++c) {
+                        batch.position[c][i] = tri.position[k][c];
+                        batch.face[c][i] = tri.faceNormal[c];
+                        batch.normal[c][i] = tri.normal[k][c];
+                    }
+                }
+                batch.count = n;
+                const std::uint32_t left = lightCorners(batch, m, m_shading, eye);
+                for (int i = 0; i < n; ++i) {
+                    if ((left >> i & 1) != 0) {
+                        colors[i][k] = perCorner(triangles[std::size_t(chunk[i])], k);
+                    } else {
+                        colors[i][k] = batch.colorAt(i);
+                        ++laneCorners[i];
+                    }
+                }
+            }
+            batch.count = 0;
+            const SceneTriangle* chunkTriangles[kRecordChunk];
+            for (int i = 0; i < n; ++i) {
+                chunkTriangles[i] = &triangles[std::size_t(chunk[i])];
+            }
+            gouraudTriangles(chunkTriangles, colors, n, film, pipeline.nearDistance(), made);
+            return;
+        }
+    }
     // The shared corners of the whole chunk at once (in lanes where the build has AVX-512).
     std::uint16_t sharedDone[3] = {0, 0, 0};
     if (shared) {
