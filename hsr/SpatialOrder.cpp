@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 namespace sightline {
 
@@ -37,37 +36,63 @@ std::uint32_t mortonCode(const Vec3f& p, const Vec3f& lo, const Vec3f& size) {
 }
 
 std::vector<std::uint32_t> spatialOrder(const std::vector<SceneTriangle>& triangles) {
-    // Per object: its rank (order of first triangle) and its centroids' bounding box.
+    // Per object: its rank (order of first triangle) and its centroids' bounding box, in an
+    // array indexed by objectId (1-based, dense: the scene's object indices). This runs in
+    // every setScene, so once per frame for an animated scene: no hash map, no comparison sort.
     struct Box {
-        std::uint32_t rank;
-        Vec3f lo, hi;
+        std::uint32_t rank = ~std::uint32_t(0);
+        Vec3f lo{0}, hi{0};
     };
-    std::unordered_map<std::uint32_t, Box> boxes;
+    std::uint32_t maxId = 0;
+    for (const SceneTriangle& tri : triangles) {
+        maxId = std::max(maxId, tri.objectId);
+    }
+    std::vector<Box> boxes(std::size_t(maxId) + 1);
+    std::uint32_t objects = 0;
     for (const SceneTriangle& tri : triangles) {
         const Vec3f c = centroid(tri);
-        const auto [at, added] =
-            boxes.try_emplace(tri.objectId, Box{std::uint32_t(boxes.size()), c, c});
-        if (!added) {
-            at->second.lo = glm::min(at->second.lo, c);
-            at->second.hi = glm::max(at->second.hi, c);
+        Box& box = boxes[tri.objectId];
+        if (box.rank == ~std::uint32_t(0)) {
+            box = {objects++, c, c};
+        } else {
+            box.lo = glm::min(box.lo, c);
+            box.hi = glm::max(box.hi, c);
         }
     }
-    // (object rank, Morton code, scene index), sorted.
-    struct Key {
-        std::uint32_t rank, code, t;
-    };
-    std::vector<Key> keys(triangles.size());
-    for (std::size_t t = 0; t < triangles.size(); ++t) {
-        const Box& box = boxes.at(triangles[t].objectId);
-        keys[t] = {box.rank, mortonCode(centroid(triangles[t]), box.lo, box.hi - box.lo),
-                   std::uint32_t(t)};
+    // Keys rank · 2^30 + Morton code, sorted by a stable LSD radix sort (11-bit digits, only as
+    // many passes as the largest key needs), so equal keys keep the scene order.
+    const std::size_t n = triangles.size();
+    std::vector<std::uint64_t> key(n), keyNext(n);
+    std::vector<std::uint32_t> order(n), orderNext(n);
+    std::uint64_t largest = 0;
+    for (std::size_t t = 0; t < n; ++t) {
+        const Box& box = boxes[triangles[t].objectId];
+        key[t] = std::uint64_t(box.rank) << 30 |
+                 mortonCode(centroid(triangles[t]), box.lo, box.hi - box.lo);
+        order[t] = std::uint32_t(t);
+        largest = std::max(largest, key[t]);
     }
-    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
-        return a.rank != b.rank ? a.rank < b.rank : a.code != b.code ? a.code < b.code : a.t < b.t;
-    });
-    std::vector<std::uint32_t> order(triangles.size());
-    for (std::size_t slot = 0; slot < keys.size(); ++slot) {
-        order[slot] = keys[slot].t;
+    constexpr int kDigitBits = 11;
+    constexpr std::size_t kBuckets = std::size_t(1) << kDigitBits;
+    std::vector<std::size_t> start(kBuckets);
+    for (int shift = 0; shift < 64 && (largest >> shift) != 0; shift += kDigitBits) {
+        std::fill(start.begin(), start.end(), 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            ++start[(key[i] >> shift) & (kBuckets - 1)];
+        }
+        std::size_t sum = 0;
+        for (std::size_t& b : start) {
+            const std::size_t count = b;
+            b = sum;
+            sum += count;
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t at = start[(key[i] >> shift) & (kBuckets - 1)]++;
+            keyNext[at] = key[i];
+            orderNext[at] = order[i];
+        }
+        key.swap(keyNext);
+        order.swap(orderNext);
     }
     return order;
 }
