@@ -30,6 +30,29 @@ namespace sightline {
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 
+namespace {
+
+// #32 steps 3a–3b for the centres x (lanes `m`) of one group of eight in a row: 1/z = a·x +
+// b·y + c (`by` = b·y) as the notes path evaluates it, z = 1/(1/z) rounded to float, kept in
+// front of the eye where strictly nearer than the held depth `d` (id `ids` into `n`); the
+// lanes' tested and written tallies. (Masked-off lanes are not accessed.)
+[[gnu::always_inline]] inline void depthStep(__m512d planeA, __m512d x, __m512d by, __m512d planeC,
+                                             __mmask8 m, float* d, std::uint32_t* n, __m256i ids,
+                                             __m512i& tested, __m512i& written) {
+    const __m512i minusOne = _mm512_set1_epi64(-1);
+    tested = _mm512_mask_sub_epi64(tested, m, tested, minusOne);
+    const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, x, by), planeC);
+    const __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, _mm512_setzero_pd(), _CMP_GT_OQ);
+    const __m256 held = _mm256_maskz_loadu_ps(m, d);
+    const __m256 z = _mm512_cvtpd_ps(_mm512_div_pd(_mm512_set1_pd(1.0), w));
+    const __mmask8 nearer = _mm256_mask_cmp_ps_mask(front, z, held, _CMP_LT_OQ);
+    _mm256_mask_storeu_ps(d, nearer, z);
+    _mm256_mask_storeu_epi32(n, nearer, ids);
+    written = _mm512_mask_sub_epi64(written, nearer, written, minusOne);
+}
+
+} // namespace
+
 bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
                       const TileTarget& tile, KernelCounts& counts) {
     int x0, y0, x1, y1;
@@ -58,7 +81,6 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
 
     const __m512d lane = _mm512_set_pd(7, 6, 5, 4, 3, 2, 1, 0);
     const __m512d laneGrid = _mm512_mul_pd(lane, _mm512_set1_pd(kGrid));
-    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d eight = _mm512_set1_pd(8.0);
     const __m512d a0 = _mm512_set1_pd(double(e.a[0])), a1 = _mm512_set1_pd(double(e.a[1])),
                   a2 = _mm512_set1_pd(double(e.a[2]));
@@ -67,7 +89,6 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
                   step2 = _mm512_mul_pd(a2, groupGrid); // exact: below 2^35
     const __m512d planeA = _mm512_set1_pd(invZ.a), planeC = _mm512_set1_pd(invZ.c);
     const __m256i ids = _mm256_set1_epi32(int(t));
-    const __m512i minusOne = _mm512_set1_epi64(-1);
     __m512i tested = _mm512_setzero_si512(), written = _mm512_setzero_si512();
     float* const depth = tile.depth;
     std::uint32_t* const id = tile.id;
@@ -96,16 +117,8 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
             std::uint32_t* const n = id + at;
             for (int i = 0; i < x1 - x0; i += 8) {
                 const __mmask8 m = _mm512_cmp_pd_mask(x, limit, _CMP_LT_OQ);
-                tested = _mm512_mask_sub_epi64(tested, m, tested, minusOne);
-                const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, x, by), planeC);
+                depthStep(planeA, x, by, planeC, m, d + i, n + i, ids, tested, written);
                 x = _mm512_add_pd(x, eight);
-                const __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, zero, _CMP_GT_OQ);
-                const __m256 held = _mm256_maskz_loadu_ps(m, d + i);
-                const __m256 z = _mm512_cvtpd_ps(_mm512_div_pd(one, w));
-                const __mmask8 nearer = _mm256_mask_cmp_ps_mask(front, z, held, _CMP_LT_OQ);
-                _mm256_mask_storeu_ps(d + i, nearer, z);
-                _mm256_mask_storeu_epi32(n + i, nearer, ids);
-                written = _mm512_mask_sub_epi64(written, nearer, written, minusOne);
             }
         }
         const auto testedCount = std::uint64_t(_mm512_reduce_add_epi64(tested));
@@ -157,17 +170,8 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
             if (m == 0) {
                 continue;
             }
-            tested = _mm512_mask_sub_epi64(tested, m, tested, minusOne);
-            // 1/z = a·x + b·y + c at the centres, as the notes path evaluates it.
-            const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, xHere, by), planeC);
-            const __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, zero, _CMP_GT_OQ);
             // (The masked lanes past the span are not accessed: no fault, and inside the array.)
-            const __m256 held = _mm256_maskz_loadu_ps(m, d + i);
-            const __m256 z = _mm512_cvtpd_ps(_mm512_div_pd(one, w));
-            const __mmask8 nearer = _mm256_mask_cmp_ps_mask(front, z, held, _CMP_LT_OQ);
-            _mm256_mask_storeu_ps(d + i, nearer, z);
-            _mm256_mask_storeu_epi32(n + i, nearer, ids);
-            written = _mm512_mask_sub_epi64(written, nearer, written, minusOne);
+            depthStep(planeA, xHere, by, planeC, m, d + i, n + i, ids, tested, written);
         }
     }
     const auto testedCount = std::uint64_t(_mm512_reduce_add_epi64(tested));
