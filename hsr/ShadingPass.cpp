@@ -323,80 +323,72 @@ void ShadingPass::chunkRecords(const std::uint32_t* chunk, int n, const PolygonP
     // No shared vertices and one lit material for the whole chunk (a soup's usual chunk): corner
     // k of every triangle in lane i of one batch, without the per-corner bookkeeping below (a
     // corner's colour does not depend on its lane or its batch).
-    if (!shared && lanes && n > 0) {
-        const int material = triangles[std::size_t(chunk[0])].material;
-        bool one = !m_shading.materials()[std::size_t(material)].checker;
+    bool wholeBatches = !shared && lanes && n > 0;
+    const int material = n > 0 ? triangles[std::size_t(chunk[0])].material : 0;
+    if (wholeBatches) {
+        wholeBatches = !m_shading.materials()[std::size_t(material)].checker;
         for (int i = 1; i < n; ++i) {
-            one = one && triangles[std::size_t(chunk[i])].material == material;
-        }
-        if (one) {
-            const ShadingMaterial& m = m_shading.materials()[std::size_t(material)];
-            for (int i = 0; i < n; ++i) {
-                laneCorners[i] = 0;
-            }
-            for (int k = 0; k < 3; ++k) {
-                for (int i = 0; i < n; ++i) {
-                    const SceneTriangle& tri = triangles[std::size_t(chunk[i])];
-                    for (int c = 0; c < 3; ++c) {
-                        batch.position[c][i] = tri.position[k][c];
-                        batch.face[c][i] = tri.faceNormal[c];
-                        batch.normal[c][i] = tri.normal[k][c];
-                    }
-                }
-                batch.count = n;
-                const std::uint32_t left = lightCorners(batch, m, m_shading, eye);
-                for (int i = 0; i < n; ++i) {
-                    if ((left >> i & 1) != 0) {
-                        colors[i][k] = perCorner(triangles[std::size_t(chunk[i])], k);
-                    } else {
-                        colors[i][k] = batch.colorAt(i);
-                        ++laneCorners[i];
-                    }
-                }
-            }
-            batch.count = 0;
-            const SceneTriangle* chunkTriangles[kRecordChunk];
-            for (int i = 0; i < n; ++i) {
-                chunkTriangles[i] = &triangles[std::size_t(chunk[i])];
-            }
-            gouraudTriangles(chunkTriangles, colors, n, film, pipeline.nearDistance(), made);
-            return;
+            wholeBatches = wholeBatches && triangles[std::size_t(chunk[i])].material == material;
         }
     }
-    // The shared corners of the whole chunk at once (in lanes where the build has AVX-512).
-    std::uint16_t sharedDone[3] = {0, 0, 0};
-    if (shared) {
-        m_sharedColors.chunkColors(chunk, n, triangles.data(), m_shading, colors, sharedDone);
-    }
-    for (int i = 0; i < n; ++i) {
-        laneCorners[i] = 0;
-        const std::uint32_t t = chunk[i];
-        const SceneTriangle& tri = triangles[std::size_t(t)];
-        const bool laneMaterial =
-            lanes && !m_shading.materials()[std::size_t(tri.material)].checker;
-        const unsigned done = unsigned(sharedDone[0] >> i & 1) |
-                              unsigned(sharedDone[1] >> i & 1) << 1 |
-                              unsigned(sharedDone[2] >> i & 1) << 2;
+    if (wholeBatches) {
+        const ShadingMaterial& m = m_shading.materials()[std::size_t(material)];
+        for (int i = 0; i < n; ++i) {
+            laneCorners[i] = 0;
+        }
         for (int k = 0; k < 3; ++k) {
-            if ((done >> k & 1) != 0) {
-                continue;
+            batch.count = 0;
+            for (int i = 0; i < n; ++i) {
+                const SceneTriangle& tri = triangles[std::size_t(chunk[i])];
+                batch.add(tri.position[k], tri.faceNormal, tri.normal[k]);
             }
-            if (!laneMaterial) {
-                colors[i][k] = perCorner(tri, k);
-                continue;
-            }
-            if (tri.material != batchMaterial) {
-                lightBatch();
-                batchMaterial = tri.material;
-            }
-            laneCorner[batch.count] = std::uint8_t(3 * i + k);
-            batch.add(tri.position[k], tri.faceNormal, tri.normal[k]);
-            if (batch.count == CornerBatch::kLanes) {
-                lightBatch();
+            const std::uint32_t left = lightCorners(batch, m, m_shading, eye);
+            for (int i = 0; i < n; ++i) {
+                if ((left >> i & 1) != 0) {
+                    colors[i][k] = perCorner(triangles[std::size_t(chunk[i])], k);
+                } else {
+                    colors[i][k] = batch.colorAt(i);
+                    ++laneCorners[i];
+                }
             }
         }
+        batch.count = 0;
+    } else {
+        // The shared corners of the whole chunk at once (in lanes where the build has AVX-512).
+        std::uint16_t sharedDone[3] = {0, 0, 0};
+        if (shared) {
+            m_sharedColors.chunkColors(chunk, n, triangles.data(), m_shading, colors, sharedDone);
+        }
+        for (int i = 0; i < n; ++i) {
+            laneCorners[i] = 0;
+            const std::uint32_t t = chunk[i];
+            const SceneTriangle& tri = triangles[std::size_t(t)];
+            const bool laneMaterial =
+                lanes && !m_shading.materials()[std::size_t(tri.material)].checker;
+            const unsigned done = unsigned(sharedDone[0] >> i & 1) |
+                                  unsigned(sharedDone[1] >> i & 1) << 1 |
+                                  unsigned(sharedDone[2] >> i & 1) << 2;
+            for (int k = 0; k < 3; ++k) {
+                if ((done >> k & 1) != 0) {
+                    continue;
+                }
+                if (!laneMaterial) {
+                    colors[i][k] = perCorner(tri, k);
+                    continue;
+                }
+                if (tri.material != batchMaterial) {
+                    lightBatch();
+                    batchMaterial = tri.material;
+                }
+                laneCorner[batch.count] = std::uint8_t(3 * i + k);
+                batch.add(tri.position[k], tri.faceNormal, tri.normal[k]);
+                if (batch.count == CornerBatch::kLanes) {
+                    lightBatch();
+                }
+            }
+        }
+        lightBatch();
     }
-    lightBatch();
     const SceneTriangle* chunkTriangles[kRecordChunk];
     for (int i = 0; i < n; ++i) {
         chunkTriangles[i] = &triangles[std::size_t(chunk[i])];
