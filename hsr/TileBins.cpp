@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -104,9 +105,19 @@ unsigned snapEight(const ProjectedTriangle* t, const double (*lanes)[8], int wid
         _mm512_set1_epi64(kStride));
     const auto* base = reinterpret_cast<const double*>(t);
     const __m512d grid = _mm512_set1_pd(double(kCoverageSubpixels));
-    const __m512d half = _mm512_set1_pd(0.5), minusHalf = _mm512_set1_pd(-0.5);
-    const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
-    // roundToGrid: trunc, then ±1 where the exact remainder reaches a half.
+    const __m512d zero = _mm512_setzero_pd();
+    // roundToGrid (nearest, halves away from zero) as trunc(v + copysign(h, v)) with h the
+    // double just below 0.5: four instructions where trunc, the remainder, two compares and
+    // two masked steps took seven. The sum rounds up past the next integer exactly when v's
+    // fraction is at least a half: with h = 0.5 itself, v = h would round to 1 (the sum
+    // 1 − 2⁻⁵⁴ rounds to 1.0); with h, a fraction of exactly a half gives 1 − 2⁻⁵⁴ + n, which
+    // rounds to n + 1 (for n = 0 a tie, to the even 1.0), and any smaller fraction stays below
+    // n + 1 (it is at least one unit of v short of a half). NaN and out-of-range values give
+    // the same "integer indefinite" as before. The bits of h with v's sign: one ternary logic.
+    constexpr double kBelowHalf = 0.49999999999999994; // 0.5 − 2⁻⁵⁴
+    static_assert(kBelowHalf < 0.5 && kBelowHalf + 0x1p-54 == 0.5);
+    const __m512i belowHalf = _mm512_set1_epi64(std::bit_cast<std::int64_t>(kBelowHalf));
+    const __m512i signBit = _mm512_set1_epi64(std::numeric_limits<std::int64_t>::min());
     const auto snap = [&](int offset) {
         const __m512d coordinate =
             lanes != nullptr
@@ -114,11 +125,10 @@ unsigned snapEight(const ProjectedTriangle* t, const double (*lanes)[8], int wid
                 : _mm512_mask_i64gather_pd(
                       zero, 0xFF, _mm512_add_epi64(lane, _mm512_set1_epi64(offset)), base, 8);
         const __m512d v = _mm512_mul_pd(coordinate, grid);
-        __m512d r = _mm512_roundscale_pd(v, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
-        const __m512d f = _mm512_sub_pd(v, r);
-        r = _mm512_mask_add_pd(r, _mm512_cmp_pd_mask(f, half, _CMP_GE_OQ), r, one);
-        r = _mm512_mask_sub_pd(r, _mm512_cmp_pd_mask(f, minusHalf, _CMP_LE_OQ), r, one);
-        return _mm512_cvtpd_epi64(r);
+        // (v & sign) | h
+        const __m512d h = _mm512_castsi512_pd(
+            _mm512_ternarylogic_epi64(_mm512_castpd_si512(v), signBit, belowHalf, 0xEA));
+        return _mm512_cvttpd_epi64(_mm512_add_pd(v, h));
     };
     static_assert(offsetof(ProjectedTriangle, raster) == 0 && sizeof(Vec3d) == 3 * sizeof(double));
     __m512i x[3], y[3];
