@@ -407,10 +407,17 @@ std::uint32_t PolygonPipeline::classifySimd(Chunk& chunk, std::uint32_t begin,
     for (; t + 8 <= end; t += 8) {
         __m512d c[3][3]; // [corner][x, y, z]
         loadCornersInOrder(world, t, lanes, c);
-        // Outcodes: inside every plane, or outside one.
-        __mmask8 inside = 0xFF, outside = 0;
+        // Outcodes: inside every plane (the least of the fifteen distances ≥ 0), or outside
+        // one (the least over the planes of the greatest of its three distances < 0). Minima
+        // and maxima in the vector registers in place of fifteen compares whose masks GCC
+        // combined through general registers and the stack. The same decisions where a lane
+        // is kept: there every distance is finite (a NaN or infinite camera coordinate makes
+        // planeOf's d NaN or infinite, which drops the lane below whatever its outcodes), and
+        // for finite values d ≥ 0 for all three corners exactly when their least is ≥ 0, and
+        // d < 0 for all three exactly when their greatest is < 0 (±0 compare equal either way).
+        __m512d least = zero, leastGreatest = zero;
         for (int plane = 0; plane < 5; ++plane) {
-            __mmask8 all = 0xFF, any = 0;
+            __m512d distance[3];
             for (int k = 0; k < 3; ++k) {
                 const __m512d x = c[k][0], y = c[k][1], z = c[k][2];
                 __m512d d;
@@ -431,13 +438,17 @@ std::uint32_t PolygonPipeline::classifySimd(Chunk& chunk, std::uint32_t begin,
                     d = _mm512_fmsub_pd(sideY, z, y);
                     break;
                 }
-                const __mmask8 in = _mm512_cmp_pd_mask(d, zero, _CMP_GE_OQ);
-                all &= in;
-                any |= in;
+                distance[k] = d;
             }
-            inside &= all;
-            outside |= __mmask8(~any);
+            const __m512d low = _mm512_maskz_min_pd(
+                0xFF, _mm512_maskz_min_pd(0xFF, distance[0], distance[1]), distance[2]);
+            const __m512d high = _mm512_maskz_max_pd(
+                0xFF, _mm512_maskz_max_pd(0xFF, distance[0], distance[1]), distance[2]);
+            least = plane == 0 ? low : _mm512_maskz_min_pd(0xFF, least, low);
+            leastGreatest = plane == 0 ? high : _mm512_maskz_min_pd(0xFF, leastGreatest, high);
         }
+        const __mmask8 inside = _mm512_cmp_pd_mask(least, zero, _CMP_GE_OQ);
+        const __mmask8 outside = _mm512_cmp_pd_mask(leastGreatest, zero, _CMP_LT_OQ);
         // planeOf and throughEye.
         __m512d n[3];
         const __m512d d = planeOfEight(c, n);
