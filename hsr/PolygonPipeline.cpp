@@ -558,12 +558,24 @@ void PolygonPipeline::clipChunk(Chunk& chunk) const {
         std::size_t size = 3;
         std::copy(c, c + 3, polygon);
         for (int plane = 0; plane < 5 && size > 0; ++plane) {
+            // Each vertex's distance once (the edge loop below reads it twice); a plane the
+            // whole polygon is inside leaves it as it is (the loop would copy it unchanged, in
+            // order): a straddling triangle crosses one or two of the five planes, mostly.
+            std::array<double, 8> distance;
+            bool allInside = true;
+            for (std::size_t i = 0; i < size; ++i) {
+                distance[i] = planeDistance(plane, polygon[i], m_near, m_sideX, m_sideY);
+                allInside = allInside && distance[i] >= 0;
+            }
+            if (allInside) {
+                continue;
+            }
             std::size_t out = 0;
             for (std::size_t i = 0; i < size; ++i) {
+                const std::size_t n = i + 1 == size ? 0 : i + 1;
                 const Vec3d& p = polygon[i];
-                const Vec3d& q = polygon[(i + 1) % size];
-                const double dp = planeDistance(plane, p, m_near, m_sideX, m_sideY);
-                const double dq = planeDistance(plane, q, m_near, m_sideX, m_sideY);
+                const Vec3d& q = polygon[n];
+                const double dp = distance[i], dq = distance[n];
                 if (dp >= 0) {
                     next[out++] = p;
                 }
