@@ -5,6 +5,7 @@
 // its fastest run over the iterations (ms of wall time on the benchmark's own thread: the
 // least disturbed run). Items are scene triangles.
 #include "bench/Sweep.h"
+#include "bench/micro/BunnyScene.h"
 #include "core/scene/SceneLoader.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/TileBins.h"
@@ -61,13 +62,9 @@ void HsrFront_Soup(benchmark::State& state) {
 }
 void HsrFront_Bunny(benchmark::State& state) {
     Scene scene;
-    try {
-        scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
-    } catch (const std::exception& e) {
-        state.SkipWithError(e.what());
-        return;
+    if (loadBunnyScene(state, scene)) {
+        timeFrontEnd(state, scene);
     }
-    timeFrontEnd(state, scene);
 }
 BENCHMARK(HsrFront_Soup)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(HsrFront_Bunny)->Unit(benchmark::kMillisecond)->MinTime(2.0);

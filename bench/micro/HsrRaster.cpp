@@ -6,6 +6,7 @@
 // tile buffer as the fused tiles draw them (HsrTile_*: items are bin entries), and whole frames
 // of the fast and the notes paths on the sweep's random triangle soup. Items are triangles.
 #include "bench/Sweep.h"
+#include "bench/micro/BunnyScene.h"
 #include "bench/micro/FrameTimer.h"
 #include "core/scene/SceneLoader.h"
 #include "hsr/TileBins.h"
@@ -316,13 +317,9 @@ BENCHMARK(HsrFrame_SoupNotes)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMilli
 template <typename R>
 void bunnyFrame(benchmark::State& state, R& renderer) {
     Scene scene;
-    try {
-        scene = loadScene(std::string(SIGHTLINE_SOURCE_DIR) + "/scenes/bunny.json");
-    } catch (const std::exception& e) {
-        state.SkipWithError(e.what());
-        return;
+    if (loadBunnyScene(state, scene)) {
+        timeFrames(state, renderer, kWidth, kHeight, scene, 69666);
     }
-    timeFrames(state, renderer, kWidth, kHeight, scene, 69666);
 }
 void HsrFrame_BunnyFast(benchmark::State& state) {
     ZBufferFastRenderer renderer;
