@@ -42,16 +42,18 @@ inline __m512 negate16(__m512 v, __mmask16 mask) {
 }
 
 // Vec3f(Vec3d(p) − e) for the 16 floats at `p`: the difference in double, rounded to float
-// once.
+// once. The two rounded halves are joined in a register: stored as two 32-byte halves and
+// reloaded whole, the 64-byte load could not take its data from the two pending stores and
+// stalled (11 % of lightLanes' samples on that load: docs/performance.md, session 14).
 inline __m512 minusInDouble(const float* p, double e) {
     const __m512d eye = _mm512_set1_pd(e);
-    alignas(64) float out[16];
-    for (int half = 0; half < 2; ++half) {
-        const __m512d d = _mm512_maskz_cvtps_pd(__mmask8(0xFF), _mm256_loadu_ps(p + 8 * half));
-        _mm256_store_ps(out + 8 * half,
-                        _mm512_maskz_cvtpd_ps(__mmask8(0xFF), _mm512_sub_pd(d, eye)));
-    }
-    return _mm512_load_ps(out);
+    const auto half = [&](int upper) {
+        const __m512d d = _mm512_maskz_cvtps_pd(__mmask8(0xFF), _mm256_loadu_ps(p + 8 * upper));
+        return _mm512_maskz_cvtpd_ps(__mmask8(0xFF), _mm512_sub_pd(d, eye));
+    };
+    return _mm512_castpd_ps(
+        _mm512_maskz_insertf64x4(__mmask8(0xFF), _mm512_castpd256_pd512(_mm256_castps_pd(half(0))),
+                                 _mm256_castps_pd(half(1)), 1));
 }
 
 // localTerm's value for one light (#37's diffuse kd·(n·L)·C, #40's specular ks·(R·V)^shininess
