@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numeric>
 #include <unordered_map>
@@ -52,6 +53,7 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
     m_position.clear();
     m_normal.clear();
     m_records.clear();
+    m_backSum.clear();
     m_local.clear();
     m_end.clear();
     if (!enabled || m_lights > kMaxLights || triangles.empty()) {
@@ -118,9 +120,14 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
         }
     }
     m_corner = std::move(corner);
+    // One line per record where it fits in one (chunkColors' gathers and the prefetches then
+    // touch one line per vertex, not two).
     m_stride = kToLight + 3 * m_lights;
+    if (m_stride <= kLineFloats) {
+        m_stride = kLineFloats;
+    }
     // chunkColors' gathers take 32-bit float indices: 23·t + 20 into the scene triangles,
-    // v·stride + stride − 1 into the records.
+    // v·stride + stride − 1 into the records, 3·v + 2 into the back sums.
     constexpr std::size_t kIndexLimit = std::size_t(1) << 31;
     m_gathers = (sizeof(SceneTriangle) / sizeof(float)) * triangles.size() < kIndexLimit &&
                 count * m_stride < kIndexLimit;
@@ -128,7 +135,11 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
     m_position.assign(3 * m_padded, 0.0f);
     m_normal.assign(3 * m_padded, 0.0f);
     m_material.resize(count);
-    m_records.assign(count * m_stride, 0.0f);
+    m_records.assign(count * m_stride + kLineFloats - 1, 0.0f);
+    const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(m_records.data());
+    m_recordOffset = (kLineFloats * sizeof(float) - at % (kLineFloats * sizeof(float))) %
+                     (kLineFloats * sizeof(float)) / sizeof(float);
+    m_backSum.assign(count, Vec3f(0));
     m_local.assign(count * m_lights, Vec3f(0));
     m_end.assign(shading.materials().size(), 0);
     for (std::uint32_t v = 0; v < count; ++v) {
@@ -147,7 +158,8 @@ void SharedVertexColors::prepare(const std::vector<SceneTriangle>& triangles,
 std::uint64_t SharedVertexColors::bytes() const {
     return m_corner.capacity() * sizeof(std::uint32_t) + m_material.capacity() * sizeof(int) +
            (m_position.capacity() + m_normal.capacity() + m_records.capacity()) * sizeof(float) +
-           m_local.capacity() * sizeof(Vec3f) + m_end.capacity() * sizeof(std::uint32_t);
+           (m_local.capacity() + m_backSum.capacity()) * sizeof(Vec3f) +
+           m_end.capacity() * sizeof(std::uint32_t);
 }
 
 std::size_t SharedVertexColors::light(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
@@ -207,7 +219,11 @@ void SharedVertexColors::lightVertex(std::uint32_t v, const Vec3d& eye,
                 sum = addLight(sum, lights[l].color, *term);
             }
         }
-        std::memcpy(r + kSum + 3 * side, &sum, sizeof sum);
+        if (side == 0) {
+            std::memcpy(r + kSum, &sum, sizeof sum);
+        } else {
+            m_backSum[v] = sum;
+        }
     }
     std::memcpy(r + kKept, &kept, sizeof kept);
     std::memcpy(r + kToLight, toLight, m_lights * sizeof(Vec3f));
@@ -222,7 +238,9 @@ void SharedVertexColors::prefetchVertices(std::uint32_t t) const {
         if (v != kNoVertex) {
             const float* r = record(v);
             __builtin_prefetch(r);
-            __builtin_prefetch(r + m_stride - 1);
+            if (m_stride > kLineFloats) {
+                __builtin_prefetch(r + m_stride - 1);
+            }
         }
     }
 }
@@ -295,7 +313,11 @@ inline void SharedVertexColors::colorOf(std::uint32_t v, const Vec3f& unitFace,
     pass &= kept;
     if (pass == kept) {
         // Every kept light passes: the record's sum is this corner's, add for add.
-        std::memcpy(&color, r + kSum + 3 * side, sizeof color);
+        if (side == 0) {
+            std::memcpy(&color, r + kSum, sizeof color);
+        } else {
+            color = m_backSum[v];
+        }
         return;
     }
     color = partialColor(v, pass, shading);

@@ -90,11 +90,17 @@ public:
 private:
     // The hot record of vertex v, m_stride floats: dir (3; zero where not lit this frame, or
     // not shareable), kept (bit l: side +n keeps light l, bit 16 + l: side −n), the unit
-    // normal (3, per scene), the sums of sides +n and −n (3 + 3), then toLight (3 per light).
-    static constexpr std::size_t kDir = 0, kKept = 3, kNormal = 4, kSum = 7, kToLight = 13;
-    float* record(std::uint32_t v) { return m_records.data() + std::size_t(v) * m_stride; }
+    // normal (3, per scene), the sum of side +n (3), then toLight (3 per light). Side −n's
+    // sum is cold (m_backSum): a corner takes it only where the shading normal is turned
+    // against the vertex normal (20 of the bunny's 83,262 shared corners a frame). With up to
+    // two lights a record is 16 floats, one 64-byte line (the records start on a line).
+    static constexpr std::size_t kDir = 0, kKept = 3, kNormal = 4, kSum = 7, kToLight = 10;
+    static constexpr std::size_t kLineFloats = 16;
+    float* record(std::uint32_t v) {
+        return m_records.data() + m_recordOffset + std::size_t(v) * m_stride;
+    }
     const float* record(std::uint32_t v) const {
-        return m_records.data() + std::size_t(v) * m_stride;
+        return m_records.data() + m_recordOffset + std::size_t(v) * m_stride;
     }
     // The cold terms of vertex v: local_l at [l], of the side that keeps light l (n·L and
     // (−n)·L are negatives, so at most one side keeps it; a light neither keeps: not read).
@@ -123,7 +129,9 @@ private:
     // coordinate (x of every vertex, then y, then z), padded to a multiple of 16.
     std::vector<float> m_position, m_normal;
     std::size_t m_padded = 0;         // their length per coordinate
-    std::vector<float> m_records;     // per vertex: see record()
+    std::vector<float> m_records;     // per vertex from m_recordOffset on: see record()
+    std::size_t m_recordOffset = 0;   // floats before record 0, the first on a 64-byte line
+    std::vector<Vec3f> m_backSum;     // per vertex: the sum of side −n (see record())
     std::vector<Vec3f> m_local;       // per vertex: see local()
     std::vector<std::uint32_t> m_end; // per material: one past its last vertex
 };

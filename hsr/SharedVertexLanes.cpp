@@ -70,6 +70,25 @@ namespace {
     }
 }
 
+// Lanes [0, count) of x, y, z as `count` consecutive Vec3f at `out`: float k of the 48 is
+// channel k mod 3 of lane k / 3 (three stores instead of three per lane).
+[[gnu::always_inline]] inline void storeVec3s(__m512 x, __m512 y, __m512 z, int count, float* out) {
+    alignas(64) static constexpr std::int32_t kIndex[3][16] = {
+        {0, 16, 0, 1, 17, 1, 2, 18, 2, 3, 19, 3, 4, 20, 4, 5},
+        {21, 5, 6, 22, 6, 7, 23, 7, 8, 24, 8, 9, 25, 9, 10, 26},
+        {10, 11, 27, 11, 12, 28, 12, 13, 29, 13, 14, 30, 14, 15, 31, 15}};
+    // The lanes that take z (channel 2): k mod 3 == 2 for k = 16·part + lane.
+    constexpr __mmask16 kZ[3] = {0x4924, 0x2492, 0x9249};
+    const int floats = 3 * count;
+    for (int part = 0; part < 3 && 16 * part < floats; ++part) {
+        const __m512i index = _mm512_load_si512(kIndex[part]);
+        const __m512 xy = _mm512_permutex2var_ps(x, index, y);
+        const int n = std::min(16, floats - 16 * part);
+        _mm512_mask_storeu_ps(out + 16 * part, __mmask16((1u << n) - 1u),
+                              _mm512_mask_permutexvar_ps(xy, kZ[part], index, z));
+    }
+}
+
 } // namespace
 
 bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
@@ -82,7 +101,7 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
     const __m512 zero = _mm512_setzero_ps();
     const __mmask16 all = 0xFFFF;
     // The lanes' results, per lane column, before they go into the records.
-    alignas(64) float dirOut[3][kLanes], sumOut[2][3][kLanes];
+    alignas(64) float dirOut[3][kLanes], sumOut[3][kLanes];
     alignas(64) float toLightOut[kMaxLights][3][kLanes], localOut[kMaxLights][3][kLanes];
     alignas(64) std::uint32_t keptOut[kLanes];
     for (std::uint32_t first = begin; first < end; first += kLanes) {
@@ -151,11 +170,12 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
         }
         for (int c = 0; c < 3; ++c) {
             _mm512_store_ps(dirOut[c], dir[c]);
-            _mm512_store_ps(sumOut[0][c], sum[0][c]);
-            _mm512_store_ps(sumOut[1][c], sum[1][c]);
+            _mm512_store_ps(sumOut[c], sum[0][c]);
         }
         _mm512_store_si512(keptOut, kept);
         const std::uint32_t lit = valid & ~both;
+        // Side −n's sums of every lane (the lanes left to lightVertex are written over below).
+        storeVec3s(sum[1][0], sum[1][1], sum[1][2], count, &m_backSum[first].x);
         for (int lane = 0; lane < count; ++lane) {
             const std::uint32_t v = first + std::uint32_t(lane);
             if ((lit >> lane & 1) == 0) {
@@ -165,8 +185,7 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
             float* r = record(v);
             for (int c = 0; c < 3; ++c) {
                 r[kDir + std::size_t(c)] = dirOut[c][lane];
-                r[kSum + std::size_t(c)] = sumOut[0][c][lane];
-                r[kSum + 3 + std::size_t(c)] = sumOut[1][c][lane];
+                r[kSum + std::size_t(c)] = sumOut[c][lane];
             }
             std::memcpy(r + kKept, &keptOut[lane], sizeof(std::uint32_t));
             float* toLight = r + kToLight;
@@ -217,7 +236,7 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
     }
     __mmask16 faced = live;
     normalize16(face, faced);
-    const float* records = m_records.data();
+    const float* records = record(0);
     const auto gather = [&](__mmask16 mask, __m512i at, std::size_t field) {
         return _mm512_mask_i32gather_ps(zero, mask, plus(at, field), records, 4);
     };
@@ -271,9 +290,17 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         pass = _mm512_and_si512(pass, kept);
         // Every kept light passes: the side's sum from the record.
         const __mmask16 whole = ok & _mm512_cmpeq_epi32_mask(pass, kept);
-        const __m512i sumAt = _mm512_mask_add_epi32(at, back, at, _mm512_set1_epi32(3));
+        // (Side −n's sum from the cold array: almost never.)
+        const __mmask16 front = whole & ~back, behind = whole & back;
+        const __m512i backAt = _mm512_mullo_epi32(v, _mm512_set1_epi32(3));
+        const float* backSum = &m_backSum.data()->x;
         for (int c = 0; c < 3; ++c) {
-            _mm512_store_ps(column[3 * k + c], gather(whole, sumAt, kSum + std::size_t(c)));
+            __m512 sum = gather(front, at, kSum + std::size_t(c));
+            if (behind != 0) {
+                sum =
+                    _mm512_mask_i32gather_ps(sum, behind, plus(backAt, std::size_t(c)), backSum, 4);
+            }
+            _mm512_store_ps(column[3 * k + c], sum);
         }
         partial[k] = ok & ~whole;
         if (partial[k] != 0) {
