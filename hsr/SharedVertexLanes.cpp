@@ -89,6 +89,9 @@ namespace {
     }
 }
 
+// What chunkColors' lanes without a shared vertex load in place of a record.
+alignas(64) constexpr float kZeroLine[16] = {};
+
 } // namespace
 
 bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
@@ -237,6 +240,7 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
     __mmask16 faced = live;
     normalize16(face, faced);
     const float* records = record(0);
+    const bool lined = m_stride == kLineFloats;
     const auto gather = [&](__mmask16 mask, __m512i at, std::size_t field) {
         return _mm512_mask_i32gather_ps(zero, mask, plus(at, field), records, 4);
     };
@@ -256,9 +260,24 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         __mmask16 ok =
             _mm512_mask_cmpneq_epi32_mask(live, v, _mm512_set1_epi32(std::int32_t(kNoVertex)));
         const __m512i at = _mm512_mullo_epi32(v, _mm512_set1_epi32(std::int32_t(m_stride)));
+        // Where a record is one line, the 16 lanes' records are loaded whole and transposed
+        // (16 loads and 64 shuffles instead of 16 gathers of 16), field f in row[f]; the
+        // lanes outside a read's mask are zeroed, as the masked gathers leave them.
+        __m512 row[kLineFloats];
+        if (lined) {
+            alignas(64) std::uint32_t index[16];
+            _mm512_store_si512(index, v);
+            for (int i = 0; i < 16; ++i) {
+                row[i] = _mm512_load_ps((ok >> i & 1) != 0 ? record(index[i]) : kZeroLine);
+            }
+            transpose16(row);
+        }
+        const auto read = [&](__mmask16 mask, std::size_t f) {
+            return lined ? _mm512_maskz_mov_ps(mask, row[f]) : gather(mask, at, f);
+        };
         __m512 dir[3], normal[3], geometric[3];
         for (int c = 0; c < 3; ++c) {
-            dir[c] = gather(ok, at, kDir + std::size_t(c));
+            dir[c] = read(ok, kDir + std::size_t(c));
         }
         // A zero dir: a normalisation's fallback, per corner (NaN ≠ 0, as in the scalar test).
         ok &= _mm512_cmp_ps_mask(dir[0], zero, _CMP_NEQ_UQ) |
@@ -268,10 +287,10 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         const __mmask16 towards = _mm512_cmp_ps_mask(dot16(face, dir), zero, _CMP_LT_OQ);
         for (int c = 0; c < 3; ++c) {
             geometric[c] = _mm512_mask_mov_ps(negate16(face[c], all), towards, face[c]);
-            normal[c] = gather(ok, at, kNormal + std::size_t(c));
+            normal[c] = read(ok, kNormal + std::size_t(c));
         }
         const __mmask16 back = _mm512_cmp_ps_mask(dot16(normal, geometric), zero, _CMP_LT_OQ);
-        const __m512i keptBoth = _mm512_castps_si512(gather(ok, at, kKept));
+        const __m512i keptBoth = _mm512_castps_si512(read(ok, kKept));
         const __m512i kept = _mm512_and_si512(
             _mm512_srlv_epi32(keptBoth, _mm512_maskz_mov_epi32(back, _mm512_set1_epi32(16))),
             _mm512_set1_epi32(0xFFFF));
@@ -280,7 +299,7 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         for (std::size_t l = 0; l < m_lights; ++l) {
             __m512 toLight[3];
             for (int c = 0; c < 3; ++c) {
-                toLight[c] = gather(ok, at, kToLight + 3 * l + std::size_t(c));
+                toLight[c] = read(ok, kToLight + 3 * l + std::size_t(c));
             }
             const __mmask16 passes =
                 _mm512_cmp_ps_mask(dot16(geometric, toLight), zero, _CMP_NLE_UQ);
@@ -295,7 +314,7 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         const __m512i backAt = _mm512_mullo_epi32(v, _mm512_set1_epi32(3));
         const float* backSum = &m_backSum.data()->x;
         for (int c = 0; c < 3; ++c) {
-            __m512 sum = gather(front, at, kSum + std::size_t(c));
+            __m512 sum = read(front, kSum + std::size_t(c));
             if (behind != 0) {
                 sum =
                     _mm512_mask_i32gather_ps(sum, behind, plus(backAt, std::size_t(c)), backSum, 4);
