@@ -18,7 +18,9 @@
 // Per side the vertex record also holds the whole sum Ia·ka·C + Σ Il·local_l over the lights
 // it keeps: a corner whose triangle passes (b) for every one of them (most corners: (b) fails
 // only for a light grazing the face) takes that sum, the very adds in the very order, and reads
-// nothing else; the others add their lights from the terms local_l, kept apart (cold).
+// nothing else; the others add their lights from the terms local_l, kept apart (cold). (Side
+// −n's sum is cold too: a corner takes it only where its shading normal is turned against the
+// vertex normal, so that with up to two lights a record is one cache line.)
 //
 // Every vertex is lit at the start of each frame (light(), any partition over threads), in
 // SIMD lanes where the build has AVX-512 (hsr/LaneMath.h: each lane does the scalar

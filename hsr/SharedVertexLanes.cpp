@@ -211,9 +211,10 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
                                      const SceneShading& shading, Vec3f (*color)[3],
                                      std::uint16_t (&done)[3]) const {
     // triangleColors (colorOf) with triangle i of the chunk in lane i, one corner index at a
-    // time, the record's fields gathered (scattered lines the caller prefetched): the same
-    // operations lane by lane, its branches as masks. The corners whose side keeps a light the
-    // face's own test drops (about 3 % of the bunny's) go to partialColor one at a time.
+    // time, the records (scattered lines the caller prefetched) loaded whole and transposed
+    // where each is one line, else their fields gathered: the same operations lane by lane,
+    // its branches as masks. The corners whose side keeps a light the face's own test drops
+    // (about 3 % of the bunny's) go to partialColor one at a time.
     using namespace lanes;
     if (!m_gathers) {
         chunkColorsScalar(t, n, triangles, shading, color, done);
