@@ -70,6 +70,28 @@ namespace {
     }
 }
 
+// Lanes [0, count) of x, y, z as `count` consecutive Vec3f at `out`: float k of the 48 is
+// channel k mod 3 of lane k / 3 (three stores instead of three per lane).
+[[gnu::always_inline]] inline void storeVec3s(__m512 x, __m512 y, __m512 z, int count, float* out) {
+    alignas(64) static constexpr std::int32_t kIndex[3][16] = {
+        {0, 16, 0, 1, 17, 1, 2, 18, 2, 3, 19, 3, 4, 20, 4, 5},
+        {21, 5, 6, 22, 6, 7, 23, 7, 8, 24, 8, 9, 25, 9, 10, 26},
+        {10, 11, 27, 11, 12, 28, 12, 13, 29, 13, 14, 30, 14, 15, 31, 15}};
+    // The lanes that take z (channel 2): k mod 3 == 2 for k = 16·part + lane.
+    constexpr __mmask16 kZ[3] = {0x4924, 0x2492, 0x9249};
+    const int floats = 3 * count;
+    for (int part = 0; part < 3 && 16 * part < floats; ++part) {
+        const __m512i index = _mm512_load_si512(kIndex[part]);
+        const __m512 xy = _mm512_permutex2var_ps(x, index, y);
+        const int n = std::min(16, floats - 16 * part);
+        _mm512_mask_storeu_ps(out + 16 * part, __mmask16((1u << n) - 1u),
+                              _mm512_mask_permutexvar_ps(xy, kZ[part], index, z));
+    }
+}
+
+// What chunkColors' lanes without a shared vertex load in place of a record.
+alignas(64) constexpr float kZeroLine[16] = {};
+
 } // namespace
 
 bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, const Vec3d& eye,
@@ -82,7 +104,7 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
     const __m512 zero = _mm512_setzero_ps();
     const __mmask16 all = 0xFFFF;
     // The lanes' results, per lane column, before they go into the records.
-    alignas(64) float dirOut[3][kLanes], sumOut[2][3][kLanes];
+    alignas(64) float dirOut[3][kLanes], sumOut[3][kLanes];
     alignas(64) float toLightOut[kMaxLights][3][kLanes], localOut[kMaxLights][3][kLanes];
     alignas(64) std::uint32_t keptOut[kLanes];
     for (std::uint32_t first = begin; first < end; first += kLanes) {
@@ -151,11 +173,12 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
         }
         for (int c = 0; c < 3; ++c) {
             _mm512_store_ps(dirOut[c], dir[c]);
-            _mm512_store_ps(sumOut[0][c], sum[0][c]);
-            _mm512_store_ps(sumOut[1][c], sum[1][c]);
+            _mm512_store_ps(sumOut[c], sum[0][c]);
         }
         _mm512_store_si512(keptOut, kept);
         const std::uint32_t lit = valid & ~both;
+        // Side −n's sums of every lane (the lanes left to lightVertex are written over below).
+        storeVec3s(sum[1][0], sum[1][1], sum[1][2], count, &m_backSum[first].x);
         for (int lane = 0; lane < count; ++lane) {
             const std::uint32_t v = first + std::uint32_t(lane);
             if ((lit >> lane & 1) == 0) {
@@ -165,8 +188,7 @@ bool SharedVertexColors::lightLanes(std::uint32_t begin, std::uint32_t end, cons
             float* r = record(v);
             for (int c = 0; c < 3; ++c) {
                 r[kDir + std::size_t(c)] = dirOut[c][lane];
-                r[kSum + std::size_t(c)] = sumOut[0][c][lane];
-                r[kSum + 3 + std::size_t(c)] = sumOut[1][c][lane];
+                r[kSum + std::size_t(c)] = sumOut[c][lane];
             }
             std::memcpy(r + kKept, &keptOut[lane], sizeof(std::uint32_t));
             float* toLight = r + kToLight;
@@ -189,9 +211,10 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
                                      const SceneShading& shading, Vec3f (*color)[3],
                                      std::uint16_t (&done)[3]) const {
     // triangleColors (colorOf) with triangle i of the chunk in lane i, one corner index at a
-    // time, the record's fields gathered (scattered lines the caller prefetched): the same
-    // operations lane by lane, its branches as masks. The corners whose side keeps a light the
-    // face's own test drops (about 3 % of the bunny's) go to partialColor one at a time.
+    // time, the records (scattered lines the caller prefetched) loaded whole and transposed
+    // where each is one line, else their fields gathered: the same operations lane by lane,
+    // its branches as masks. The corners whose side keeps a light the face's own test drops
+    // (about 3 % of the bunny's) go to partialColor one at a time.
     using namespace lanes;
     if (!m_gathers) {
         chunkColorsScalar(t, n, triangles, shading, color, done);
@@ -217,7 +240,8 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
     }
     __mmask16 faced = live;
     normalize16(face, faced);
-    const float* records = m_records.data();
+    const float* records = record(0);
+    const bool lined = m_stride == kLineFloats;
     const auto gather = [&](__mmask16 mask, __m512i at, std::size_t field) {
         return _mm512_mask_i32gather_ps(zero, mask, plus(at, field), records, 4);
     };
@@ -237,9 +261,24 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         __mmask16 ok =
             _mm512_mask_cmpneq_epi32_mask(live, v, _mm512_set1_epi32(std::int32_t(kNoVertex)));
         const __m512i at = _mm512_mullo_epi32(v, _mm512_set1_epi32(std::int32_t(m_stride)));
+        // Where a record is one line, the 16 lanes' records are loaded whole and transposed
+        // (16 loads and 64 shuffles instead of 16 gathers of 16), field f in row[f]; the
+        // lanes outside a read's mask are zeroed, as the masked gathers leave them.
+        __m512 row[kLineFloats];
+        if (lined) {
+            alignas(64) std::uint32_t index[16];
+            _mm512_store_si512(index, v);
+            for (int i = 0; i < 16; ++i) {
+                row[i] = _mm512_load_ps((ok >> i & 1) != 0 ? record(index[i]) : kZeroLine);
+            }
+            transpose16(row);
+        }
+        const auto read = [&](__mmask16 mask, std::size_t f) {
+            return lined ? _mm512_maskz_mov_ps(mask, row[f]) : gather(mask, at, f);
+        };
         __m512 dir[3], normal[3], geometric[3];
         for (int c = 0; c < 3; ++c) {
-            dir[c] = gather(ok, at, kDir + std::size_t(c));
+            dir[c] = read(ok, kDir + std::size_t(c));
         }
         // A zero dir: a normalisation's fallback, per corner (NaN ≠ 0, as in the scalar test).
         ok &= _mm512_cmp_ps_mask(dir[0], zero, _CMP_NEQ_UQ) |
@@ -249,10 +288,10 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         const __mmask16 towards = _mm512_cmp_ps_mask(dot16(face, dir), zero, _CMP_LT_OQ);
         for (int c = 0; c < 3; ++c) {
             geometric[c] = _mm512_mask_mov_ps(negate16(face[c], all), towards, face[c]);
-            normal[c] = gather(ok, at, kNormal + std::size_t(c));
+            normal[c] = read(ok, kNormal + std::size_t(c));
         }
         const __mmask16 back = _mm512_cmp_ps_mask(dot16(normal, geometric), zero, _CMP_LT_OQ);
-        const __m512i keptBoth = _mm512_castps_si512(gather(ok, at, kKept));
+        const __m512i keptBoth = _mm512_castps_si512(read(ok, kKept));
         const __m512i kept = _mm512_and_si512(
             _mm512_srlv_epi32(keptBoth, _mm512_maskz_mov_epi32(back, _mm512_set1_epi32(16))),
             _mm512_set1_epi32(0xFFFF));
@@ -261,7 +300,7 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         for (std::size_t l = 0; l < m_lights; ++l) {
             __m512 toLight[3];
             for (int c = 0; c < 3; ++c) {
-                toLight[c] = gather(ok, at, kToLight + 3 * l + std::size_t(c));
+                toLight[c] = read(ok, kToLight + 3 * l + std::size_t(c));
             }
             const __mmask16 passes =
                 _mm512_cmp_ps_mask(dot16(geometric, toLight), zero, _CMP_NLE_UQ);
@@ -271,9 +310,17 @@ void SharedVertexColors::chunkColors(const std::uint32_t* t, int n, const SceneT
         pass = _mm512_and_si512(pass, kept);
         // Every kept light passes: the side's sum from the record.
         const __mmask16 whole = ok & _mm512_cmpeq_epi32_mask(pass, kept);
-        const __m512i sumAt = _mm512_mask_add_epi32(at, back, at, _mm512_set1_epi32(3));
+        // (Side −n's sum from the cold array: almost never.)
+        const __mmask16 front = whole & ~back, behind = whole & back;
+        const __m512i backAt = _mm512_mullo_epi32(v, _mm512_set1_epi32(3));
+        const float* backSum = &m_backSum.data()->x;
         for (int c = 0; c < 3; ++c) {
-            _mm512_store_ps(column[3 * k + c], gather(whole, sumAt, kSum + std::size_t(c)));
+            __m512 sum = read(front, kSum + std::size_t(c));
+            if (behind != 0) {
+                sum =
+                    _mm512_mask_i32gather_ps(sum, behind, plus(backAt, std::size_t(c)), backSum, 4);
+            }
+            _mm512_store_ps(column[3 * k + c], sum);
         }
         partial[k] = ok & ~whole;
         if (partial[k] != 0) {
