@@ -183,7 +183,7 @@ TEST(HsrZBufferFast, SameImageForAnyThreadCountAndTileSize) {
     ASSERT_GE(distinctTriangles(reference), 200u);
     int runs = 0;
     for (int threads : {1, 2, 3}) {
-        for (int binTile : {8, 16, 24, 64, 256}) {
+        for (int binTile : {8, 16, 24, 64, 128, 256}) {
             for (int renderTile : {7, 16, 64}) {
                 const std::string what = "threads " + std::to_string(threads) + ", bin tile " +
                                          std::to_string(binTile) + ", tile " +
@@ -195,7 +195,7 @@ TEST(HsrZBufferFast, SameImageForAnyThreadCountAndTileSize) {
             }
         }
     }
-    EXPECT_EQ(runs, 45);
+    EXPECT_EQ(runs, 54);
 }
 
 // One object per triangle, so equal ids mean the same triangle and Z is compared there.

@@ -34,7 +34,7 @@ struct FuseRun {
 
 struct FuseSetup {
     int threads = 2;
-    int binTile = 64;
+    int binTile = 128; // the renderer's default
     int tile = 16;
     bool allPlanes = true; // else RGBA and Z only
     int frames = 1;        // the later frames orbit the eye about the look-at point
@@ -186,7 +186,7 @@ TEST(HsrZBufferFuse, ShippedScenesAsTheTwoPhasePath) {
             m.transmit = 0;
         }
         for (int threads : {1, 2}) {
-            for (int binTile : {8, 16, 64}) {
+            for (int binTile : {8, 16, 64, 128}) {
                 FuseSetup setup;
                 setup.threads = threads;
                 setup.binTile = binTile;
@@ -205,13 +205,13 @@ TEST(HsrZBufferFuse, ShippedScenesAsTheTwoPhasePath) {
             }
         }
     }
-    EXPECT_EQ(cases, 5 * 2 * 3);
+    EXPECT_EQ(cases, 5 * 2 * 4);
 }
 
 TEST(HsrZBufferFuse, SharedVerticesLitOnceOverConsecutiveFrames) {
     int cases = 0;
     for (int threads : {1, 2}) {
-        for (int binTile : {8, 64}) {
+        for (int binTile : {8, 64, 128}) {
             FuseSetup setup;
             setup.threads = threads;
             setup.binTile = binTile;
@@ -225,7 +225,7 @@ TEST(HsrZBufferFuse, SharedVerticesLitOnceOverConsecutiveFrames) {
             ++cases;
         }
     }
-    EXPECT_EQ(cases, 2 * 2);
+    EXPECT_EQ(cases, 2 * 3);
 }
 
 TEST(HsrZBufferFuse, SoupsWithTwinsAndClippedTriangles) {
