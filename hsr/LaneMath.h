@@ -44,7 +44,8 @@ inline __m512 negate16(__m512 v, __mmask16 mask) {
 // Vec3f(Vec3d(p) − e) for the 16 floats at `p`: the difference in double, rounded to float
 // once. The two rounded halves are joined in a register: stored as two 32-byte halves and
 // reloaded whole, the 64-byte load could not take its data from the two pending stores and
-// stalled (11 % of lightLanes' samples on that load: docs/performance.md, session 14).
+// stalled (11 % of lightLanes' samples on that load: docs/performance.md, "#10: the fused
+// tiles' Gouraud shading, part 3").
 inline __m512 minusInDouble(const float* p, double e) {
     const __m512d eye = _mm512_set1_pd(e);
     const auto half = [&](int upper) {

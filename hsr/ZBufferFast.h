@@ -50,7 +50,8 @@ struct ZBufferFastOptions {
     // Pixels per bin tile edge (≥ 8). 128: a tile's visibility buffer (128 KB) stays in the
     // core's L2 and fewer triangles cross tile edges (the 1M soup's bin entries 578,266 → 539,640):
     // 3–6 % off the soup's frame and 1.5–4 % off the bunny's against 64, while 256 leaves two
-    // threads only 15 tiles to share (docs/performance.md, "#10: the bin tile size").
+    // threads only 15 tiles to share (docs/performance.md, "#10: the bin tile size and bins
+    // written in "project"").
     int binTileSize = 128;
     bool simd = true; // false: the scalar kernel (the same result; for tests and timing)
     // Where the shading pass can take tiles (ShadingPass::shadesTiles: Gouraud, no shadows, no
