@@ -31,11 +31,20 @@ void ZBufferFastRenderer::setScene(const Scene& scene, const RenderSettings& set
 
 TileTarget ZBufferFastRenderer::tileTarget(int tile, int width, int height) const {
     const int size = m_bins.tileSize();
-    TileTarget target{nullptr, nullptr, std::size_t(width), 0, 0, 0, 0};
+    TileTarget target{nullptr, std::size_t(width), 0, 0, 0, 0};
     target.x0 = (tile % m_bins.tilesX()) * size;
     target.y0 = (tile / m_bins.tilesX()) * size;
     target.x1 = std::min(width, target.x0 + size);
     target.y1 = std::min(height, target.y0 + size);
+    return target;
+}
+
+TileTarget ZBufferFastRenderer::localTarget(int tile, int width, int height) const {
+    // The tile's own buffer: pixel (x0, y0) first, rows as wide as the tile.
+    TileTarget target = tileTarget(tile, width, height);
+    target.stride = std::size_t(target.x1 - target.x0);
+    target.originX = target.x0;
+    target.originY = target.y0;
     return target;
 }
 
@@ -44,22 +53,40 @@ void ZBufferFastRenderer::drawBin(int tile, const TileTarget& target, bool simd,
     std::uint64_t inOneTile = 0;
     const std::span<const std::uint32_t> list = m_bins.list(tile);
     const BinRecord* records = m_bins.binned(tile).data();
-    for (std::size_t k = 0; k < list.size(); ++k) {
-        const std::uint32_t t = list[k];
-        const BinRecord& b = records[k];
-        const SnappedTriangle& s = b.snapped;
-        // Small boxes pixel by pixel, larger ones row by row with SIMD: the same result
-        // (hsr/ZBufferFastKernel.h).
-        const std::uint32_t id = globalIds ? t : std::uint32_t(k);
-        const bool covered = drawTriangleFast(s, b.invZ, id, target, counts, simd);
-        if (!covered) {
-            continue;
-        }
+    auto tally = [&](std::size_t k) {
+        const SnappedTriangle& s = records[k].snapped;
         if (s.x0 >= target.x0 && s.x1 <= target.x1 && s.y0 >= target.y0 && s.y1 <= target.y1) {
             ++inOneTile; // counted here only: no shared write per small triangle
         } else {
             // Several tiles may mark the same triangle: the same value, atomically.
-            std::atomic_ref<std::uint8_t>(m_drawn[t]).store(1, std::memory_order_relaxed);
+            std::atomic_ref<std::uint8_t>(m_drawn[list[k]]).store(1, std::memory_order_relaxed);
+        }
+    };
+#if defined(SIGHTLINE_ZFAST_STAMP)
+    if (simd) {
+        // Chunks of the bin grouped by stamp class (the order-free depth test makes the keys
+        // those of bin order: hsr/ZBufferFastKernel.h); the tallies after each chunk.
+        std::uint8_t covered[kStampChunk];
+        for (std::size_t base = 0; base < list.size(); base += kStampChunk) {
+            const int n = int(std::min<std::size_t>(kStampChunk, list.size() - base));
+            drawStampChunk(records + base, n, int(list.size() - base) - n, std::uint32_t(base),
+                           globalIds ? list.data() + base : nullptr, target, counts, covered);
+            for (int k = 0; k < n; ++k) {
+                if (covered[k] != 0) {
+                    tally(base + std::size_t(k));
+                }
+            }
+        }
+    } else
+#endif
+    {
+        for (std::size_t k = 0; k < list.size(); ++k) {
+            // Small boxes pixel by pixel, larger ones row by row with SIMD: the same result
+            // (hsr/ZBufferFastKernel.h).
+            const std::uint32_t id = globalIds ? list[k] : std::uint32_t(k);
+            if (drawTriangleFast(records[k].snapped, records[k].invZ, id, target, counts, simd)) {
+                tally(k);
+            }
         }
     }
     m_tileCounts[3 * std::size_t(tile)] = counts.tested;
@@ -106,19 +133,28 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
     const bool simd = m_options.simd && zfastSimdAvailable() && width <= 65536 && height <= 65536;
     std::uint32_t* ids = m_visible.trianglePlane().data();
     float* depths = m_visible.depthPlane().data();
+    const std::size_t tilePixels = std::size_t(m_bins.tileSize()) * std::size_t(m_bins.tileSize());
+    for (TileScratch& scratch : m_scratch) {
+        if (scratch.keys.size() < tilePixels) {
+            scratch.keys.resize(tilePixels);
+        }
+    }
     m_arena->execute([&] {
         tbb::parallel_for(0, tiles, [&](int tile) {
-            TileTarget target = tileTarget(tile, width, height);
-            target.id = ids;
-            target.depth = depths;
+            // The tile draws into a key buffer of its own (the thread's), then its rows are
+            // split into the frame's ids (the triangles) and depths.
+            TileTarget target = localTarget(tile, width, height);
+            target.key =
+                m_scratch[std::size_t(tbb::this_task_arena::current_thread_index())].keys.data();
             // #32 steps 1–2 for this tile: nothing visible, every depth the farthest.
-            for (int j = target.y0; j < target.y1; ++j) {
-                const std::size_t row = std::size_t(j) * std::size_t(width);
-                std::fill(ids + row + target.x0, ids + row + target.x1, VisibilityBuffer::kNone);
-                std::fill(depths + row + target.x0, depths + row + target.x1,
-                          std::numeric_limits<float>::infinity());
-            }
+            std::fill(target.key, target.key + target.stride * std::size_t(target.y1 - target.y0),
+                      kEmptyKey);
             drawBin(tile, target, simd, true);
+            for (int j = target.y0; j < target.y1; ++j) {
+                const std::size_t row =
+                    std::size_t(j) * std::size_t(width) + std::size_t(target.x0);
+                splitKeys(target.key + target.rowStart(j), target.stride, ids + row, depths + row);
+            }
         });
     });
     addDrawCounts(m_drawn, m_tileCounts, m_bins.entries(), stats);
@@ -143,6 +179,7 @@ void ZBufferFastRenderer::rasteriseAndShade(int width, int height, Framebuffer& 
     const std::size_t tilePixels = std::size_t(m_bins.tileSize()) * std::size_t(m_bins.tileSize());
     for (TileScratch& scratch : m_scratch) {
         if (scratch.ids.size() < tilePixels) {
+            scratch.keys.resize(tilePixels);
             scratch.ids.resize(tilePixels);
             scratch.depths.resize(tilePixels);
         }
@@ -155,21 +192,18 @@ void ZBufferFastRenderer::rasteriseAndShade(int width, int height, Framebuffer& 
             const Clock::time_point tileStart = Clock::now();
             TileScratch& scratch =
                 m_scratch[std::size_t(tbb::this_task_arena::current_thread_index())];
-            TileTarget local = tileTarget(tile, width, height);
-            // The tile's own buffer: pixel (x0, y0) first, rows as wide as the tile.
-            local.stride = std::size_t(local.x1 - local.x0);
-            local.originX = local.x0;
-            local.originY = local.y0;
-            local.id = scratch.ids.data();
-            local.depth = scratch.depths.data();
+            TileTarget local = localTarget(tile, width, height);
+            local.key = scratch.keys.data();
             const std::size_t pixels = local.stride * std::size_t(local.y1 - local.y0);
-            // #32 steps 1–2 for this tile, then step 3 with the bin positions as ids.
-            std::fill(local.id, local.id + pixels, VisibilityBuffer::kNone);
-            std::fill(local.depth, local.depth + pixels, std::numeric_limits<float>::infinity());
+            // #32 steps 1–2 for this tile, then step 3 with the bin positions as ids; the keys
+            // split into the ids and depths the shading reads.
+            std::fill(local.key, local.key + pixels, kEmptyKey);
             drawBin(tile, local, simd, false);
+            splitKeys(local.key, pixels, scratch.ids.data(), scratch.depths.data());
             const Clock::time_point drawn = Clock::now();
-            const GouraudTile shaded{local.x0, local.y0,    local.x1,         local.y1,
-                                     local.id, local.depth, m_bins.list(tile)};
+            const GouraudTile shaded{local.x0,         local.y0,           local.x1,
+                                     local.y1,         scratch.ids.data(), scratch.depths.data(),
+                                     m_bins.list(tile)};
             m_shading.shadeTile(shaded, m_pipeline, scratch.shading, target);
             const Clock::time_point done = Clock::now();
             scratch.visibilityMs +=
@@ -205,16 +239,17 @@ void ZBufferFastRenderer::renderFrame(const Camera& camera, Framebuffer& target,
         StageTimer timer(stats, "binning");
         m_bins.bin(*m_arena);
     }
-    std::uint64_t scratchBytes = 0;
     if (m_options.fuse && m_shading.shadesTiles()) {
         rasteriseAndShade(camera.width(), camera.height(), target, stats);
-        for (const TileScratch& scratch : m_scratch) {
-            scratchBytes += scratch.ids.capacity() * sizeof(std::uint32_t) +
-                            scratch.depths.capacity() * sizeof(float) + scratch.shading.bytes();
-        }
     } else {
         rasterise(camera.width(), camera.height(), stats);
         m_shading.shade(camera, m_pipeline, m_visible, target, stats);
+    }
+    std::uint64_t scratchBytes = 0;
+    for (const TileScratch& scratch : m_scratch) {
+        scratchBytes += scratch.keys.capacity() * sizeof(std::uint64_t) +
+                        scratch.ids.capacity() * sizeof(std::uint32_t) +
+                        scratch.depths.capacity() * sizeof(float) + scratch.shading.bytes();
     }
     stats.peakBytes = std::max<std::uint64_t>(
         stats.peakBytes, m_pipeline.frameBytes() + m_visible.bytes() + m_bins.bytes() +

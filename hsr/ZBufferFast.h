@@ -5,27 +5,32 @@
 //     "project" stage while it is in cache, into a 64-byte record; "binning" then lists it in
 //     the bins of the screen tiles its candidate box meets (hsr/TileBins.h: a counting sort in
 //     parallel over consecutive ranges of triangles);
-//  2. "visibility": the tiles in parallel; each clears its part of the buffer (#32 steps 1–2)
-//     and draws its bin's triangles in drawing order (step 3), small boxes 16 pixels at a time
-//     with AVX-512, others eight pixels of a row at a time with AVX-512 or AVX2
-//     (hsr/ZBufferFastKernel.h), so a pixel sees the triangles in the notes path's order and
-//     keeps the first at the nearest depth, as there;
+//  2. "visibility": the tiles in parallel; each clears a key buffer of its own (per thread, in
+//     cache; #32 steps 1–2) and draws its bin's triangles into it (step 3), small boxes 16
+//     pixels at a time with AVX-512 (in chunks of the bin grouped by stamp class and number of
+//     steps, not in bin order), others eight pixels of a row at a time with AVX-512 or AVX2
+//     (hsr/ZBufferFastKernel.h). The depth test is order-free: a pixel keeps the smallest
+//     (z, id) pair, the ids growing with the drawing order, so the nearest and of equal depths
+//     the first drawn, as the notes path; the tile's keys are then split into the visibility
+//     buffer's ids and depths;
 //  3. the shared ShadingPass.
 // Fused (the benchmark's case: Gouraud without shadows or transparency, ShadingPass::
-// shadesTiles), steps 2 and 3 run per tile in one task: the tile draws into a visibility buffer
-// of its own (per thread, in cache; each pixel holding the bin position of its triangle) and
-// shades its pixels from it at once (ShadingPass::shadeTile): no full-frame buffer, no pass
-// over the frame between the steps. The same image and counters. The stages stay "visibility"
-// and "shading": the fused loop's wall time split in the ratio of the CPU time the tiles spent
-// in each step (each tile times both), the shading's per-frame set-up and counters added to
-// "shading".
-// Each pixel is written by one tile only, so the image is the same for any thread count, bin
-// tile size and render tile size. No section plane here: the CLI runs the notes path for
+// shadesTiles), steps 2 and 3 run per tile in one task: the tile's keys (ids: bin positions)
+// are split into a visibility buffer of its own (per thread, in cache; each pixel holding the
+// bin position of its triangle), whose pixels it shades at once (ShadingPass::shadeTile): no
+// full-frame buffer, no pass over the frame between the steps. The same image and counters. The
+// stages stay "visibility" and "shading": the fused loop's wall time split in the ratio of the CPU
+// time the tiles spent in each step (each tile times both), the shading's per-frame set-up and
+// counters added to "shading". Each pixel is written by one tile only, so the image is the same for
+// any thread count, bin tile size and render tile size. No section plane here: the CLI runs the
+// notes path for
 // `--section`.
 //
 // Counters: those of the notes path ("polygons in", "polygons after clip", "polygons drawn",
-// "pixels tested", "pixels written", all equal to the notes path's), and "bin entries"
-// (triangle–tile pairs drawn).
+// "pixels tested", all equal to the notes path's; "pixels written": the fragments the fast
+// path's depth test accepted in ITS drawing order, grouped by stamp class with AVX-512, so
+// not the notes path's count, but between the pixels shown and "pixels tested"), and "bin
+// entries" (triangle–tile pairs drawn).
 #pragma once
 
 #include "core/render/Renderer.h"
@@ -74,9 +79,11 @@ public:
     const VisibilityBuffer& visibility() const { return m_visible; }
 
 private:
-    // A thread's scratch for the fused tiles: the tile's visibility buffer and its shading's.
+    // A thread's scratch for the tiles: the tile's key buffer, and for the fused tiles its
+    // visibility buffer and its shading's.
     struct TileScratch {
-        std::vector<std::uint32_t> ids; // bin positions
+        std::vector<std::uint64_t> keys; // ZBufferFastKernel.h
+        std::vector<std::uint32_t> ids;  // bin positions
         std::vector<float> depths;
         GouraudTileScratch shading;
         double visibilityMs = 0, shadingMs = 0; // this frame's CPU time of the two steps
@@ -87,6 +94,7 @@ private:
     // `globalIds`), #32 step 3; tallies its counters.
     void drawBin(int tile, const TileTarget& target, bool simd, bool globalIds);
     TileTarget tileTarget(int tile, int width, int height) const;
+    TileTarget localTarget(int tile, int width, int height) const; // a buffer of the tile alone
 
     ZBufferFastOptions m_options;
     PolygonPipeline m_pipeline;
@@ -97,7 +105,7 @@ private:
     int m_threads = 1;
     std::vector<std::uint8_t> m_drawn;       // per projected triangle: covered a centre
     std::vector<std::uint64_t> m_tileCounts; // per tile: tested, written
-    std::vector<TileScratch> m_scratch;      // fused: per thread of the arena
+    std::vector<TileScratch> m_scratch;      // per thread of the arena
 };
 
 } // namespace sightline

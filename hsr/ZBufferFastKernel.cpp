@@ -1,7 +1,14 @@
 // The fast Z-buffer's per-tile kernels: see ZBufferFastKernel.h.
 #include "hsr/ZBufferFastKernel.h"
 
+#include "hsr/VisibilityBuffer.h"
 #include "hsr/ZBufferFastEdges.h"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+#include <bit>
 
 namespace sightline {
 
@@ -28,6 +35,40 @@ namespace zfast {
 
 } // namespace zfast
 
+// GCC 12's AVX-512 headers fill the unused source of the unmasked intrinsics with a
+// self-initialised "undefined" vector, which -Wmaybe-uninitialized reports (as in
+// hsr/ZBufferFastStamp512.cpp).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+
+void splitKeys(const std::uint64_t* keys, std::size_t n, std::uint32_t* ids, float* depths) {
+    std::size_t i = 0;
+#if defined(__AVX512F__)
+    // Sixteen at a time: the low halves are the ids, the high halves the depths, and the id
+    // kNone where the depth is +inf (only the empty key has it: no fragment at +inf is kept).
+    const __m512i low =
+        _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+    const __m512i high = _mm512_add_epi32(low, _mm512_set1_epi32(1));
+    const __m512i infinity = _mm512_set1_epi32(std::int32_t(kEmptyKey >> 32));
+    for (; i + 16 <= n; i += 16) {
+        const __m512i k0 = _mm512_loadu_si512(keys + i), k1 = _mm512_loadu_si512(keys + i + 8);
+        const __m512i depth = _mm512_permutex2var_epi32(k0, high, k1);
+        const __m512i id =
+            _mm512_mask_mov_epi32(_mm512_permutex2var_epi32(k0, low, k1),
+                                  _mm512_cmpeq_epi32_mask(depth, infinity), _mm512_set1_epi32(-1));
+        _mm512_storeu_si512(ids + i, id);
+        _mm512_storeu_si512(depths + i, depth);
+    }
+#endif
+    for (; i < n; ++i) {
+        ids[i] = keys[i] == kEmptyKey ? VisibilityBuffer::kNone : std::uint32_t(keys[i]);
+        depths[i] = std::bit_cast<float>(std::uint32_t(keys[i] >> 32));
+    }
+}
+
+#pragma GCC diagnostic pop
+
 #if SIGHTLINE_ZFAST_SIMD == 256
 bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
                       const TileTarget& tile, KernelCounts& counts) {
@@ -46,8 +87,7 @@ bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ,
     for (int j = y0; j < y1; ++j) {
         const std::int64_t py = TriangleCoverage::centre(j);
         const double y = j + 0.5;
-        std::uint32_t* id = tile.id + tile.rowStart(j);
-        float* depth = tile.depth + tile.rowStart(j);
+        std::uint64_t* key = tile.key + tile.rowStart(j);
         for (int i = x0; i < x1; ++i) {
             const std::int64_t px = TriangleCoverage::centre(i);
             bool inside = true;
@@ -63,13 +103,13 @@ bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ,
             if (!(w > 0)) {
                 continue; // inside only through the snapping, at the eye
             }
-            const float z = float(1.0 / w);
+            // The order-free test (ZBufferFastKernel.h): the smaller (z, t) pair is kept.
+            const std::uint64_t fragment = depthKey(float(1.0 / w), t);
             const std::size_t at = std::size_t(i - tile.originX);
-            if (!(z < depth[at])) {
+            if (!(fragment < key[at])) {
                 continue;
             }
-            depth[at] = z;
-            id[at] = t;
+            key[at] = fragment;
             ++counts.written;
         }
     }

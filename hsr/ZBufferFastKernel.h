@@ -11,14 +11,27 @@
 // pixels a side, so every product and sum is an integer below 2^53 and double arithmetic
 // (fused or not) gives it exactly; the coverage decision is the integer one. Depth is computed
 // as the notes path does, 1/z = a·x + b·y + c in double at the centre, z = 1/(1/z) rounded to
-// float, accepted when strictly nearer; the SIMD kernels evaluate that expression with one
-// fused multiply-add, as the compiler contracts the scalar code when FMA is available (the
-// test of the fast path against the notes path checks both agree bit for bit).
+// float; the SIMD kernels evaluate that expression with one fused multiply-add, as the
+// compiler contracts the scalar code when FMA is available (the test of the fast path against
+// the notes path checks both agree bit for bit).
+//
+// The depth test is ORDER-FREE (session 15): a pixel holds one 64-bit key, (float bits of z) <<
+// 32 | id, and a fragment is kept when its key is smaller. z > 0 (w > 0), so the bits order as
+// the values, and the pixel ends with the smallest (z, id) pair whatever the order its
+// fragments come in. The ids a tile draws with grow with the notes path's drawing order (bin
+// positions, or the projected triangles' indices), so that is the notes path's pixel: the
+// nearest, and of equal depths the first drawn. The fast path may so draw a tile's entries in
+// any order (ZBufferFast.cpp draws them grouped by stamp class); only its "pixels written"
+// count, fragments accepted in its own order, depends on the order. The empty pixel's key is
+// (bits of +inf) << 32 | 0: a fragment at z = +inf is never kept, as with the float test. A
+// fragment behind the eye (w ≤ 0, or NaN) has a negative, infinite or NaN z, whose key is
+// above every held key, so the AVX-512 kernels need no separate w > 0 test.
 #pragma once
 
 #include "hsr/PolygonPipeline.h"
 #include "hsr/TileBins.h"
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 
@@ -48,14 +61,23 @@ constexpr bool zfastSimdAvailable() {
 #endif
 }
 
-// The part of a visibility buffer one tile owns: pixels [x0, x1) × [y0, y1). `id` and `depth`
-// address pixel (originX, originY), rows `stride` apart: pixel (i, j) is element
-// (j − originY)·stride + (i − originX). Origin (0, 0): the whole image's buffer; origin
-// (x0, y0): a buffer of the tile alone (the fused path, hsr/ZBufferFast.h). Never an address
-// before an array's start.
+// The depth key of a fragment (the file comment): smaller is kept.
+inline std::uint64_t depthKey(float z, std::uint32_t id) {
+    return std::uint64_t(std::bit_cast<std::uint32_t>(z)) << 32 | id;
+}
+// An empty pixel: depth +inf, id 0 (so no fragment at +inf is kept).
+inline constexpr std::uint64_t kEmptyKey = std::uint64_t(0x7F800000u) << 32;
+
+// Keys split into the visibility buffer's ids (VisibilityBuffer::kNone where empty) and
+// depths, n of them (AVX-512: eight at a time).
+void splitKeys(const std::uint64_t* keys, std::size_t n, std::uint32_t* ids, float* depths);
+
+// The part of a key buffer one tile owns: pixels [x0, x1) × [y0, y1). `key` addresses pixel
+// (originX, originY), rows `stride` apart: pixel (i, j) is element (j − originY)·stride +
+// (i − originX). Origin (0, 0): a whole image's buffer; origin (x0, y0): a buffer of the tile
+// alone (hsr/ZBufferFast.h). Never an address before the array's start.
 struct TileTarget {
-    std::uint32_t* id;
-    float* depth;
+    std::uint64_t* key;
     std::size_t stride;
     int x0, y0, x1, y1;
     int originX = 0, originY = 0;
@@ -65,7 +87,7 @@ struct TileTarget {
 
 struct KernelCounts {
     std::uint64_t tested = 0;  // covered pixel centres
-    std::uint64_t written = 0; // accepted (nearer) pixels
+    std::uint64_t written = 0; // accepted fragments (smaller key), in the order drawn
 };
 
 // Draws triangle `t` (snapped `s`, depth plane `invZ`) into `tile`; true when it covers at
@@ -77,6 +99,9 @@ bool drawTriangleScalar(const SnappedTriangle& s, const InverseDepthPlane& invZ,
 bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
                       const TileTarget& tile, KernelCounts& counts);
 #endif
+// Entries per drawStampChunk call (its grouped order is within such chunks of a bin).
+inline constexpr int kStampChunk = 256;
+
 #if SIGHTLINE_ZFAST_SIMD == 512
 #define SIGHTLINE_ZFAST_STAMP 1
 // The AVX-512 stamp kernel (hsr/ZBufferFastStamp512.cpp): a clipped box of at most 16 × 64
@@ -84,7 +109,25 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
 // of 16 columns; anything else by the row kernel (images up to 2^16 pixels a side).
 bool drawTriangleStamp(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
                        const TileTarget& tile, KernelCounts& counts);
+
+// Up to kStampChunk consecutive entries of a tile's bin (`records`; entry k's id `ids[k]`, or
+// `firstId` + k where `ids` is null) drawn as drawTriangleStamp draws each, but grouped by
+// stamp class and number of steps (hsr/ZBufferFastStamp512.cpp): the same keys in the end
+// (the order-free test); covered[k]: whether entry k covered a centre. `following`: how many
+// records after these exist (read ahead into the cache).
+void drawStampChunk(const BinRecord* records, int n, int following, std::uint32_t firstId,
+                    const std::uint32_t* ids, const TileTarget& tile, KernelCounts& counts,
+                    std::uint8_t* covered);
 #endif
+// Whether the stamp kernels (and drawStampChunk's grouped order) were compiled in.
+constexpr bool zfastStampAvailable() {
+#if defined(SIGHTLINE_ZFAST_STAMP)
+    return true;
+#else
+    return false;
+#endif
+}
+
 #if defined(SIGHTLINE_ZFAST_AVX2)
 namespace avx2 {
 // The AVX2 row kernel (drawTriangleSimd where SIGHTLINE_ZFAST_SIMD is 256).

@@ -29,16 +29,32 @@ unsigned maskBits(__m256d low, __m256d high) {
     return unsigned(_mm256_movemask_pd(low)) | unsigned(_mm256_movemask_pd(high)) << 4;
 }
 
-// Depth test and write of up to eight pixels at `at` whose lanes are set in `bits`: kept where
-// z is strictly nearer than the held depth. Returns the pixels written.
-unsigned writeNearer(const TileTarget& tile, std::size_t at, unsigned bits, __m256 z, __m256i ids) {
+// Depth test and write of up to eight pixels at `at` whose lanes are set in `bits` (in front
+// of the eye: AVX2's 64-bit compare is signed, and a key with z < 0 would be negative): kept
+// where the key (z bits, id `t`) is smaller than the held one, the order-free test of
+// ZBufferFastKernel.h (keys in front are below 2^63). Returns the pixels written.
+unsigned writeNearer(const TileTarget& tile, std::size_t at, unsigned bits, __m256 z,
+                     std::uint32_t t) {
     const __m256i lanes = laneMask(bits);
-    const __m256 held = _mm256_maskload_ps(tile.depth + at, lanes);
-    const __m256i nearer =
-        _mm256_and_si256(lanes, _mm256_castps_si256(_mm256_cmp_ps(z, held, _CMP_LT_OQ)));
-    _mm256_maskstore_ps(tile.depth + at, nearer, z);
-    _mm256_maskstore_epi32(reinterpret_cast<int*>(tile.id + at), nearer, ids);
-    return unsigned(std::popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(nearer)))));
+    // The eight lanes' masks and keys in two halves of four 64-bit lanes.
+    const __m256i maskLow = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(lanes));
+    const __m256i maskHigh = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(lanes, 1));
+    const __m256i zBits = _mm256_castps_si256(z);
+    const __m256i id = _mm256_set1_epi64x(std::int64_t(t));
+    const __m256i keyLow = _mm256_or_si256(
+        id, _mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(zBits)), 32));
+    const __m256i keyHigh = _mm256_or_si256(
+        id, _mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_extracti128_si256(zBits, 1)), 32));
+    auto* key = reinterpret_cast<long long*>(tile.key + at);
+    const __m256i heldLow = _mm256_maskload_epi64(key, maskLow);
+    const __m256i heldHigh = _mm256_maskload_epi64(key + 4, maskHigh);
+    const __m256i smallerLow = _mm256_and_si256(maskLow, _mm256_cmpgt_epi64(heldLow, keyLow));
+    const __m256i smallerHigh = _mm256_and_si256(maskHigh, _mm256_cmpgt_epi64(heldHigh, keyHigh));
+    _mm256_maskstore_epi64(key, smallerLow, keyLow);
+    _mm256_maskstore_epi64(key + 4, smallerHigh, keyHigh);
+    return unsigned(
+        std::popcount(unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(smallerLow))) |
+                      unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(smallerHigh))) << 4));
 }
 
 } // namespace
@@ -67,7 +83,6 @@ bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, st
     }
     const __m256d planeA = _mm256_set1_pd(invZ.a);
     const __m256d planeC = _mm256_set1_pd(invZ.c);
-    const __m256i ids = _mm256_set1_epi32(int(t));
     std::uint64_t tested = 0, written = 0;
     for (int j = y0; j < y1; ++j) {
         zfast::RowSpan span;
@@ -108,7 +123,7 @@ bool drawTriangleRow(const SnappedTriangle& s, const InverseDepthPlane& invZ, st
             }
             const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_div_pd(one, wHigh)),
                                              _mm256_cvtpd_ps(_mm256_div_pd(one, wLow)));
-            written += writeNearer(tile, rowStart + std::size_t(i - tile.originX), front, z, ids);
+            written += writeNearer(tile, rowStart + std::size_t(i - tile.originX), front, z, t);
         }
     }
     counts.tested += tested;

@@ -33,22 +33,23 @@ namespace sightline {
 namespace {
 
 // #32 steps 3a–3b for the centres x (lanes `m`) of one group of eight in a row: 1/z = a·x +
-// b·y + c (`by` = b·y) as the notes path evaluates it, z = 1/(1/z) rounded to float, kept in
-// front of the eye where strictly nearer than the held depth `d` (id `ids` into `n`); the
+// b·y + c (`by` = b·y) as the notes path evaluates it, z = 1/(1/z) rounded to float, its key
+// (z bits, id: `ids` holds the id in each 64-bit lane) kept where smaller than the held
+// key at `k` (the order-free test of ZBufferFastKernel.h, which also rejects w ≤ 0); the
 // lanes' tested and written tallies. (Masked-off lanes are not accessed.)
 [[gnu::always_inline]] inline void depthStep(__m512d planeA, __m512d x, __m512d by, __m512d planeC,
-                                             __mmask8 m, float* d, std::uint32_t* n, __m256i ids,
+                                             __mmask8 m, std::uint64_t* k, __m512i ids,
                                              __m512i& tested, __m512i& written) {
     const __m512i minusOne = _mm512_set1_epi64(-1);
     tested = _mm512_mask_sub_epi64(tested, m, tested, minusOne);
     const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, x, by), planeC);
-    const __mmask8 front = _mm512_mask_cmp_pd_mask(m, w, _mm512_setzero_pd(), _CMP_GT_OQ);
-    const __m256 held = _mm256_maskz_loadu_ps(m, d);
+    const __m512i held = _mm512_maskz_loadu_epi64(m, k);
     const __m256 z = _mm512_cvtpd_ps(_mm512_div_pd(_mm512_set1_pd(1.0), w));
-    const __mmask8 nearer = _mm256_mask_cmp_ps_mask(front, z, held, _CMP_LT_OQ);
-    _mm256_mask_storeu_ps(d, nearer, z);
-    _mm256_mask_storeu_epi32(n, nearer, ids);
-    written = _mm512_mask_sub_epi64(written, nearer, written, minusOne);
+    const __m512i key =
+        _mm512_or_si512(ids, _mm512_slli_epi64(_mm512_cvtepu32_epi64(_mm256_castps_si256(z)), 32));
+    const __mmask8 smaller = _mm512_mask_cmplt_epu64_mask(m, key, held);
+    _mm512_mask_storeu_epi64(k, smaller, key);
+    written = _mm512_mask_sub_epi64(written, smaller, written, minusOne);
 }
 
 } // namespace
@@ -88,10 +89,9 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
     const __m512d step0 = _mm512_mul_pd(a0, groupGrid), step1 = _mm512_mul_pd(a1, groupGrid),
                   step2 = _mm512_mul_pd(a2, groupGrid); // exact: below 2^35
     const __m512d planeA = _mm512_set1_pd(invZ.a), planeC = _mm512_set1_pd(invZ.c);
-    const __m256i ids = _mm256_set1_epi32(int(t));
+    const __m512i ids = _mm512_set1_epi64(std::int64_t(t));
     __m512i tested = _mm512_setzero_si512(), written = _mm512_setzero_si512();
-    float* const depth = tile.depth;
-    std::uint32_t* const id = tile.id;
+    std::uint64_t* const key = tile.key;
     const std::size_t stride = tile.stride;
     const int originX = tile.originX;
     std::size_t rowAt = tile.rowStart(y0);
@@ -112,12 +112,10 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
         for (int j = y0; j < y1; ++j, rowAt += stride) {
             __m512d x = _mm512_add_pd(_mm512_set1_pd(x0 + 0.5), lane);
             const __m512d by = _mm512_set1_pd(invZ.b * (j + 0.5));
-            const std::size_t at = rowAt + std::size_t(x0 - originX);
-            float* const d = depth + at;
-            std::uint32_t* const n = id + at;
+            std::uint64_t* const k = key + rowAt + std::size_t(x0 - originX);
             for (int i = 0; i < x1 - x0; i += 8) {
                 const __mmask8 m = _mm512_cmp_pd_mask(x, limit, _CMP_LT_OQ);
-                depthStep(planeA, x, by, planeC, m, d + i, n + i, ids, tested, written);
+                depthStep(planeA, x, by, planeC, m, k + i, ids, tested, written);
                 x = _mm512_add_pd(x, eight);
             }
         }
@@ -154,9 +152,7 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
         __m512d x = _mm512_add_pd(_mm512_set1_pd(first + 0.5), lane);
         const __m512d limit = _mm512_set1_pd(double(end));
         const __m512d by = _mm512_set1_pd(invZ.b * (j + 0.5));
-        const std::size_t at = rowAt + std::size_t(first - originX);
-        float* const d = depth + at;
-        std::uint32_t* const n = id + at;
+        std::uint64_t* const k = key + rowAt + std::size_t(first - originX);
         for (int i = 0; i < end - first; i += 8) {
             const __mmask8 inRange = _mm512_cmp_pd_mask(x, limit, _CMP_LT_OQ);
             const __m512i signs = _mm512_ternarylogic_epi64(
@@ -171,7 +167,7 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
                 continue;
             }
             // (The masked lanes past the span are not accessed: no fault, and inside the array.)
-            depthStep(planeA, xHere, by, planeC, m, d + i, n + i, ids, tested, written);
+            depthStep(planeA, xHere, by, planeC, m, k + i, ids, tested, written);
         }
     }
     const auto testedCount = std::uint64_t(_mm512_reduce_add_epi64(tested));

@@ -18,8 +18,15 @@
 // lie within the triangle's bounds, so every triangle spanning less than 64 pixels passes.)
 // Lanes outside the box may wrap; they are masked off. Depth as in the row kernel: 1/z = a·x +
 // b·y + c in double (one fused multiply-add), two halves of eight lanes, one division each, z
-// rounded to float, accepted when strictly nearer; the held depths are read and written row
+// rounded to float and made a key with the id (one two-source permute), kept where the key is
+// smaller (the order-free test of ZBufferFastKernel.h); the held keys are read and written row
 // by row of the stamp with masked loads and stores (masked-off lanes are not accessed).
+//
+// drawStampChunk draws a run of a bin's entries grouped by stamp class and number of steps
+// (session 15): in bin order the class branches and the step loop's exit mispredict on a
+// random mix of box sizes (the soup's: about a fifth of its kernel, docs/performance.md
+// "#10: the visibility kernels, part 5"); grouped, each class's loop runs on its own entries
+// with the step counts sorted. The order-free test makes the keys the same either way.
 #include "hsr/ZBufferFastKernel.h"
 
 #if SIGHTLINE_ZFAST_SIMD == 512
@@ -32,6 +39,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace sightline {
 
@@ -111,38 +119,38 @@ inline bool stampEdges(const SnappedTriangle& s, int x0, int y0, StampEdges& out
     return fits == kEdges;
 }
 
-// Eight lanes of a stamp (half of it) at the tile buffer's elements `at` + the offsets of the
+// Eight keys of a stamp (half of it) at the tile buffer's elements `at` + the offsets of the
 // stamp's rows: 4 × 4 stamps hold two rows of four in a half (offsets of rows 0 and 1, or 2
 // and 3), 8 × 2 stamps one row of eight, 16 × 1 stamps eight columns of their row.
 template <int kCols>
-__m256 loadHalf(const float* at, std::size_t row0, std::size_t row1, __mmask8 mask) {
+__m512i loadHalf(const std::uint64_t* at, std::size_t row0, std::size_t row1, __mmask8 mask) {
     if constexpr (kCols == 4) {
-        const __m128 r0 = _mm_maskz_loadu_ps(mask, at + row0);
-        const __m128 r1 = _mm_maskz_loadu_ps(__mmask8(mask >> 4), at + row1);
-        return _mm256_insertf128_ps(_mm256_castps128_ps256(r0), r1, 1);
+        const __m256i r0 = _mm256_maskz_loadu_epi64(mask, at + row0);
+        const __m256i r1 = _mm256_maskz_loadu_epi64(__mmask8(mask >> 4), at + row1);
+        return _mm512_inserti64x4(_mm512_castsi256_si512(r0), r1, 1);
     } else {
         (void)row1;
-        return _mm256_maskz_loadu_ps(mask, at + row0);
+        return _mm512_maskz_loadu_epi64(mask, at + row0);
     }
 }
 
-// Stores the lanes of `v` in `mask` as loadHalf reads them (float or 32-bit id alike). The
-// 128-bit stores use the mask's low four bits only.
-template <int kCols, typename T>
-void storeHalf(T* at, std::size_t row0, std::size_t row1, __mmask8 mask, __m256i v) {
+// Stores the lanes of `v` in `mask` as loadHalf reads them. The 256-bit stores use the
+// mask's low four bits only.
+template <int kCols>
+void storeHalf(std::uint64_t* at, std::size_t row0, std::size_t row1, __mmask8 mask, __m512i v) {
     if constexpr (kCols == 4) {
-        _mm_mask_storeu_epi32(at + row0, mask, _mm256_castsi256_si128(v));
-        _mm_mask_storeu_epi32(at + row1, __mmask8(mask >> 4), _mm256_extracti128_si256(v, 1));
+        _mm256_mask_storeu_epi64(at + row0, mask, _mm512_castsi512_si256(v));
+        _mm256_mask_storeu_epi64(at + row1, __mmask8(mask >> 4), _mm512_extracti64x4_epi64(v, 1));
     } else {
         (void)row1;
-        _mm256_mask_storeu_epi32(at + row0, mask, v);
+        _mm512_mask_storeu_epi64(at + row0, mask, v);
     }
 }
 
 // The box [x0, x1) × [y0, y1) (x1 − x0 ≤ kCols) in stamps of kCols × 16 / kCols pixels.
-// Each step's two halves of eight lanes are divided, compared and stored apart (no 512-bit
-// merge of the depths); the held depths are loaded with the box's lanes (masked-off lanes are
-// not accessed), independent of the coverage and depth chains.
+// Each step's two halves of eight lanes are divided, compared and stored apart (no merge of
+// the halves' keys); the held keys are loaded with the box's lanes (masked-off lanes are not
+// accessed), independent of the coverage and depth chains.
 // Forced inline: with a second call site g++ stops inlining it, and the edges then pass
 // through memory (docs/performance.md, "#10: the visibility kernels, part 5").
 template <int kCols>
@@ -190,12 +198,14 @@ template <int kCols>
     const __m512d rowStep = _mm512_set1_pd(double(kRows));
     const __m512d planeA = _mm512_set1_pd(invZ.a), planeB = _mm512_set1_pd(invZ.b),
                   planeC = _mm512_set1_pd(invZ.c);
-    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
-    const __m256i ids = _mm256_set1_epi32(int(t));
-    // The step's first element; the tile's pointers and stride in locals (an id store might
+    const __m512d one = _mm512_set1_pd(1.0);
+    // A half's keys: lane 2l the id, lane 2l + 1 the bits of z_l (32-bit lanes).
+    const __m512i ids = _mm512_set1_epi32(int(t));
+    const __m512i interleave =
+        _mm512_set_epi32(23, 0, 22, 0, 21, 0, 20, 0, 19, 0, 18, 0, 17, 0, 16, 0);
+    // The step's first element; the tile's pointer and stride in locals (a key store might
     // alias the tile's fields otherwise).
-    float* const depth = tile.depth;
-    std::uint32_t* const id = tile.id;
+    std::uint64_t* const key = tile.key;
     const std::size_t stride = tile.stride;
     std::size_t at = tile.rowStart(y0) + std::size_t(x0 - tile.originX);
     std::uint64_t tested = 0, written = 0;
@@ -218,11 +228,12 @@ template <int kCols>
             _mm512_add_pd(_mm512_fmadd_pd(planeA, xHi, _mm512_mul_pd(planeB, yHi)), planeC);
         yLo = _mm512_add_pd(yLo, rowStep);
         yHi = _mm512_add_pd(yHi, rowStep);
-        const __mmask8 frontLo = _mm512_mask_cmp_pd_mask(__mmask8(covered), wLo, zero, _CMP_GT_OQ);
-        const __mmask8 frontHi =
-            _mm512_mask_cmp_pd_mask(__mmask8(covered >> 8), wHi, zero, _CMP_GT_OQ);
         const __m256 zLo = _mm512_cvtpd_ps(_mm512_div_pd(one, wLo));
         const __m256 zHi = _mm512_cvtpd_ps(_mm512_div_pd(one, wHi));
+        const __m512i keyLo = _mm512_permutex2var_epi32(
+            ids, interleave, _mm512_castsi256_si512(_mm256_castps_si256(zLo)));
+        const __m512i keyHi = _mm512_permutex2var_epi32(
+            ids, interleave, _mm512_castsi256_si512(_mm256_castps_si256(zHi)));
         // Element offsets of the stamp's rows from `at`; rows past the box (masked off) at the
         // step's first row, so no address leaves the buffer. (Masks, not choices: g++ made
         // those branches on the box height.)
@@ -239,19 +250,105 @@ template <int kCols>
         } else {
             hi0 = 8;
         }
-        const __m256 heldLo = loadHalf<kCols>(depth + at, lo0, lo1, __mmask8(inBox));
-        const __m256 heldHi = loadHalf<kCols>(depth + at, hi0, hi1, __mmask8(inBox >> 8));
-        const __mmask8 nearerLo = _mm256_mask_cmp_ps_mask(frontLo, zLo, heldLo, _CMP_LT_OQ);
-        const __mmask8 nearerHi = _mm256_mask_cmp_ps_mask(frontHi, zHi, heldHi, _CMP_LT_OQ);
-        storeHalf<kCols>(depth + at, lo0, lo1, nearerLo, _mm256_castps_si256(zLo));
-        storeHalf<kCols>(depth + at, hi0, hi1, nearerHi, _mm256_castps_si256(zHi));
-        storeHalf<kCols>(id + at, lo0, lo1, nearerLo, ids);
-        storeHalf<kCols>(id + at, hi0, hi1, nearerHi, ids);
+        const __m512i heldLo = loadHalf<kCols>(key + at, lo0, lo1, __mmask8(inBox));
+        const __m512i heldHi = loadHalf<kCols>(key + at, hi0, hi1, __mmask8(inBox >> 8));
+        const __mmask8 nearerLo = _mm512_mask_cmplt_epu64_mask(__mmask8(covered), keyLo, heldLo);
+        const __mmask8 nearerHi =
+            _mm512_mask_cmplt_epu64_mask(__mmask8(covered >> 8), keyHi, heldHi);
+        storeHalf<kCols>(key + at, lo0, lo1, nearerLo, keyLo);
+        storeHalf<kCols>(key + at, hi0, hi1, nearerHi, keyHi);
         written += unsigned(std::popcount(unsigned(nearerLo) | unsigned(nearerHi) << 8));
     }
     counts.tested += tested;
     counts.written += written;
     return tested > 0;
+}
+
+// A box 17–64 wide (and at most 64 tall) as strips of 16 columns side by side, each a box of
+// 16 × 1 stamps (exact as one: the file comment), or all by the row kernel. Each pixel is
+// drawn once either way.
+[[gnu::noinline]] bool drawStrips(const SnappedTriangle& s, const InverseDepthPlane& invZ,
+                                  std::uint32_t t, const TileTarget& tile, int x0, int y0, int x1,
+                                  int y1, KernelCounts& counts) {
+    StampEdges strips[kMaxStripsWide];
+    const int n = (x1 - x0 + kMaxStampWidth - 1) / kMaxStampWidth;
+    for (int i = 0; i < n; ++i) {
+        if (!stampEdges(s, x0 + i * kMaxStampWidth, y0, strips[i])) {
+            return drawTriangleSimd(s, invZ, t, tile, counts);
+        }
+    }
+    bool hit = false;
+    for (int i = 0; i < n; ++i) {
+        const int from = x0 + i * kMaxStampWidth;
+        hit |= drawStamps<16>(strips[i], invZ, t, tile, from, y0,
+                              std::min(from + kMaxStampWidth, x1), y1, counts);
+    }
+    return hit;
+}
+
+// drawStampChunk's groups: the stamp classes (boxes up to 4, 8 and 16 wide, strips) by number
+// of steps 1, 2, 3, 4 and more, then everything for the row kernel (wider or taller than 64,
+// or not meeting the tile).
+constexpr int kStepGroups = 5;
+constexpr int kGroups = 4 * kStepGroups + 1;
+
+// The groups of 16 entries from `first` (lanes `live`): their boxes (16-byte fields 64 bytes
+// apart) clipped to the tile, each entry's group, branch-free.
+__m512i groupsOf(const BinRecord* first, __mmask16 live, const TileTarget& tile) {
+    const int* box = &first->snapped.x0;
+    const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
+    __m512i x0, y0, x1, y1;
+    if (live == 0xFFFF) {
+        // Four boxes per register by 128-bit loads, then transposed (cheaper than gathers).
+        auto four = [&](int k) {
+            const auto* p = reinterpret_cast<const __m128i*>(box + 16 * k);
+            __m512i v = _mm512_castsi128_si512(_mm_loadu_si128(p));
+            v = _mm512_inserti32x4(v, _mm_loadu_si128(p + 4), 1);
+            v = _mm512_inserti32x4(v, _mm_loadu_si128(p + 8), 2);
+            return _mm512_inserti32x4(v, _mm_loadu_si128(p + 12), 3);
+        };
+        const __m512i qa = four(0), qb = four(4), qc = four(8), qd = four(12);
+        // Lanes 0–7 the x0 (or x1) of eight boxes, lanes 8–15 their y0 (or y1).
+        const __m512i pickLow =
+            _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
+        const __m512i pickHigh = _mm512_add_epi32(pickLow, _mm512_set1_epi32(2));
+        const __m512i low0 = _mm512_permutex2var_epi32(qa, pickLow, qb);
+        const __m512i low1 = _mm512_permutex2var_epi32(qc, pickLow, qd);
+        const __m512i high0 = _mm512_permutex2var_epi32(qa, pickHigh, qb);
+        const __m512i high1 = _mm512_permutex2var_epi32(qc, pickHigh, qd);
+        x0 = _mm512_shuffle_i64x2(low0, low1, 0x44);
+        y0 = _mm512_shuffle_i64x2(low0, low1, 0xEE);
+        x1 = _mm512_shuffle_i64x2(high0, high1, 0x44);
+        y1 = _mm512_shuffle_i64x2(high0, high1, 0xEE);
+    } else {
+        // The chunk's last entries: gathered, no read past them.
+        const __m512i at = _mm512_mullo_epi32(
+            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+            _mm512_set1_epi32(int(sizeof(BinRecord) / sizeof(int))));
+        x0 = _mm512_mask_i32gather_epi32(zero, live, at, box, 4);
+        y0 = _mm512_mask_i32gather_epi32(zero, live, at, box + 1, 4);
+        x1 = _mm512_mask_i32gather_epi32(zero, live, at, box + 2, 4);
+        y1 = _mm512_mask_i32gather_epi32(zero, live, at, box + 3, 4);
+    }
+    // clipToTile's box.
+    x0 = _mm512_max_epi32(x0, _mm512_set1_epi32(tile.x0));
+    y0 = _mm512_max_epi32(y0, _mm512_set1_epi32(tile.y0));
+    x1 = _mm512_min_epi32(x1, _mm512_set1_epi32(tile.x1));
+    y1 = _mm512_min_epi32(y1, _mm512_set1_epi32(tile.y1));
+    const __m512i w = _mm512_sub_epi32(x1, x0), h = _mm512_sub_epi32(y1, y0);
+    const __m512i most = _mm512_set1_epi32(kMaxStampHeight);
+    const __mmask16 row = _mm512_cmpgt_epi32_mask(w, most) | _mm512_cmpgt_epi32_mask(h, most) |
+                          _mm512_cmple_epi32_mask(w, zero) | _mm512_cmple_epi32_mask(h, zero);
+    // Class 0–3: wider than 4, 8, 16; a stamp of class c < 3 covers 4 >> c rows per step.
+    __m512i c = _mm512_maskz_mov_epi32(_mm512_cmpgt_epi32_mask(w, _mm512_set1_epi32(4)), one);
+    c = _mm512_mask_add_epi32(c, _mm512_cmpgt_epi32_mask(w, _mm512_set1_epi32(8)), c, one);
+    c = _mm512_mask_add_epi32(c, _mm512_cmpgt_epi32_mask(w, _mm512_set1_epi32(16)), c, one);
+    const __m512i shift = _mm512_max_epi32(_mm512_sub_epi32(_mm512_set1_epi32(2), c), zero);
+    const __m512i steps = _mm512_min_epi32(_mm512_srlv_epi32(_mm512_sub_epi32(h, one), shift),
+                                           _mm512_set1_epi32(kStepGroups - 1));
+    const __m512i group =
+        _mm512_add_epi32(_mm512_mullo_epi32(c, _mm512_set1_epi32(kStepGroups)), steps);
+    return _mm512_mask_mov_epi32(group, row, _mm512_set1_epi32(kGroups - 1));
 }
 
 } // namespace
@@ -267,22 +364,7 @@ bool drawTriangleStamp(const SnappedTriangle& s, const InverseDepthPlane& invZ, 
         return drawTriangleSimd(s, invZ, t, tile, counts);
     }
     if (w > kMaxStampWidth) {
-        // Strips of 16 columns side by side, each a box of 16 × 1 stamps (exact as one: the
-        // file comment), or all by the row kernel. Each pixel is drawn once either way.
-        StampEdges strips[kMaxStripsWide];
-        const int n = (w + kMaxStampWidth - 1) / kMaxStampWidth;
-        for (int i = 0; i < n; ++i) {
-            if (!stampEdges(s, x0 + i * kMaxStampWidth, y0, strips[i])) {
-                return drawTriangleSimd(s, invZ, t, tile, counts);
-            }
-        }
-        bool hit = false;
-        for (int i = 0; i < n; ++i) {
-            const int from = x0 + i * kMaxStampWidth;
-            hit |= drawStamps<16>(strips[i], invZ, t, tile, from, y0,
-                                  std::min(from + kMaxStampWidth, x1), y1, counts);
-        }
-        return hit;
+        return drawStrips(s, invZ, t, tile, x0, y0, x1, y1, counts);
     }
     StampEdges e;
     if (!stampEdges(s, x0, y0, e)) {
@@ -295,6 +377,75 @@ bool drawTriangleStamp(const SnappedTriangle& s, const InverseDepthPlane& invZ, 
         return drawStamps<8>(e, invZ, t, tile, x0, y0, x1, y1, counts);
     }
     return drawStamps<16>(e, invZ, t, tile, x0, y0, x1, y1, counts);
+}
+
+void drawStampChunk(const BinRecord* records, int n, int following, std::uint32_t firstId,
+                    const std::uint32_t* ids, const TileTarget& tile, KernelCounts& counts,
+                    std::uint8_t* covered) {
+    // Each group's entries (chunk positions), 16 lanes compressed at a time (in a register:
+    // the compressing store is slow on AMD's cores), only the groups present among the 16
+    // (the bunny's are mostly one); slack for the last full store.
+    alignas(64) std::uint16_t lists[kGroups][kStampChunk + 16];
+    int size[kGroups] = {};
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    for (int i = 0; i < n; i += 16) {
+        const __mmask16 live = n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
+        const __m512i group = groupsOf(records + i, live, tile);
+        const __m512i bits =
+            _mm512_mask_sllv_epi32(_mm512_setzero_si512(), live, _mm512_set1_epi32(1), group);
+        const __m512i index = _mm512_add_epi32(lane, _mm512_set1_epi32(i));
+        for (unsigned present = unsigned(_mm512_reduce_or_epi32(bits)); present != 0;
+             present &= present - 1) {
+            const int g = std::countr_zero(present);
+            const __mmask16 in = _mm512_mask_cmpeq_epi32_mask(live, group, _mm512_set1_epi32(g));
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(lists[g] + size[g]),
+                                _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(in, index)));
+            size[g] += std::popcount(unsigned(in));
+        }
+    }
+    // Each group by its class's loop, no dispatch per entry; a record of the next chunk
+    // prefetched per entry drawn (its grouping pass would otherwise wait on memory with nothing
+    // to overlap, while in bin order the hardware streams the records in during the drawing).
+    const int ahead = std::min(following, kStampChunk);
+    int prefetched = 0;
+    auto draw = [&](auto cols, int g) {
+        constexpr int kCols = decltype(cols)::value;
+        for (int i = 0; i < size[g]; ++i) {
+            if (prefetched < ahead) {
+                _mm_prefetch(reinterpret_cast<const char*>(records + n + prefetched), _MM_HINT_T0);
+                ++prefetched;
+            }
+            const int k = lists[g][i];
+            const SnappedTriangle& s = records[k].snapped;
+            const InverseDepthPlane& invZ = records[k].invZ;
+            const std::uint32_t t = ids != nullptr ? ids[k] : firstId + std::uint32_t(k);
+            int x0, y0, x1, y1;
+            zfast::clipToTile(s, tile, x0, y0, x1, y1);
+            if constexpr (kCols == 0) {
+                covered[k] = drawTriangleSimd(s, invZ, t, tile, counts);
+            } else if constexpr (kCols == kMaxStripsWide * kMaxStampWidth) {
+                covered[k] = drawStrips(s, invZ, t, tile, x0, y0, x1, y1, counts);
+            } else {
+                StampEdges e;
+                covered[k] = stampEdges(s, x0, y0, e)
+                                 ? drawStamps<kCols>(e, invZ, t, tile, x0, y0, x1, y1, counts)
+                                 : drawTriangleSimd(s, invZ, t, tile, counts);
+            }
+        }
+    };
+    for (int q = 0; q < kStepGroups; ++q) {
+        draw(std::integral_constant<int, 4>(), q);
+    }
+    for (int q = 0; q < kStepGroups; ++q) {
+        draw(std::integral_constant<int, 8>(), kStepGroups + q);
+    }
+    for (int q = 0; q < kStepGroups; ++q) {
+        draw(std::integral_constant<int, 16>(), 2 * kStepGroups + q);
+    }
+    for (int q = 0; q < kStepGroups; ++q) {
+        draw(std::integral_constant<int, kMaxStripsWide * kMaxStampWidth>(), 3 * kStepGroups + q);
+    }
+    draw(std::integral_constant<int, 0>(), kGroups - 1);
 }
 
 #pragma GCC diagnostic pop

@@ -26,6 +26,18 @@ struct KernelResult {
     std::vector<std::uint8_t> covered; // per triangle and tile, in call order
 };
 
+// `keys` split into r's ids and depths, independently of splitKeys: the low 32 bits the id,
+// kNone where the key is the empty one, the high 32 bits the depth's.
+inline void splitKeysInto(const std::vector<std::uint64_t>& keys, KernelResult& r) {
+    r.ids.resize(keys.size());
+    r.depths.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        const auto high = std::uint32_t(keys[i] >> 32);
+        r.ids[i] = keys[i] == kEmptyKey ? VisibilityBuffer::kNone : std::uint32_t(keys[i]);
+        std::memcpy(&r.depths[i], &high, sizeof(float));
+    }
+}
+
 // One triangle of a test's sequence: its projection (the 1/z plane) and its snapped record.
 struct KernelTriangle {
     ProjectedTriangle projected;
@@ -33,10 +45,10 @@ struct KernelTriangle {
 };
 
 // The tile of `tileSize` pixels at (tx, ty) of a width × height image, drawn into the whole
-// image's buffers of `r`.
-inline TileTarget imageTile(KernelResult& r, int width, int height, int tx, int ty, int tileSize) {
-    return TileTarget{r.ids.data(),
-                      r.depths.data(),
+// image's key buffer `keys`.
+inline TileTarget imageTile(std::vector<std::uint64_t>& keys, int width, int height, int tx, int ty,
+                            int tileSize) {
+    return TileTarget{keys.data(),
                       std::size_t(width),
                       tx,
                       ty,
@@ -45,30 +57,26 @@ inline TileTarget imageTile(KernelResult& r, int width, int height, int tx, int 
 }
 
 // Every tile of a width × height image drawn with `kernel`, the sequence in order: with
-// `local`, into one tile-sized buffer with the tile's origin, cleared per tile and copied out
-// afterwards (the fused path, hsr/ZBufferFast.cpp); else into the whole image's buffer (the
-// two-phase path). `beforeCall(triangle, tile)` runs before each kernel call.
+// `local`, into one tile-sized key buffer with the tile's origin, cleared per tile and copied
+// out afterwards (hsr/ZBufferFast.cpp); else into the whole image's key buffer. The keys are
+// then split into the result's ids and depths. `beforeCall(triangle, tile)` runs before each
+// kernel call.
 template <typename Kernel, typename BeforeCall>
 KernelResult drawKernelTiles(const std::vector<KernelTriangle>& sequence, int width, int height,
                              int tileSize, bool local, const Kernel& kernel,
                              BeforeCall&& beforeCall) {
     KernelResult r;
-    r.ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
-    r.depths.assign(r.ids.size(), std::numeric_limits<float>::infinity());
-    std::vector<std::uint32_t> tileIds(std::size_t(tileSize) * std::size_t(tileSize));
-    std::vector<float> tileDepths(tileIds.size());
+    std::vector<std::uint64_t> keys(std::size_t(width) * std::size_t(height), kEmptyKey);
+    std::vector<std::uint64_t> tileKeys(std::size_t(tileSize) * std::size_t(tileSize));
     for (int ty = 0; ty < height; ty += tileSize) {
         for (int tx = 0; tx < width; tx += tileSize) {
-            TileTarget tile = imageTile(r, width, height, tx, ty, tileSize);
+            TileTarget tile = imageTile(keys, width, height, tx, ty, tileSize);
             if (local) {
                 tile.stride = std::size_t(tile.x1 - tile.x0);
                 tile.originX = tile.x0;
                 tile.originY = tile.y0;
-                tile.id = tileIds.data();
-                tile.depth = tileDepths.data();
-                std::fill(tileIds.begin(), tileIds.end(), VisibilityBuffer::kNone);
-                std::fill(tileDepths.begin(), tileDepths.end(),
-                          std::numeric_limits<float>::infinity());
+                tile.key = tileKeys.data();
+                std::fill(tileKeys.begin(), tileKeys.end(), kEmptyKey);
             }
             for (std::uint32_t t = 0; t < sequence.size(); ++t) {
                 beforeCall(sequence[t], tile);
@@ -80,14 +88,13 @@ KernelResult drawKernelTiles(const std::vector<KernelTriangle>& sequence, int wi
             }
             for (int j = tile.y0; j < tile.y1; ++j) {
                 for (int i = tile.x0; i < tile.x1; ++i) {
-                    const std::size_t from = tile.rowStart(j) + std::size_t(i - tile.x0);
-                    const std::size_t to = std::size_t(j) * std::size_t(width) + std::size_t(i);
-                    r.ids[to] = tileIds[from];
-                    r.depths[to] = tileDepths[from];
+                    keys[std::size_t(j) * std::size_t(width) + std::size_t(i)] =
+                        tileKeys[tile.rowStart(j) + std::size_t(i - tile.x0)];
                 }
             }
         }
     }
+    splitKeysInto(keys, r);
     return r;
 }
 

@@ -5,8 +5,9 @@
 // running minimum of float(z) over the covering triangles in drawing order, changed only where
 // strictly smaller, so the first drawn of equal depths keeps the pixel; its "pixels written" is
 // the count of those changes. Equal bit for bit (triangle and float Z at every pixel, both
-// counters), on soups where every fourth triangle has an exact twin drawn right after it (ties
-// the first must win); the chosen triangle is also checked against the long-double planes of
+// counters; the fast path's "pixels written" with the stamp kernels from its own drawing order,
+// writtenGrouped), on soups where every fourth triangle has an exact twin drawn right after it
+// (ties the first must win); the chosen triangle is also checked against the long-double planes of
 // all covering triangles (nearest to within float rounding) and its Z against the long-double
 // 1/w. The existing tests hold the fast path to the notes path and the notes path to the Embree
 // oracle within tolerances; this one pins the rule itself, ties included.
@@ -16,10 +17,12 @@
 #include "hsr/Coverage.h"
 #include "hsr/PolygonPipeline.h"
 #include "hsr/ZBufferFast.h"
+#include "hsr/ZBufferFastKernel.h"
 #include "hsr/ZBufferRenderer.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -79,9 +82,81 @@ Buffer bruteForce(const std::vector<ProjectedTriangle>& triangles, int width, in
     return b;
 }
 
+// "pixels written" of the fast path with the AVX-512 stamp kernels, which draws each tile's
+// bin in chunks grouped by stamp class (hsr/ZBufferFast.h): the fragments its order-free
+// depth test accepts in that order. From the description: each tile's bin is the triangles
+// whose candidate box meets it, in increasing index; each chunk of kStampChunk of them is
+// reordered (stably) by the group of the box clipped to the tile: boxes up to 4, 8, 16 and 64
+// pixels wide (4, 2, 1, 1 rows a step), then by steps 1, 2, 3, 4, 5 or more, boxes wider or
+// taller than 64 last; a fragment (w > 0) is kept where (float(1/w), t) is smaller than the
+// held pair.
+std::uint64_t writtenGrouped(const std::vector<ProjectedTriangle>& triangles, int width, int height,
+                             int tileSize) {
+    std::vector<TriangleCoverage> covers(triangles.size());
+    std::vector<bool> binned(triangles.size());
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        binned[t] = setupCoverage(triangles[t], width, height, covers[t]);
+    }
+    std::uint64_t written = 0;
+    for (int ty = 0; ty < height; ty += tileSize) {
+        for (int tx = 0; tx < width; tx += tileSize) {
+            const int tx1 = std::min(width, tx + tileSize), ty1 = std::min(height, ty + tileSize);
+            std::vector<std::uint32_t> bin;
+            for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+                const TriangleCoverage& c = covers[t];
+                if (binned[t] && c.x0 < tx1 && c.x1 > tx && c.y0 < ty1 && c.y1 > ty) {
+                    bin.push_back(t);
+                }
+            }
+            auto group = [&](std::uint32_t t) {
+                const TriangleCoverage& c = covers[t];
+                const int w = std::min(c.x1, tx1) - std::max(c.x0, tx);
+                const int h = std::min(c.y1, ty1) - std::max(c.y0, ty);
+                if (w > 64 || h > 64) {
+                    return 100;
+                }
+                const int cls = w <= 4 ? 0 : w <= 8 ? 1 : w <= 16 ? 2 : 3;
+                const int rows = cls == 0 ? 4 : cls == 1 ? 2 : 1;
+                return 5 * cls + std::min((h + rows - 1) / rows, 5);
+            };
+            for (std::size_t base = 0; base < bin.size(); base += std::size_t(kStampChunk)) {
+                const auto end =
+                    bin.begin() + std::ptrdiff_t(std::min(bin.size(), base + kStampChunk));
+                std::stable_sort(
+                    bin.begin() + std::ptrdiff_t(base), end,
+                    [&](std::uint32_t a, std::uint32_t b) { return group(a) < group(b); });
+            }
+            std::vector<std::pair<float, std::uint32_t>> held(
+                std::size_t(tx1 - tx) * std::size_t(ty1 - ty), {kInf, 0u});
+            for (std::uint32_t t : bin) {
+                const TriangleCoverage& c = covers[t];
+                for (int j = std::max(c.y0, ty); j < std::min(c.y1, ty1); ++j) {
+                    for (int i = std::max(c.x0, tx); i < std::min(c.x1, tx1); ++i) {
+                        const double w = triangles[t].invZ.at(i + 0.5, j + 0.5);
+                        if (!c.covers(i, j) || !(w > 0)) {
+                            continue;
+                        }
+                        auto& h =
+                            held[std::size_t(j - ty) * std::size_t(tx1 - tx) + std::size_t(i - tx)];
+                        const std::pair<float, std::uint32_t> fragment{float(1.0 / w), t};
+                        if (fragment < h) {
+                            h = fragment;
+                            ++written;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return written;
+}
+
+// `groupedTile` > 0: the fast path with the stamp kernels at that bin tile size, whose
+// "pixels written" is writtenGrouped's; otherwise the drawing order's.
 template <typename R>
 void expectEqualsBruteForce(R& renderer, const Scene& scene, const std::string& what,
-                            std::uint64_t& overlapped, std::uint64_t& twinTies) {
+                            std::uint64_t& overlapped, std::uint64_t& twinTies,
+                            int groupedTile = 0) {
     RenderSettings settings;
     settings.threads = 2;
     renderer.setScene(scene, settings);
@@ -110,7 +185,10 @@ void expectEqualsBruteForce(R& renderer, const Scene& scene, const std::string& 
     EXPECT_EQ(idDiffs, 0u) << what;
     EXPECT_EQ(depthDiffs, 0u) << what;
     EXPECT_EQ(stats.count("pixels tested"), expected.tested) << what;
-    EXPECT_EQ(stats.count("pixels written"), expected.written) << what;
+    const std::uint64_t written =
+        groupedTile > 0 ? writtenGrouped(triangles, scene.width, scene.height, groupedTile)
+                        : expected.written;
+    EXPECT_EQ(stats.count("pixels written"), written) << what;
     ASSERT_GT(shown, expected.ids.size() / 10) << what;
 
     // The chosen triangle against the exact planes of all covering ones (long double).
@@ -158,7 +236,7 @@ void expectEqualsBruteForce(R& renderer, const Scene& scene, const std::string& 
 }
 
 TEST(HsrZBufferDepth, BothPathsEqualABruteForceZBufferOfTheRule) {
-    int runs = 0;
+    int runs = 0, regrouped = 0;
     std::uint64_t overlapped = 0, twinTies = 0;
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
         for (const auto& [count, spread] : {std::pair{600, 0.25}, std::pair{6000, 0.04}}) {
@@ -172,13 +250,17 @@ TEST(HsrZBufferDepth, BothPathsEqualABruteForceZBufferOfTheRule) {
                 options.simd = simd;
                 options.binTileSize = simd ? 64 : 16;
                 ZBufferFastRenderer fast(options);
+                // With the stamp kernels the tiles draw in their grouped order.
+                const bool grouped = simd && zfastStampAvailable();
                 expectEqualsBruteForce(fast, scene, what + (simd ? " (fast)" : " (fast, scalar)"),
-                                       overlapped, twinTies);
+                                       overlapped, twinTies, grouped ? options.binTileSize : 0);
+                regrouped += grouped ? 1 : 0;
             }
             runs += 3;
         }
     }
     EXPECT_EQ(runs, 18);
+    EXPECT_EQ(regrouped, zfastStampAvailable() ? 6 : 0);
     EXPECT_GT(overlapped, 40000u); // the depth test decided many pixels
     EXPECT_GT(twinTies, 10000u);   // and many exact ties
 }

@@ -1,6 +1,7 @@
 // The fast path of `zbuffer` (hsr/ZBufferFast.h) against the notes path (hsr/ZBufferRenderer.h):
 // the same visibility buffer bit for bit (triangle, hence objectId, and float Z at every pixel)
-// and the same counters, on the shipped scenes and on random triangle soups built to break a
+// and the same counters ("pixels written" only where both draw a tile's triangles in the same
+// order; see Written below), on the shipped scenes and on random triangle soups built to break a
 // binned SIMD rasteriser (triangles across tile borders, sub-pixel slivers, huge triangles
 // through the near plane), for every thread count and tile size. The notes path is itself
 // tested against the Embree ray-cast oracle; here the fast path is also held to that oracle on
@@ -20,6 +21,7 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -62,8 +64,21 @@ Frame renderFast(const Scene& scene, int threads = 2, int renderTile = 16, int b
     return renderWith(fast, scene, threads, renderTile);
 }
 
+// How "pixels written" must compare: equal (the same drawing order: the notes path and the
+// scalar kernel draw each tile's triangles in order), or, where the fast path draws its tiles
+// grouped by stamp class (hsr/ZBufferFast.h: its own count in its own order, which
+// tests/test_hsr_zbuffer_depth.cpp derives exactly from that order), between the pixels
+// shown and "pixels tested".
+enum class Written { Same, Bounded };
+
+// The drawing order of the fast path with these options.
+Written fastWritten(bool simd) {
+    return simd && zfastStampAvailable() ? Written::Bounded : Written::Same;
+}
+
 // Bit-for-bit equality of the two visibility buffers and of the objectId and Z channels.
-void expectSameFrame(const Frame& expected, const Frame& actual, const std::string& what) {
+void expectSameFrame(const Frame& expected, const Frame& actual, const std::string& what,
+                     Written written = Written::Same) {
     ASSERT_EQ(expected.visible.width(), actual.visible.width()) << what;
     ASSERT_EQ(expected.visible.height(), actual.visible.height()) << what;
     const std::size_t n = expected.visible.trianglePlane().size();
@@ -81,10 +96,21 @@ void expectSameFrame(const Frame& expected, const Frame& actual, const std::stri
                           n * sizeof(float)),
               0)
         << what;
-    for (const char* counter : {"polygons drawn", "pixels tested", "pixels written"}) {
+    for (const char* counter : {"polygons drawn", "pixels tested"}) {
         EXPECT_EQ(expected.stats.count(counter), actual.stats.count(counter))
             << what << ": " << counter;
     }
+    if (written == Written::Same) {
+        EXPECT_EQ(expected.stats.count("pixels written"), actual.stats.count("pixels written"))
+            << what << ": pixels written";
+        return;
+    }
+    const auto shown = std::uint64_t(
+        std::count_if(actual.visible.trianglePlane().begin(), actual.visible.trianglePlane().end(),
+                      [](std::uint32_t t) { return t != VisibilityBuffer::kNone; }));
+    EXPECT_GE(actual.stats.count("pixels written"), shown) << what << ": pixels written";
+    EXPECT_LE(actual.stats.count("pixels written"), actual.stats.count("pixels tested"))
+        << what << ": pixels written";
 }
 
 // How much the notes frame shows, so a blank or one-triangle scene cannot pass.
@@ -126,7 +152,7 @@ void expectFastEqualsNotes(const Scene& scene, std::size_t minTriangles, const s
     const Frame notes = renderNotes(scene);
     ASSERT_GE(distinctTriangles(notes), minTriangles) << what;
     ASSERT_GT(notes.stats.count("pixels written"), 0u) << what;
-    expectSameFrame(notes, renderFast(scene), what + " (SIMD kernel)");
+    expectSameFrame(notes, renderFast(scene), what + " (SIMD kernel)", fastWritten(true));
     expectSameFrame(notes, renderFast(scene, 1, 16, 64, false), what + " (scalar kernel)");
 }
 
@@ -184,12 +210,17 @@ TEST(HsrZBufferFast, SameImageForAnyThreadCountAndTileSize) {
     int runs = 0;
     for (int threads : {1, 2, 3}) {
         for (int binTile : {8, 16, 24, 64, 128, 256}) {
+            // The drawing order within a tile depends on the bin tile only.
+            const std::uint64_t written =
+                renderFast(scene, 1, 16, binTile).stats.count("pixels written");
             for (int renderTile : {7, 16, 64}) {
                 const std::string what = "threads " + std::to_string(threads) + ", bin tile " +
                                          std::to_string(binTile) + ", tile " +
                                          std::to_string(renderTile);
                 const Frame f = renderFast(scene, threads, renderTile, binTile);
-                expectSameFrame(reference, f, what);
+                expectSameFrame(reference, f, what,
+                                binTile == 64 ? Written::Same : fastWritten(true));
+                EXPECT_EQ(f.stats.count("pixels written"), written) << what;
                 EXPECT_TRUE(reference.image.rgbaPlane() == f.image.rgbaPlane()) << what;
                 ++runs;
             }
@@ -256,8 +287,7 @@ TEST(HsrZBufferFast, KernelsFollowTheTopLeftRuleAtEveryPixel) {
     const int width = 77, height = 53, binTile = 16;
     std::mt19937 rng(5);
     std::uniform_int_distribution<int> coord(-20, 2 * 80 + 20); // half pixels, beyond the image
-    std::vector<std::uint32_t> ids(std::size_t(width * height));
-    std::vector<float> depths(ids.size());
+    std::vector<std::uint64_t> keys(std::size_t(width * height));
     int triangles = 0, onEdge = 0;
     for (int trial = 0; trial < 400; ++trial) {
         ProjectedTriangle p{};
@@ -279,13 +309,11 @@ TEST(HsrZBufferFast, KernelsFollowTheTopLeftRuleAtEveryPixel) {
             continue;
         }
         for (int simd = 0; simd < (zfastSimdAvailable() ? 2 : 1); ++simd) {
-            std::fill(ids.begin(), ids.end(), VisibilityBuffer::kNone);
-            std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
+            std::fill(keys.begin(), keys.end(), kEmptyKey);
             KernelCounts counts;
             for (int ty = 0; ty < height; ty += binTile) {
                 for (int tx = 0; tx < width; tx += binTile) {
-                    const TileTarget tile{ids.data(),
-                                          depths.data(),
+                    const TileTarget tile{keys.data(),
                                           std::size_t(width),
                                           tx,
                                           ty,
@@ -306,8 +334,8 @@ TEST(HsrZBufferFast, KernelsFollowTheTopLeftRuleAtEveryPixel) {
                     const bool expected = i >= cover.x0 && i < cover.x1 && j >= cover.y0 &&
                                           j < cover.y1 && cover.covers(i, j);
                     covered += expected ? 1 : 0;
-                    const std::uint32_t got = ids[std::size_t(j * width + i)];
-                    ASSERT_EQ(expected, got == 1u)
+                    const std::uint64_t got = keys[std::size_t(j * width + i)];
+                    ASSERT_EQ(expected, got != kEmptyKey && std::uint32_t(got) == 1u)
                         << "trial " << trial << " pixel " << i << "," << j << " simd " << simd;
                     for (int k = 0; k < 3 && expected && simd == 0; ++k) {
                         onEdge += cover.edge[k].at(TriangleCoverage::centre(i),

@@ -105,17 +105,17 @@ using Result = test::KernelResult;
 Result drawAll(const std::vector<Drawn>& sequence, int width, int height, int tileSize,
                const Kernel& kernel) {
     Result r;
-    r.ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
-    r.depths.assign(r.ids.size(), std::numeric_limits<float>::infinity());
+    std::vector<std::uint64_t> keys(std::size_t(width) * std::size_t(height), kEmptyKey);
     for (std::uint32_t t = 0; t < sequence.size(); ++t) {
         for (int ty = 0; ty < height; ty += tileSize) {
             for (int tx = 0; tx < width; tx += tileSize) {
-                const TileTarget tile = test::imageTile(r, width, height, tx, ty, tileSize);
+                const TileTarget tile = test::imageTile(keys, width, height, tx, ty, tileSize);
                 r.covered.push_back(
                     kernel(sequence[t].snapped, sequence[t].projected.invZ, t, tile, r.counts));
             }
         }
     }
+    test::splitKeysInto(keys, r);
     return r;
 }
 
@@ -295,8 +295,7 @@ TEST(HsrZBufferKernels, SimdKernelsFollowTheCoverageRuleOnSmallTriangles) {
     const int width = 45, height = 37;
     std::mt19937 rng(23);
     std::uniform_real_distribution<double> cx(-1, width + 1), cy(-1, height + 1), size(0.5, 20);
-    std::vector<std::uint32_t> ids(std::size_t(width * height));
-    std::vector<float> depths(ids.size());
+    std::vector<std::uint64_t> keys(std::size_t(width * height));
     int triangles = 0;
     std::uint64_t onEdge = 0, covered = 0;
     for (int trial = 0; trial < 3000; ++trial) {
@@ -316,13 +315,11 @@ TEST(HsrZBufferKernels, SimdKernelsFollowTheCoverageRuleOnSmallTriangles) {
         }
         for (const auto& [name, kernel] : kernels) {
             for (int tileSize : {8, 64}) {
-                std::fill(ids.begin(), ids.end(), VisibilityBuffer::kNone);
-                std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
+                std::fill(keys.begin(), keys.end(), kEmptyKey);
                 KernelCounts counts;
                 for (int ty = 0; ty < height; ty += tileSize) {
                     for (int tx = 0; tx < width; tx += tileSize) {
-                        const TileTarget tile{ids.data(),
-                                              depths.data(),
+                        const TileTarget tile{keys.data(),
                                               std::size_t(width),
                                               tx,
                                               ty,
@@ -337,7 +334,8 @@ TEST(HsrZBufferKernels, SimdKernelsFollowTheCoverageRuleOnSmallTriangles) {
                         const bool expected = i >= cover.x0 && i < cover.x1 && j >= cover.y0 &&
                                               j < cover.y1 && cover.covers(i, j);
                         expectedCount += expected ? 1 : 0;
-                        ASSERT_EQ(expected, ids[std::size_t(j * width + i)] == 1u)
+                        const std::uint64_t got = keys[std::size_t(j * width + i)];
+                        ASSERT_EQ(expected, got != kEmptyKey && std::uint32_t(got) == 1u)
                             << name << ", trial " << trial << " pixel " << i << "," << j << " tile "
                             << tileSize;
                         for (int k = 0; k < 3 && expected && tileSize == 8; ++k) {

@@ -167,6 +167,7 @@ using Kernel = bool (*)(const SnappedTriangle&, const InverseDepthPlane&, std::u
                         const TileTarget&, KernelCounts&);
 
 using Result = test::KernelResult;
+using test::splitKeysInto;
 
 // Every tile of the image drawn with `kernel`: with `local`, into one tile-sized buffer with
 // the tile's origin, cleared per tile and copied out afterwards (the fused path); else into
@@ -346,6 +347,7 @@ TEST(HsrZBufferStamp, StampKernelTakesBoxesNearAndFarFromTheTriangle) {
     int cases = 0, stamped = 0, far = 0;
     std::uint64_t tested = 0;
     Result reference, stamp;
+    std::vector<std::uint64_t> keys; // kept between runs
     for (int run = 0; run < 100; ++run) {
         std::vector<Drawn> sequence;
         for (int i = 0; i < 40; ++i) {
@@ -382,20 +384,19 @@ TEST(HsrZBufferStamp, StampKernelTakesBoxesNearAndFarFromTheTriangle) {
         }
         // The whole image as one tile, the buffers kept between runs (drawTiles' would cost a
         // fresh 1100 × 1100 allocation per call).
-        const TileTarget image{nullptr, nullptr, std::size_t(width), 0, 0, width, height};
+        const TileTarget image{nullptr, std::size_t(width), 0, 0, width, height};
         for (auto [kernel, result] : {std::pair{Kernel(drawTriangleScalar), &reference},
                                       std::pair{Kernel(drawTriangleStamp), &stamp}}) {
-            result->ids.assign(std::size_t(width) * std::size_t(height), VisibilityBuffer::kNone);
-            result->depths.assign(result->ids.size(), std::numeric_limits<float>::infinity());
+            keys.assign(std::size_t(width) * std::size_t(height), kEmptyKey);
             result->counts = {};
             result->covered.clear();
             TileTarget target = image;
-            target.id = result->ids.data();
-            target.depth = result->depths.data();
+            target.key = keys.data();
             for (std::uint32_t t = 0; t < sequence.size(); ++t) {
                 result->covered.push_back(kernel(sequence[t].snapped, sequence[t].projected.invZ, t,
                                                  target, result->counts));
             }
+            splitKeysInto(keys, *result);
         }
         expectSame(reference, stamp, "run " + std::to_string(run));
         tested += reference.counts.tested;

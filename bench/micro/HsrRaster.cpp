@@ -30,6 +30,8 @@ namespace sightline {
 namespace {
 
 constexpr int kWidth = 1280, kHeight = 720;
+// The fast path's bin tile (ZBufferFastOptions::binTileSize) for the HsrTile_* benchmarks.
+constexpr int kTileSize = 128;
 
 // 4096 random screen triangles of about `size` pixels across, each with a depth plane that
 // gives every one a different depth; the same set for every benchmark of a size.
@@ -80,16 +82,15 @@ bool draw(Which which, const SnappedTriangle& s, const InverseDepthPlane& invZ, 
 
 void drawSet(benchmark::State& state, double size, Which which) {
     const TriangleSet set = makeTriangles(size);
-    std::vector<std::uint32_t> ids(std::size_t(kWidth) * kHeight);
-    std::vector<float> depths(ids.size());
-    const TileTarget whole{ids.data(), depths.data(), std::size_t(kWidth), 0, 0, kWidth, kHeight};
+    std::vector<std::uint64_t> keys(std::size_t(kWidth) * kHeight);
+    const TileTarget whole{keys.data(), std::size_t(kWidth), 0, 0, kWidth, kHeight};
     KernelCounts counts;
     for (auto _ : state) {
-        std::fill(depths.begin(), depths.end(), std::numeric_limits<float>::infinity());
+        std::fill(keys.begin(), keys.end(), kEmptyKey);
         for (std::uint32_t t = 0; t < set.snapped.size(); ++t) {
             draw(which, set.snapped[t], set.projected[t].invZ, t, whole, counts);
         }
-        benchmark::DoNotOptimize(ids.data());
+        benchmark::DoNotOptimize(keys.data());
     }
     state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(set.snapped.size()));
     state.counters["pixels/s"] =
@@ -154,12 +155,12 @@ FrameBins binFrame(const Scene& scene) {
     TileBins bins;
     tbb::task_arena arena(2);
     const Camera camera(scene.camera, kWidth, kHeight);
-    bins.configure(kWidth, kHeight, 64, 4);
+    bins.configure(kWidth, kHeight, kTileSize, 4);
     FrameStats stats;
     pipeline.run(camera, stats, &bins);
     bins.bin(arena);
     for (int tile = 0; tile < bins.tileCount(); ++tile) {
-        TileTarget t{nullptr, nullptr, 0, 0, 0, 0, 0};
+        TileTarget t{nullptr, 0, 0, 0, 0, 0};
         t.x0 = (tile % bins.tilesX()) * bins.tileSize();
         t.y0 = (tile / bins.tilesX()) * bins.tileSize();
         t.x1 = std::min(kWidth, t.x0 + bins.tileSize());
@@ -200,7 +201,8 @@ const FrameBins& soupBins() {
 // kernel), 5 the AVX-512 stamp kernel, 6 this build's row kernel on the entries whose clipped
 // box is wider than 16 or taller than 64 pixels (the others skipped: what the stamp kernel
 // handed to it before session 13's strips), 7 the stamp kernel with those boxes by the row
-// kernel (as before the strips; against 5 in one binary).
+// kernel (as before the strips; against 5 in one binary), 8 the fast path's drawing with
+// AVX-512 (drawStampChunk: chunks of the bin grouped by stamp class; its "written" differs).
 bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane& invZ,
                    std::uint32_t t, const TileTarget& tile, KernelCounts& counts) {
     switch (kernel) {
@@ -238,8 +240,9 @@ bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane
 }
 
 // Every tile of the frame drawn as the fused tiles draw it (hsr/ZBufferFast.cpp,
-// rasteriseAndShade: the tile's own buffer cleared, then its bin with the bin positions as
-// ids), into one 64 × 64 buffer that stays in cache. Items are bin entries.
+// rasteriseAndShade: the tile's own key buffer cleared, then its bin with the bin positions as
+// ids, then the keys split into ids and depths), into one 64 × 64 buffer that stays in cache.
+// Items are bin entries.
 void drawTiles(benchmark::State& state, const FrameBins& frame) {
     if (!frame.error.empty()) {
         state.SkipWithError(frame.error.c_str());
@@ -262,23 +265,39 @@ void drawTiles(benchmark::State& state, const FrameBins& frame) {
         state.SkipWithError("no SIMD kernel in this build");
         return;
     }
-    std::vector<std::uint32_t> ids(64 * 64);
-    std::vector<float> depths(ids.size());
+    std::vector<std::uint64_t> keys(std::size_t(kTileSize) * kTileSize);
+    std::vector<std::uint32_t> ids(keys.size());
+    std::vector<float> depths(keys.size());
     KernelCounts counts;
     std::uint64_t covered = 0;
     for (auto _ : state) {
         for (std::size_t tile = 0; tile < frame.tiles.size(); ++tile) {
             TileTarget target = frame.tiles[tile];
-            target.id = ids.data();
-            target.depth = depths.data();
+            target.key = keys.data();
             const std::size_t pixels = target.stride * std::size_t(target.y1 - target.y0);
-            std::fill(ids.begin(), ids.begin() + std::ptrdiff_t(pixels), ~std::uint32_t(0));
-            std::fill(depths.begin(), depths.begin() + std::ptrdiff_t(pixels),
-                      std::numeric_limits<float>::infinity());
+            std::fill(keys.begin(), keys.begin() + std::ptrdiff_t(pixels), kEmptyKey);
             const std::vector<BinRecord>& bin = frame.bins[tile];
-            for (std::uint32_t k = 0; k < bin.size(); ++k) {
-                covered += drawTileEntry(kernel, bin[k].snapped, bin[k].invZ, k, target, counts);
+#if defined(SIGHTLINE_ZFAST_STAMP)
+            if (kernel == 8) {
+                std::uint8_t hit[kStampChunk];
+                for (std::size_t base = 0; base < bin.size(); base += kStampChunk) {
+                    const int n = int(std::min<std::size_t>(kStampChunk, bin.size() - base));
+                    drawStampChunk(bin.data() + base, n, int(bin.size() - base) - n,
+                                   std::uint32_t(base), nullptr, target, counts, hit);
+                    for (int k = 0; k < n; ++k) {
+                        covered += hit[k];
+                    }
+                }
+            } else
+#endif
+            {
+                for (std::uint32_t k = 0; k < bin.size(); ++k) {
+                    covered +=
+                        drawTileEntry(kernel, bin[k].snapped, bin[k].invZ, k, target, counts);
+                }
             }
+            // The split the fused tiles make for their shading.
+            splitKeys(keys.data(), pixels, ids.data(), depths.data());
             benchmark::DoNotOptimize(ids.data());
         }
     }
@@ -295,8 +314,8 @@ void HsrTile_Bunny(benchmark::State& state) {
 void HsrTile_Soup(benchmark::State& state) {
     drawTiles(state, soupBins());
 }
-BENCHMARK(HsrTile_Bunny)->DenseRange(0, 7)->ArgName("kernel");
-BENCHMARK(HsrTile_Soup)->DenseRange(0, 7)->ArgName("kernel")->Unit(benchmark::kMillisecond);
+BENCHMARK(HsrTile_Bunny)->DenseRange(0, 8)->ArgName("kernel");
+BENCHMARK(HsrTile_Soup)->DenseRange(0, 8)->ArgName("kernel")->Unit(benchmark::kMillisecond);
 
 Scene soup(std::int64_t n) {
     return generateSweepScene(SweepGenerator::Triangles, n, kWidth, kHeight);
