@@ -34,19 +34,21 @@ namespace {
 
 // #32 steps 3a–3b for the centres x (lanes `m`) of one group of eight in a row: 1/z = a·x +
 // b·y + c (`by` = b·y) as the notes path evaluates it, z = 1/(1/z) rounded to float, its key
-// (z bits, id: `ids` holds the id in each 64-bit lane) kept where smaller than the held
+// (z bits, id: one two-source permute of `ids`, the id in every 32-bit lane, and z's bits,
+// `interleave` choosing them) kept where smaller than the held
 // key at `k` (the order-free test of ZBufferFastKernel.h, which also rejects w ≤ 0); the
 // lanes' tested and written tallies. (Masked-off lanes are not accessed.)
 [[gnu::always_inline]] inline void depthStep(__m512d planeA, __m512d x, __m512d by, __m512d planeC,
                                              __mmask8 m, std::uint64_t* k, __m512i ids,
-                                             __m512i& tested, __m512i& written) {
+                                             __m512i interleave, __m512i& tested,
+                                             __m512i& written) {
     const __m512i minusOne = _mm512_set1_epi64(-1);
     tested = _mm512_mask_sub_epi64(tested, m, tested, minusOne);
     const __m512d w = _mm512_add_pd(_mm512_fmadd_pd(planeA, x, by), planeC);
     const __m512i held = _mm512_maskz_loadu_epi64(m, k);
     const __m256 z = _mm512_cvtpd_ps(_mm512_div_pd(_mm512_set1_pd(1.0), w));
     const __m512i key =
-        _mm512_or_si512(ids, _mm512_slli_epi64(_mm512_cvtepu32_epi64(_mm256_castps_si256(z)), 32));
+        _mm512_permutex2var_epi32(ids, interleave, _mm512_castsi256_si512(_mm256_castps_si256(z)));
     const __mmask8 smaller = _mm512_mask_cmplt_epu64_mask(m, key, held);
     _mm512_mask_storeu_epi64(k, smaller, key);
     written = _mm512_mask_sub_epi64(written, smaller, written, minusOne);
@@ -89,7 +91,9 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
     const __m512d step0 = _mm512_mul_pd(a0, groupGrid), step1 = _mm512_mul_pd(a1, groupGrid),
                   step2 = _mm512_mul_pd(a2, groupGrid); // exact: below 2^35
     const __m512d planeA = _mm512_set1_pd(invZ.a), planeC = _mm512_set1_pd(invZ.c);
-    const __m512i ids = _mm512_set1_epi64(std::int64_t(t));
+    const __m512i ids = _mm512_set1_epi32(int(t));
+    const __m512i interleave =
+        _mm512_set_epi32(23, 0, 22, 0, 21, 0, 20, 0, 19, 0, 18, 0, 17, 0, 16, 0);
     __m512i tested = _mm512_setzero_si512(), written = _mm512_setzero_si512();
     std::uint64_t* const key = tile.key;
     const std::size_t stride = tile.stride;
@@ -115,7 +119,7 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
             std::uint64_t* const k = key + rowAt + std::size_t(x0 - originX);
             for (int i = 0; i < x1 - x0; i += 8) {
                 const __mmask8 m = _mm512_cmp_pd_mask(x, limit, _CMP_LT_OQ);
-                depthStep(planeA, x, by, planeC, m, k + i, ids, tested, written);
+                depthStep(planeA, x, by, planeC, m, k + i, ids, interleave, tested, written);
                 x = _mm512_add_pd(x, eight);
             }
         }
@@ -167,7 +171,7 @@ bool drawTriangleSimd(const SnappedTriangle& s, const InverseDepthPlane& invZ, s
                 continue;
             }
             // (The masked lanes past the span are not accessed: no fault, and inside the array.)
-            depthStep(planeA, xHere, by, planeC, m, k + i, ids, tested, written);
+            depthStep(planeA, xHere, by, planeC, m, k + i, ids, interleave, tested, written);
         }
     }
     const auto testedCount = std::uint64_t(_mm512_reduce_add_epi64(tested));
