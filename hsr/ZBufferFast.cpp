@@ -135,25 +135,25 @@ void ZBufferFastRenderer::rasterise(int width, int height, FrameStats& stats) {
     float* depths = m_visible.depthPlane().data();
     const std::size_t tilePixels = std::size_t(m_bins.tileSize()) * std::size_t(m_bins.tileSize());
     for (TileScratch& scratch : m_scratch) {
+        // Empty between tiles: each tile's split clears what it drew into.
         if (scratch.keys.size() < tilePixels) {
-            scratch.keys.resize(tilePixels);
+            scratch.keys.resize(tilePixels, kEmptyKey);
         }
     }
     m_arena->execute([&] {
         tbb::parallel_for(0, tiles, [&](int tile) {
-            // The tile draws into a key buffer of its own (the thread's), then its rows are
-            // split into the frame's ids (the triangles) and depths.
+            // The tile draws into a key buffer of its own (the thread's; #32 steps 1–2, nothing
+            // visible and every depth the farthest, left there by the last tile's split), then
+            // its rows are split into the frame's ids (the triangles) and depths.
             TileTarget target = localTarget(tile, width, height);
             target.key =
                 m_scratch[std::size_t(tbb::this_task_arena::current_thread_index())].keys.data();
-            // #32 steps 1–2 for this tile: nothing visible, every depth the farthest.
-            std::fill(target.key, target.key + target.stride * std::size_t(target.y1 - target.y0),
-                      kEmptyKey);
             drawBin(tile, target, simd, true);
             for (int j = target.y0; j < target.y1; ++j) {
                 const std::size_t row =
                     std::size_t(j) * std::size_t(width) + std::size_t(target.x0);
-                splitKeys(target.key + target.rowStart(j), target.stride, ids + row, depths + row);
+                splitAndClearKeys(target.key + target.rowStart(j), target.stride, ids + row,
+                                  depths + row);
             }
         });
     });
@@ -179,7 +179,7 @@ void ZBufferFastRenderer::rasteriseAndShade(int width, int height, Framebuffer& 
     const std::size_t tilePixels = std::size_t(m_bins.tileSize()) * std::size_t(m_bins.tileSize());
     for (TileScratch& scratch : m_scratch) {
         if (scratch.ids.size() < tilePixels) {
-            scratch.keys.resize(tilePixels);
+            scratch.keys.resize(tilePixels, kEmptyKey); // empty between tiles, as above
             scratch.ids.resize(tilePixels);
             scratch.depths.resize(tilePixels);
         }
@@ -195,11 +195,11 @@ void ZBufferFastRenderer::rasteriseAndShade(int width, int height, Framebuffer& 
             TileTarget local = localTarget(tile, width, height);
             local.key = scratch.keys.data();
             const std::size_t pixels = local.stride * std::size_t(local.y1 - local.y0);
-            // #32 steps 1–2 for this tile, then step 3 with the bin positions as ids; the keys
-            // split into the ids and depths the shading reads.
-            std::fill(local.key, local.key + pixels, kEmptyKey);
+            // #32 steps 1–2 for this tile (the keys left empty by the last tile's split), then
+            // step 3 with the bin positions as ids; the keys split into the ids and depths the
+            // shading reads, and cleared.
             drawBin(tile, local, simd, false);
-            splitKeys(local.key, pixels, scratch.ids.data(), scratch.depths.data());
+            splitAndClearKeys(local.key, pixels, scratch.ids.data(), scratch.depths.data());
             const Clock::time_point drawn = Clock::now();
             const GouraudTile shaded{local.x0,         local.y0,           local.x1,
                                      local.y1,         scratch.ids.data(), scratch.depths.data(),

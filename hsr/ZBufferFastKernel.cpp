@@ -42,7 +42,7 @@ namespace zfast {
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 
-void splitKeys(const std::uint64_t* keys, std::size_t n, std::uint32_t* ids, float* depths) {
+void splitAndClearKeys(std::uint64_t* keys, std::size_t n, std::uint32_t* ids, float* depths) {
     std::size_t i = 0;
 #if defined(__AVX512F__)
     // Sixteen at a time: the low halves are the ids, the high halves the depths, and the id
@@ -59,11 +59,14 @@ void splitKeys(const std::uint64_t* keys, std::size_t n, std::uint32_t* ids, flo
                                   _mm512_cmpeq_epi32_mask(depth, infinity), _mm512_set1_epi32(-1));
         _mm512_storeu_si512(ids + i, id);
         _mm512_storeu_si512(depths + i, depth);
+        _mm512_storeu_si512(keys + i, _mm512_set1_epi64(std::int64_t(kEmptyKey)));
+        _mm512_storeu_si512(keys + i + 8, _mm512_set1_epi64(std::int64_t(kEmptyKey)));
     }
 #endif
     for (; i < n; ++i) {
         ids[i] = keys[i] == kEmptyKey ? VisibilityBuffer::kNone : std::uint32_t(keys[i]);
         depths[i] = std::bit_cast<float>(std::uint32_t(keys[i] >> 32));
+        keys[i] = kEmptyKey;
     }
 }
 

@@ -69,8 +69,9 @@ inline std::uint64_t depthKey(float z, std::uint32_t id) {
 inline constexpr std::uint64_t kEmptyKey = std::uint64_t(0x7F800000u) << 32;
 
 // Keys split into the visibility buffer's ids (VisibilityBuffer::kNone where empty) and
-// depths, n of them (AVX-512: eight at a time).
-void splitKeys(const std::uint64_t* keys, std::size_t n, std::uint32_t* ids, float* depths);
+// depths, n of them (AVX-512: 16 at a time), and reset to kEmptyKey on the way: the next tile
+// finds its buffer cleared without a pass of its own.
+void splitAndClearKeys(std::uint64_t* keys, std::size_t n, std::uint32_t* ids, float* depths);
 
 // The part of a key buffer one tile owns: pixels [x0, x1) × [y0, y1). `key` addresses pixel
 // (originX, originY), rows `stride` apart: pixel (i, j) is element (j − originY)·stride +

@@ -26,7 +26,7 @@ struct KernelResult {
     std::vector<std::uint8_t> covered; // per triangle and tile, in call order
 };
 
-// `keys` split into r's ids and depths, independently of splitKeys: the low 32 bits the id,
+// `keys` split into r's ids and depths, independently of splitAndClearKeys: the low 32 bits the id,
 // kNone where the key is the empty one, the high 32 bits the depth's.
 inline void splitKeysInto(const std::vector<std::uint64_t>& keys, KernelResult& r) {
     r.ids.resize(keys.size());

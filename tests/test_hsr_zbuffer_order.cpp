@@ -5,8 +5,8 @@
 // both orders, with the expected pixels and "written" counts from hsr/Coverage.h's coverage;
 // a fragment at +inf or equal to the held key is never written; drawStampChunk's grouped order
 // (a small box drawn before a large coplanar one that precedes it in the bin) keeps the
-// large one, and equals the per-entry stamp kernel in bin order on random ties; splitKeys
-// against the keys' definition.
+// large one, and equals the per-entry stamp kernel in bin order on random ties;
+// splitAndClearKeys against the keys' definition.
 #include "hsr/Coverage.h"
 #include "hsr/TileBins.h"
 #include "hsr/VisibilityBuffer.h"
@@ -167,7 +167,7 @@ TEST(HsrZBufferOrder, KernelsNeverWriteAnEqualKeyOrAnInfiniteDepth) {
     }
 }
 
-TEST(HsrZBufferOrder, SplitKeysFollowsTheKeysDefinition) {
+TEST(HsrZBufferOrder, SplitAndClearKeysFollowsTheKeysDefinition) {
     std::mt19937 rng(3);
     std::uniform_int_distribution<std::uint32_t> bits(0, 0x7F7FFFFFu), id(0, 100000);
     for (std::size_t n : {std::size_t(0), std::size_t(7), std::size_t(37), std::size_t(128)}) {
@@ -177,7 +177,10 @@ TEST(HsrZBufferOrder, SplitKeysFollowsTheKeysDefinition) {
         }
         std::vector<std::uint32_t> ids(n, 1);
         std::vector<float> depths(n, 1.0f);
-        splitKeys(keys.data(), n, ids.data(), depths.data());
+        const std::vector<std::uint64_t> original = keys;
+        splitAndClearKeys(keys.data(), n, ids.data(), depths.data());
+        EXPECT_EQ(std::count(keys.begin(), keys.end(), kEmptyKey), std::ptrdiff_t(n)) << n;
+        keys = original;
         for (std::size_t i = 0; i < n; ++i) {
             std::uint32_t depthBits;
             std::memcpy(&depthBits, &depths[i], sizeof(float));

@@ -240,9 +240,9 @@ bool drawTileEntry(int kernel, const SnappedTriangle& s, const InverseDepthPlane
 }
 
 // Every tile of the frame drawn as the fused tiles draw it (hsr/ZBufferFast.cpp,
-// rasteriseAndShade: the tile's own key buffer cleared, then its bin with the bin positions as
-// ids, then the keys split into ids and depths), into one 64 × 64 buffer that stays in cache.
-// Items are bin entries.
+// rasteriseAndShade: the tile's own key buffer, cleared, its bin drawn with the bin positions
+// as ids, then the keys split into ids and depths and cleared), into one 64 × 64 buffer that stays
+// in cache. Items are bin entries.
 void drawTiles(benchmark::State& state, const FrameBins& frame) {
     if (!frame.error.empty()) {
         state.SkipWithError(frame.error.c_str());
@@ -265,7 +265,7 @@ void drawTiles(benchmark::State& state, const FrameBins& frame) {
         state.SkipWithError("no SIMD kernel in this build");
         return;
     }
-    std::vector<std::uint64_t> keys(std::size_t(kTileSize) * kTileSize);
+    std::vector<std::uint64_t> keys(std::size_t(kTileSize) * kTileSize, kEmptyKey);
     std::vector<std::uint32_t> ids(keys.size());
     std::vector<float> depths(keys.size());
     KernelCounts counts;
@@ -275,7 +275,6 @@ void drawTiles(benchmark::State& state, const FrameBins& frame) {
             TileTarget target = frame.tiles[tile];
             target.key = keys.data();
             const std::size_t pixels = target.stride * std::size_t(target.y1 - target.y0);
-            std::fill(keys.begin(), keys.begin() + std::ptrdiff_t(pixels), kEmptyKey);
             const std::vector<BinRecord>& bin = frame.bins[tile];
 #if defined(SIGHTLINE_ZFAST_STAMP)
             if (kernel == 8) {
@@ -296,8 +295,8 @@ void drawTiles(benchmark::State& state, const FrameBins& frame) {
                         drawTileEntry(kernel, bin[k].snapped, bin[k].invZ, k, target, counts);
                 }
             }
-            // The split the fused tiles make for their shading.
-            splitKeys(keys.data(), pixels, ids.data(), depths.data());
+            // The split the fused tiles make for their shading (which clears the keys).
+            splitAndClearKeys(keys.data(), pixels, ids.data(), depths.data());
             benchmark::DoNotOptimize(ids.data());
         }
     }
