@@ -5,8 +5,13 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#if defined(SIGHTLINE_ZFAST_STAMP)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <limits>
 
@@ -65,15 +70,25 @@ void ZBufferFastRenderer::drawBin(int tile, const TileTarget& target, bool simd,
 #if defined(SIGHTLINE_ZFAST_STAMP)
     if (simd) {
         // Chunks of the bin grouped by stamp class (the order-free depth test makes the keys
-        // those of bin order: hsr/ZBufferFastKernel.h); the tallies after each chunk.
+        // those of bin order: hsr/ZBufferFastKernel.h); the tallies after each chunk from its
+        // answers, 16 at a time: those inside the tile counted, the others marked.
         std::uint8_t covered[kStampChunk];
         for (std::size_t base = 0; base < list.size(); base += kStampChunk) {
             const int n = int(std::min<std::size_t>(kStampChunk, list.size() - base));
             drawStampChunk(records + base, n, int(list.size() - base) - n, std::uint32_t(base),
                            globalIds ? list.data() + base : nullptr, target, counts, covered);
-            for (int k = 0; k < n; ++k) {
-                if (covered[k] != 0) {
-                    tally(base + std::size_t(k));
+            for (int k = 0; k < n; k += 16) {
+                const __mmask16 live =
+                    n - k >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - k)) - 1u);
+                const __m128i answers = _mm_maskz_loadu_epi8(live, covered + k);
+                inOneTile += unsigned(
+                    std::popcount(unsigned(_mm_cmpeq_epi8_mask(answers, _mm_set1_epi8(1)))));
+                for (unsigned leaves = _mm_cmpeq_epi8_mask(answers, _mm_set1_epi8(2)); leaves != 0;
+                     leaves &= leaves - 1) {
+                    // Several tiles may mark the same triangle: the same value, atomically.
+                    const std::size_t at = base + std::size_t(k + std::countr_zero(leaves));
+                    std::atomic_ref<std::uint8_t>(m_drawn[list[at]])
+                        .store(1, std::memory_order_relaxed);
                 }
             }
         }

@@ -114,8 +114,9 @@ bool drawTriangleStamp(const SnappedTriangle& s, const InverseDepthPlane& invZ, 
 // Up to kStampChunk consecutive entries of a tile's bin (`records`; entry k's id `ids[k]`, or
 // `firstId` + k where `ids` is null) drawn as drawTriangleStamp draws each, but grouped by
 // stamp class and number of steps (hsr/ZBufferFastStamp512.cpp): the same keys in the end
-// (the order-free test); covered[k]: whether entry k covered a centre. `following`: how many
-// records after these exist (read ahead into the cache).
+// (the order-free test); covered[k]: 0 where entry k covered no centre, else 1 where its
+// candidate box lies inside the tile and 2 where it leaves it. `following`: how many records
+// after these exist (read ahead into the cache).
 void drawStampChunk(const BinRecord* records, int n, int following, std::uint32_t firstId,
                     const std::uint32_t* ids, const TileTarget& tile, KernelCounts& counts,
                     std::uint8_t* covered);

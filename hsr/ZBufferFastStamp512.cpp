@@ -421,16 +421,20 @@ void drawStampChunk(const BinRecord* records, int n, int following, std::uint32_
             const std::uint32_t t = ids != nullptr ? ids[k] : firstId + std::uint32_t(k);
             int x0, y0, x1, y1;
             zfast::clipToTile(s, tile, x0, y0, x1, y1);
+            bool hit;
             if constexpr (kCols == 0) {
-                covered[k] = drawTriangleSimd(s, invZ, t, tile, counts);
+                hit = drawTriangleSimd(s, invZ, t, tile, counts);
             } else if constexpr (kCols == kMaxStripsWide * kMaxStampWidth) {
-                covered[k] = drawStrips(s, invZ, t, tile, x0, y0, x1, y1, counts);
+                hit = drawStrips(s, invZ, t, tile, x0, y0, x1, y1, counts);
             } else {
                 StampEdges e;
-                covered[k] = stampEdges(s, x0, y0, e)
-                                 ? drawStamps<kCols>(e, invZ, t, tile, x0, y0, x1, y1, counts)
-                                 : drawTriangleSimd(s, invZ, t, tile, counts);
+                hit = stampEdges(s, x0, y0, e)
+                          ? drawStamps<kCols>(e, invZ, t, tile, x0, y0, x1, y1, counts)
+                          : drawTriangleSimd(s, invZ, t, tile, counts);
             }
+            // 1: inside the tile; 2: the candidate box leaves it (arithmetic, not a branch).
+            const bool leaves = (x0 != s.x0) | (y0 != s.y0) | (x1 != s.x1) | (y1 != s.y1);
+            covered[k] = std::uint8_t(int(hit) << int(leaves));
         }
     };
     for (int q = 0; q < kStepGroups; ++q) {

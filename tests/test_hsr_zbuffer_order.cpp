@@ -226,14 +226,14 @@ TEST(HsrZBufferOrder, ChunkGroupingKeepsTheFirstDrawnOfEqualDepths) {
             }
         }
         EXPECT_EQ(wrong, 0);
-        EXPECT_EQ(covered[0], 1);
+        EXPECT_EQ(covered[0], 1); // both boxes inside the tile
         EXPECT_EQ(covered[1], 1);
         EXPECT_EQ(counts.tested, std::uint64_t(bigPixels + littlePixels));
         EXPECT_EQ(counts.written, std::uint64_t(bigPixels + littlePixels));
     }
 }
 
-// Random bins of boxes of every class (1–70 pixels across, some past the tile's edge) on few
+// Random bins of boxes of every class (1–70 pixels across, some past the tile's edges) on few
 // depth planes (ties everywhere), in chunks as the fast path draws them, against the stamp
 // kernel entry by entry in bin order: the same keys, "tested" and answers; "written" between
 // the pixels shown and "tested".
@@ -242,6 +242,7 @@ TEST(HsrZBufferOrder, ChunksEqualTheStampKernelInBinOrder) {
     std::uniform_real_distribution<double> where(-10, kSize + 10), unit(0, 1);
     std::uniform_int_distribution<int> level(1, 3);
     std::uint64_t ties = 0;
+    int leavingTiles = 0;
     for (int run = 0; run < 20; ++run) {
         std::vector<BinRecord> bin;
         while (bin.size() < 700) {
@@ -259,8 +260,13 @@ TEST(HsrZBufferOrder, ChunksEqualTheStampKernelInBinOrder) {
                 bin.push_back(r);
             }
         }
+        // The tile [16, 80)² of the image's buffer: boxes inside it and boxes leaving it.
         std::vector<std::uint64_t> expectedKeys, keys;
-        const TileTarget expectedTile = wholeImage(expectedKeys), tile = wholeImage(keys);
+        TileTarget expectedTile = wholeImage(expectedKeys), tile = wholeImage(keys);
+        for (TileTarget* t : {&expectedTile, &tile}) {
+            t->x0 = t->y0 = 16;
+            t->x1 = t->y1 = 80;
+        }
         KernelCounts expectedCounts, counts;
         std::vector<std::uint8_t> expectedCovered(bin.size()), covered(bin.size());
         for (std::size_t k = 0; k < bin.size(); ++k) {
@@ -273,7 +279,14 @@ TEST(HsrZBufferOrder, ChunksEqualTheStampKernelInBinOrder) {
                            nullptr, tile, counts, covered.data() + base);
         }
         EXPECT_TRUE(keys == expectedKeys) << "run " << run;
-        EXPECT_TRUE(covered == expectedCovered) << "run " << run;
+        // The answers, and 2 where the candidate box leaves the tile.
+        for (std::size_t k = 0; k < bin.size(); ++k) {
+            const SnappedTriangle& s = bin[k].snapped;
+            const bool leaves = s.x0 < 16 || s.y0 < 16 || s.x1 > 80 || s.y1 > 80;
+            EXPECT_EQ(int(covered[k]), expectedCovered[k] ? (leaves ? 2 : 1) : 0)
+                << "run " << run << ", entry " << k;
+            leavingTiles += leaves && expectedCovered[k] ? 1 : 0;
+        }
         EXPECT_EQ(counts.tested, expectedCounts.tested) << "run " << run;
         const auto shown = std::uint64_t(std::count_if(
             keys.begin(), keys.end(), [](std::uint64_t k) { return k != kEmptyKey; }));
@@ -282,6 +295,7 @@ TEST(HsrZBufferOrder, ChunksEqualTheStampKernelInBinOrder) {
         ties += expectedCounts.tested - expectedCounts.written;
     }
     EXPECT_GT(ties, 20000u); // fragments that lost, many of them ties
+    EXPECT_GT(leavingTiles, 1000);
 }
 
 #endif

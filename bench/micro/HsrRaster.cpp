@@ -284,7 +284,7 @@ void drawTiles(benchmark::State& state, const FrameBins& frame) {
                     drawStampChunk(bin.data() + base, n, int(bin.size() - base) - n,
                                    std::uint32_t(base), nullptr, target, counts, hit);
                     for (int k = 0; k < n; ++k) {
-                        covered += hit[k];
+                        covered += hit[k] != 0;
                     }
                 }
             } else
