@@ -26,7 +26,9 @@
 // (session 15): in bin order the class branches and the step loop's exit mispredict on a
 // random mix of box sizes (the soup's: about a fifth of its kernel, docs/performance.md
 // "#10: the visibility kernels, part 5"); grouped, each class's loop runs on its own entries
-// with the step counts sorted. The order-free test makes the keys the same either way.
+// with the step counts sorted. The order-free test makes the keys the same either way (the
+// soup's visibility 16–21 % cheaper: docs/performance.md "#10: an order-free depth test and
+// grouped drawing").
 #include "hsr/ZBufferFastKernel.h"
 
 #if SIGHTLINE_ZFAST_SIMD == 512
@@ -267,9 +269,8 @@ template <int kCols>
 // A box 17–64 wide (and at most 64 tall) as strips of 16 columns side by side, each a box of
 // 16 × 1 stamps (exact as one: the file comment), or all by the row kernel. Each pixel is
 // drawn once either way.
-[[gnu::noinline]] bool drawStrips(const SnappedTriangle& s, const InverseDepthPlane& invZ,
-                                  std::uint32_t t, const TileTarget& tile, int x0, int y0, int x1,
-                                  int y1, KernelCounts& counts) {
+bool drawStrips(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::uint32_t t,
+                const TileTarget& tile, int x0, int y0, int x1, int y1, KernelCounts& counts) {
     StampEdges strips[kMaxStripsWide];
     const int n = (x1 - x0 + kMaxStampWidth - 1) / kMaxStampWidth;
     for (int i = 0; i < n; ++i) {
