@@ -1,7 +1,9 @@
 // Binning for the fast Z-buffer (hsr/ZBufferFast.h): the frame's projected triangles sorted
 // into square screen tiles, so each tile can be rasterised on its own, in parallel, with its
-// part of the Z-buffer in cache (the #32 algorithm, only reordered: for one pixel the triangles
-// still arrive in drawing order, so ties go the same way as in the notes path).
+// part of the Z-buffer in cache (the #32 algorithm, only reordered). Each list is in drawing
+// order, so a triangle's bin position grows with it: the ids of the kernels' order-free depth
+// test (hsr/ZBufferFastKernel.h), which make ties go as in the notes path whatever order a tile
+// then draws its list in.
 //
 // Two steps per frame:
 //  1. per triangle, as a ProjectedSink inside the pipeline's "project" stage (the triangle is

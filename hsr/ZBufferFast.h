@@ -22,9 +22,9 @@
 // stages stay "visibility" and "shading": the fused loop's wall time split in the ratio of the CPU
 // time the tiles spent in each step (each tile times both), the shading's per-frame set-up and
 // counters added to "shading". Each pixel is written by one tile only, so the image is the same for
-// any thread count, bin tile size and render tile size. No section plane here: the CLI runs the
-// notes path for
-// `--section`.
+// any thread count, bin tile size and render tile size ("pixels written" for any thread count
+// and render tile size; the bin tile size sets the drawing order within a tile). No section
+// plane here: the CLI runs the notes path for `--section`.
 //
 // Counters: those of the notes path ("polygons in", "polygons after clip", "polygons drawn",
 // "pixels tested", all equal to the notes path's; "pixels written": the fragments the fast
