@@ -28,7 +28,11 @@
 // "#10: the visibility kernels, part 5"); grouped, each class's loop runs on its own entries
 // with the step counts sorted. The order-free test makes the keys the same either way (the
 // soup's visibility 16–21 % cheaper: docs/performance.md "#10: an order-free depth test and
-// grouped drawing").
+// grouped drawing"). The grouping pass, which loads 16 entries' boxes into vector lanes
+// anyway, also computes their clipped boxes and stampEdges' values there, 16 at a time (the
+// same 32-bit operations), so the drawing loop of a stamp class only broadcasts them (session
+// 16: the soup's visibility 13 % and the bunny's 10 % cheaper, docs/performance.md "#10: the
+// stamps' set-up in the grouping pass").
 #include "hsr/ZBufferFastKernel.h"
 
 #if SIGHTLINE_ZFAST_SIMD == 512
@@ -155,10 +159,28 @@ void storeHalf(std::uint64_t* at, std::size_t row0, std::size_t row1, __mmask8 m
 // accessed), independent of the coverage and depth chains.
 // Forced inline: with a second call site g++ stops inlining it, and the edges then pass
 // through memory (docs/performance.md, "#10: the visibility kernels, part 5").
+// The edge functions of StampEdges, each edge's value in every lane: E at the box's first
+// centre and its per-pixel steps a and b.
+struct StampBroadcasts {
+    __m512i first[3], a[3], b[3];
+};
+
+inline StampBroadcasts broadcastsOf(const StampEdges& e) {
+    StampBroadcasts out;
+    for (int k = 0; k < 3; ++k) {
+        // Lane k of each.
+        const __m512i pick = _mm512_set1_epi32(k);
+        out.first[k] = _mm512_permutexvar_epi32(pick, _mm512_castsi128_si512(e.first));
+        out.a[k] = _mm512_permutexvar_epi32(pick, _mm512_castsi128_si512(e.a));
+        out.b[k] = _mm512_permutexvar_epi32(pick, _mm512_castsi128_si512(e.b));
+    }
+    return out;
+}
+
 template <int kCols>
-[[gnu::always_inline]] inline bool drawStamps(const StampEdges& e, const InverseDepthPlane& invZ,
-                                              std::uint32_t t, const TileTarget& tile, int x0,
-                                              int y0, int x1, int y1, KernelCounts& counts) {
+[[gnu::always_inline]] inline bool
+drawStamps(const StampBroadcasts& e, const InverseDepthPlane& invZ, std::uint32_t t,
+           const TileTarget& tile, int x0, int y0, int x1, int y1, KernelCounts& counts) {
     constexpr int kRows = 16 / kCols;
     constexpr int kShift = std::countr_zero(unsigned(kCols));
     constexpr int kGridShift = std::countr_zero(unsigned(kCoverageSubpixels));
@@ -167,19 +189,13 @@ template <int kCols>
     const __m512i row = _mm512_srli_epi32(lane, kShift);
     const __m512i colGrid = _mm512_slli_epi32(col, kGridShift);
     const __m512i rowGrid = _mm512_slli_epi32(row, kGridShift);
-    const __m512i first = _mm512_castsi128_si512(e.first);
-    const __m512i a = _mm512_castsi128_si512(e.a), b = _mm512_castsi128_si512(e.b);
     __m512i edge[3], step[3];
     for (int k = 0; k < 3; ++k) {
-        // Lane k of each broadcast. Products wrap where they do not fit; the box's lanes come
-        // out exact (file comment).
-        const __m512i pick = _mm512_set1_epi32(k);
-        const __m512i bk = _mm512_permutexvar_epi32(pick, b);
-        const __m512i across = _mm512_mullo_epi32(_mm512_permutexvar_epi32(pick, a), colGrid);
-        const __m512i down = _mm512_mullo_epi32(bk, rowGrid);
-        edge[k] =
-            _mm512_add_epi32(_mm512_permutexvar_epi32(pick, first), _mm512_add_epi32(across, down));
-        step[k] = _mm512_slli_epi32(bk, kGridShift + std::countr_zero(unsigned(kRows)));
+        // Products wrap where they do not fit; the box's lanes come out exact (file comment).
+        const __m512i across = _mm512_mullo_epi32(e.a[k], colGrid);
+        const __m512i down = _mm512_mullo_epi32(e.b[k], rowGrid);
+        edge[k] = _mm512_add_epi32(e.first[k], _mm512_add_epi32(across, down));
+        step[k] = _mm512_slli_epi32(e.b[k], kGridShift + std::countr_zero(unsigned(kRows)));
     }
     const __mmask16 inColumns = _mm512_cmplt_epi32_mask(col, _mm512_set1_epi32(x1 - x0));
     // The lanes' centres in double, two halves of eight (lane l: column l mod kCols, row
@@ -281,7 +297,7 @@ bool drawStrips(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::ui
     bool hit = false;
     for (int i = 0; i < n; ++i) {
         const int from = x0 + i * kMaxStampWidth;
-        hit |= drawStamps<16>(strips[i], invZ, t, tile, from, y0,
+        hit |= drawStamps<16>(broadcastsOf(strips[i]), invZ, t, tile, from, y0,
                               std::min(from + kMaxStampWidth, x1), y1, counts);
     }
     return hit;
@@ -293,23 +309,35 @@ bool drawStrips(const SnappedTriangle& s, const InverseDepthPlane& invZ, std::ui
 constexpr int kStepGroups = 5;
 constexpr int kGroups = 4 * kStepGroups + 1;
 
-// The groups of 16 entries from `first` (lanes `live`): their boxes (16-byte fields 64 bytes
-// apart) clipped to the tile, each entry's group, branch-free.
-__m512i groupsOf(const BinRecord* first, __mmask16 live, const TileTarget& tile) {
-    const int* box = &first->snapped.x0;
-    const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
-    __m512i x0, y0, x1, y1;
+// What drawStampChunk's grouping pass leaves for each entry of a chunk (kStampChunk of them,
+// and slack for the last full stores): the box clipped to the tile, and for the stamp
+// classes up to 16 wide stampEdges' values at its first centre, computed 16 entries at a time
+// in vector lanes (the same 32-bit integer operations, so the same values) in place of one
+// entry at a time in the drawing loop; bit k of fits[k / 16]: they fit (stampEdges' test),
+// of leaves[k / 16]: the clipped box is not the candidate box (the triangle leaves the tile).
+struct ChunkSetUp {
+    static constexpr int kSize = kStampChunk + 16;
+    alignas(64) std::int32_t first[3][kSize], a[3][kSize], b[3][kSize];
+    alignas(64) std::int32_t x0[kSize], y0[kSize], x1[kSize], y1[kSize];
+    std::uint16_t fits[kSize / 16], leaves[kSize / 16];
+};
+
+// Four consecutive int fields of 16 records (at `field` ints into each; records 16 ints apart),
+// one field per register, lane i record i's: 128-bit loads and a transpose (cheaper than
+// gathers) for a full 16, gathers of the live lanes (no read past them) otherwise.
+void fourFields(const BinRecord* first, int field, __mmask16 live, __m512i (&out)[4]) {
+    const int* base = reinterpret_cast<const int*>(first) + field;
+    static_assert(sizeof(BinRecord) == 16 * sizeof(int));
     if (live == 0xFFFF) {
-        // Four boxes per register by 128-bit loads, then transposed (cheaper than gathers).
         auto four = [&](int k) {
-            const auto* p = reinterpret_cast<const __m128i*>(box + 16 * k);
+            const auto* p = reinterpret_cast<const __m128i*>(base + 16 * k);
             __m512i v = _mm512_castsi128_si512(_mm_loadu_si128(p));
             v = _mm512_inserti32x4(v, _mm_loadu_si128(p + 4), 1);
             v = _mm512_inserti32x4(v, _mm_loadu_si128(p + 8), 2);
             return _mm512_inserti32x4(v, _mm_loadu_si128(p + 12), 3);
         };
         const __m512i qa = four(0), qb = four(4), qc = four(8), qd = four(12);
-        // Lanes 0–7 the x0 (or x1) of eight boxes, lanes 8–15 their y0 (or y1).
+        // Lanes 0–7 field 0 (or 2) of eight records, lanes 8–15 field 1 (or 3).
         const __m512i pickLow =
             _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
         const __m512i pickHigh = _mm512_add_epi32(pickLow, _mm512_set1_epi32(2));
@@ -317,25 +345,85 @@ __m512i groupsOf(const BinRecord* first, __mmask16 live, const TileTarget& tile)
         const __m512i low1 = _mm512_permutex2var_epi32(qc, pickLow, qd);
         const __m512i high0 = _mm512_permutex2var_epi32(qa, pickHigh, qb);
         const __m512i high1 = _mm512_permutex2var_epi32(qc, pickHigh, qd);
-        x0 = _mm512_shuffle_i64x2(low0, low1, 0x44);
-        y0 = _mm512_shuffle_i64x2(low0, low1, 0xEE);
-        x1 = _mm512_shuffle_i64x2(high0, high1, 0x44);
-        y1 = _mm512_shuffle_i64x2(high0, high1, 0xEE);
-    } else {
-        // The chunk's last entries: gathered, no read past them.
-        const __m512i at = _mm512_mullo_epi32(
-            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
-            _mm512_set1_epi32(int(sizeof(BinRecord) / sizeof(int))));
-        x0 = _mm512_mask_i32gather_epi32(zero, live, at, box, 4);
-        y0 = _mm512_mask_i32gather_epi32(zero, live, at, box + 1, 4);
-        x1 = _mm512_mask_i32gather_epi32(zero, live, at, box + 2, 4);
-        y1 = _mm512_mask_i32gather_epi32(zero, live, at, box + 3, 4);
+        out[0] = _mm512_shuffle_i64x2(low0, low1, 0x44);
+        out[1] = _mm512_shuffle_i64x2(low0, low1, 0xEE);
+        out[2] = _mm512_shuffle_i64x2(high0, high1, 0x44);
+        out[3] = _mm512_shuffle_i64x2(high0, high1, 0xEE);
+        return;
     }
+    const __m512i at =
+        _mm512_mullo_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                           _mm512_set1_epi32(int(sizeof(BinRecord) / sizeof(int))));
+    for (int f = 0; f < 4; ++f) {
+        out[f] = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), live, at, base + f, 4);
+    }
+}
+
+// The groups of 16 entries from `first` (lanes `live`; the chunk's entries `at` on), their
+// boxes clipped to the tile and their stamp set-up into `setUp`, branch-free.
+__m512i groupsOf(const BinRecord* first, __mmask16 live, const TileTarget& tile, ChunkSetUp& setUp,
+                 int at) {
+    const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
+    // SnappedTriangle: x[3], y[3], then the box; fields 0–3 (x0 x1 x2 y0), 2–5 (x2 y0 y1 y2)
+    // and 6–9 (the box).
+    __m512i low[4], high[4], box[4];
+    fourFields(first, 0, live, low);
+    fourFields(first, 2, live, high);
+    fourFields(first, 6, live, box);
+    const __m512i vx[3] = {low[0], low[1], low[2]};
+    const __m512i vy[3] = {low[3], high[2], high[3]};
     // clipToTile's box.
-    x0 = _mm512_max_epi32(x0, _mm512_set1_epi32(tile.x0));
-    y0 = _mm512_max_epi32(y0, _mm512_set1_epi32(tile.y0));
-    x1 = _mm512_min_epi32(x1, _mm512_set1_epi32(tile.x1));
-    y1 = _mm512_min_epi32(y1, _mm512_set1_epi32(tile.y1));
+    const __m512i x0 = _mm512_max_epi32(box[0], _mm512_set1_epi32(tile.x0));
+    const __m512i y0 = _mm512_max_epi32(box[1], _mm512_set1_epi32(tile.y0));
+    const __m512i x1 = _mm512_min_epi32(box[2], _mm512_set1_epi32(tile.x1));
+    const __m512i y1 = _mm512_min_epi32(box[3], _mm512_set1_epi32(tile.y1));
+    _mm512_store_si512(setUp.x0 + at, x0);
+    _mm512_store_si512(setUp.y0 + at, y0);
+    _mm512_store_si512(setUp.x1 + at, x1);
+    _mm512_store_si512(setUp.y1 + at, y1);
+    setUp.leaves[at / 16] =
+        std::uint16_t(_mm512_cmpneq_epi32_mask(x0, box[0]) | _mm512_cmpneq_epi32_mask(y0, box[1]) |
+                      _mm512_cmpneq_epi32_mask(x1, box[2]) | _mm512_cmpneq_epi32_mask(y1, box[3]));
+    // stampEdges in lanes: the edges from vertex k to k + 1 (mod 3), from the box's first
+    // centre to vertex k; the bounds test, the winding, the top-left bias and E at the centre,
+    // each as stampEdges computes it (32-bit lanes, the products wrapping where it fails).
+    constexpr int kGridShift = std::countr_zero(unsigned(kCoverageSubpixels));
+    const __m512i half = _mm512_set1_epi32(kCoverageSubpixels / 2);
+    const __m512i cx = _mm512_add_epi32(_mm512_slli_epi32(x0, kGridShift), half);
+    const __m512i cy = _mm512_add_epi32(_mm512_slli_epi32(y0, kGridShift), half);
+    __m512i dx[3], dy[3], toX[3], toY[3];
+    __mmask16 fits = 0xFFFF;
+    for (int k = 0; k < 3; ++k) {
+        const int next = k == 2 ? 0 : k + 1;
+        dx[k] = _mm512_sub_epi32(vx[next], vx[k]);
+        dy[k] = _mm512_sub_epi32(vy[next], vy[k]);
+        toX[k] = _mm512_sub_epi32(cx, vx[k]);
+        toY[k] = _mm512_sub_epi32(cy, vy[k]);
+        const __m512i spans = _mm512_or_si512(
+            _mm512_slli_epi32(_mm512_or_si512(_mm512_abs_epi32(dx[k]), _mm512_abs_epi32(dy[k])), 1),
+            _mm512_or_si512(_mm512_abs_epi32(toX[k]), _mm512_abs_epi32(toY[k])));
+        fits &= _mm512_cmplt_epu32_mask(spans, _mm512_set1_epi32(std::int32_t(kMaxOffset)));
+    }
+    setUp.fits[at / 16] = std::uint16_t(fits);
+    const __m512i area =
+        _mm512_sub_epi32(_mm512_mullo_epi32(dy[0], dx[2]), _mm512_mullo_epi32(dx[0], dy[2]));
+    const __m512i m = _mm512_movm_epi32(_mm512_cmpgt_epi32_mask(area, zero));
+    const __m512i notM = _mm512_xor_si512(m, _mm512_set1_epi32(-1));
+    for (int k = 0; k < 3; ++k) {
+        const __m512i a = _mm512_sub_epi32(_mm512_xor_si512(dy[k], m), m);
+        const __m512i b = _mm512_sub_epi32(_mm512_xor_si512(dx[k], notM), notM);
+        const __mmask16 topLeft =
+            _mm512_cmpgt_epi32_mask(a, zero) |
+            (_mm512_cmpeq_epi32_mask(a, zero) & _mm512_cmpgt_epi32_mask(b, zero));
+        const __m512i bias = _mm512_maskz_mov_epi32(__mmask16(~topLeft), one);
+        _mm512_store_si512(setUp.a[k] + at, a);
+        _mm512_store_si512(setUp.b[k] + at, b);
+        _mm512_store_si512(setUp.first[k] + at,
+                           _mm512_sub_epi32(_mm512_add_epi32(_mm512_mullo_epi32(a, toX[k]),
+                                                             _mm512_mullo_epi32(b, toY[k])),
+                                            bias));
+    }
+    // The group.
     const __m512i w = _mm512_sub_epi32(x1, x0), h = _mm512_sub_epi32(y1, y0);
     const __m512i most = _mm512_set1_epi32(kMaxStampHeight);
     const __mmask16 row = _mm512_cmpgt_epi32_mask(w, most) | _mm512_cmpgt_epi32_mask(h, most) |
@@ -371,13 +459,14 @@ bool drawTriangleStamp(const SnappedTriangle& s, const InverseDepthPlane& invZ, 
     if (!stampEdges(s, x0, y0, e)) {
         return drawTriangleSimd(s, invZ, t, tile, counts);
     }
+    const StampBroadcasts lanes = broadcastsOf(e);
     if (x1 - x0 <= 4) {
-        return drawStamps<4>(e, invZ, t, tile, x0, y0, x1, y1, counts);
+        return drawStamps<4>(lanes, invZ, t, tile, x0, y0, x1, y1, counts);
     }
     if (x1 - x0 <= 8) {
-        return drawStamps<8>(e, invZ, t, tile, x0, y0, x1, y1, counts);
+        return drawStamps<8>(lanes, invZ, t, tile, x0, y0, x1, y1, counts);
     }
-    return drawStamps<16>(e, invZ, t, tile, x0, y0, x1, y1, counts);
+    return drawStamps<16>(lanes, invZ, t, tile, x0, y0, x1, y1, counts);
 }
 
 void drawStampChunk(const BinRecord* records, int n, int following, std::uint32_t firstId,
@@ -388,10 +477,11 @@ void drawStampChunk(const BinRecord* records, int n, int following, std::uint32_
     // (the bunny's are mostly one); slack for the last full store.
     alignas(64) std::uint16_t lists[kGroups][kStampChunk + 16];
     int size[kGroups] = {};
+    ChunkSetUp setUp;
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     for (int i = 0; i < n; i += 16) {
         const __mmask16 live = n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
-        const __m512i group = groupsOf(records + i, live, tile);
+        const __m512i group = groupsOf(records + i, live, tile, setUp, i);
         const __m512i bits =
             _mm512_mask_sllv_epi32(_mm512_setzero_si512(), live, _mm512_set1_epi32(1), group);
         const __m512i index = _mm512_add_epi32(lane, _mm512_set1_epi32(i));
@@ -420,22 +510,28 @@ void drawStampChunk(const BinRecord* records, int n, int following, std::uint32_
             const SnappedTriangle& s = records[k].snapped;
             const InverseDepthPlane& invZ = records[k].invZ;
             const std::uint32_t t = ids != nullptr ? ids[k] : firstId + std::uint32_t(k);
-            int x0, y0, x1, y1;
-            zfast::clipToTile(s, tile, x0, y0, x1, y1);
+            const int x0 = setUp.x0[k], y0 = setUp.y0[k], x1 = setUp.x1[k], y1 = setUp.y1[k];
+            const int bit = k % 16;
             bool hit;
             if constexpr (kCols == 0) {
                 hit = drawTriangleSimd(s, invZ, t, tile, counts);
             } else if constexpr (kCols == kMaxStripsWide * kMaxStampWidth) {
                 hit = drawStrips(s, invZ, t, tile, x0, y0, x1, y1, counts);
+            } else if (((setUp.fits[k / 16] >> bit) & 1) != 0) {
+                // The grouping pass's set-up, each value broadcast from memory.
+                StampBroadcasts e;
+                for (int j = 0; j < 3; ++j) {
+                    e.first[j] = _mm512_set1_epi32(setUp.first[j][k]);
+                    e.a[j] = _mm512_set1_epi32(setUp.a[j][k]);
+                    e.b[j] = _mm512_set1_epi32(setUp.b[j][k]);
+                }
+                hit = drawStamps<kCols>(e, invZ, t, tile, x0, y0, x1, y1, counts);
             } else {
-                StampEdges e;
-                hit = stampEdges(s, x0, y0, e)
-                          ? drawStamps<kCols>(e, invZ, t, tile, x0, y0, x1, y1, counts)
-                          : drawTriangleSimd(s, invZ, t, tile, counts);
+                hit = drawTriangleSimd(s, invZ, t, tile, counts);
             }
             // 1: inside the tile; 2: the candidate box leaves it (arithmetic, not a branch).
-            const bool leaves = (x0 != s.x0) | (y0 != s.y0) | (x1 != s.x1) | (y1 != s.y1);
-            covered[k] = std::uint8_t(int(hit) << int(leaves));
+            const int leaves = (setUp.leaves[k / 16] >> bit) & 1;
+            covered[k] = std::uint8_t(int(hit) << leaves);
         }
     };
     for (int q = 0; q < kStepGroups; ++q) {

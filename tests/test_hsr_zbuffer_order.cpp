@@ -5,7 +5,8 @@
 // both orders, with the expected pixels and "written" counts from hsr/Coverage.h's coverage;
 // a fragment at +inf or equal to the held key is never written; drawStampChunk's grouped order
 // (a small box drawn before a large coplanar one that precedes it in the bin) keeps the
-// large one, and equals the per-entry stamp kernel in bin order on random ties;
+// large one, and equals the per-entry stamp kernel in bin order on random ties, and the scalar
+// kernel on triangles too large for the stamps whose boxes meet the tile in a stamp's box;
 // splitAndClearKeys against the keys' definition.
 #include "hsr/Coverage.h"
 #include "hsr/TileBins.h"
@@ -296,6 +297,66 @@ TEST(HsrZBufferOrder, ChunksEqualTheStampKernelInBinOrder) {
     }
     EXPECT_GT(ties, 20000u); // fragments that lost, many of them ties
     EXPECT_GT(leavingTiles, 1000);
+}
+
+// Triangles too large for the stamps' 32-bit edge functions (spanning more than 64 pixels, so
+// stampEdges' bound fails) whose boxes meet a 16-pixel tile at the corner of a 1024-pixel image
+// (so the clipped box is of a stamp class): drawStampChunk must draw them with the row kernel
+// exactly. Against the scalar kernel (64-bit edge functions) entry by entry: the same keys,
+// "tested" and answers.
+TEST(HsrZBufferOrder, ChunksDrawTrianglesTooLargeForStampsExactly) {
+    constexpr int kImage = 1024, kTile0 = 1008;
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<double> unit(0, 1);
+    std::vector<BinRecord> bin;
+    int tooLarge = 0;
+    while (bin.size() < 300) {
+        // One corner near the tile, two far away (within the guard band, as clipping leaves
+        // them).
+        ProjectedTriangle p{};
+        p.raster[0] = Vec3d(990 + 35 * unit(rng), 990 + 35 * unit(rng), 1);
+        p.raster[1] = Vec3d(-1 + 1026 * unit(rng), -1 + 300 * unit(rng), 1);
+        p.raster[2] = Vec3d(-1 + 300 * unit(rng), -1 + 1026 * unit(rng), 1);
+        p.invZ = {1e-4 * (unit(rng) - 0.5), 1e-4 * (unit(rng) - 0.5), 0.5 + unit(rng)};
+        BinRecord r;
+        if (snapTriangle(p, kImage, kImage, r.snapped) && r.snapped.x1 > kTile0 &&
+            r.snapped.y1 > kTile0) {
+            r.invZ = p.invZ;
+            bin.push_back(r);
+            const SnappedTriangle& s = r.snapped;
+            const int spanX = *std::max_element(s.x, s.x + 3) - *std::min_element(s.x, s.x + 3);
+            const int spanY = *std::max_element(s.y, s.y + 3) - *std::min_element(s.y, s.y + 3);
+            tooLarge += std::max(spanX, spanY) >= 64 * kCoverageSubpixels ? 1 : 0;
+        }
+    }
+    ASSERT_EQ(tooLarge, int(bin.size()));
+    // A buffer of the tile alone: pixels [1008, 1024)².
+    std::vector<std::uint64_t> expectedKeys(16 * 16, kEmptyKey), keys(16 * 16, kEmptyKey);
+    const auto target = [&](std::vector<std::uint64_t>& buffer) {
+        return TileTarget{buffer.data(), 16, kTile0, kTile0, kImage, kImage, kTile0, kTile0};
+    };
+    const TileTarget expectedTile = target(expectedKeys), tile = target(keys);
+    KernelCounts expectedCounts, counts;
+    std::vector<std::uint8_t> expectedCovered(bin.size()), covered(bin.size());
+    for (std::size_t k = 0; k < bin.size(); ++k) {
+        expectedCovered[k] = drawTriangleScalar(bin[k].snapped, bin[k].invZ, std::uint32_t(k),
+                                                expectedTile, expectedCounts);
+    }
+    for (std::size_t base = 0; base < bin.size(); base += kStampChunk) {
+        const int n = int(std::min<std::size_t>(kStampChunk, bin.size() - base));
+        drawStampChunk(bin.data() + base, n, int(bin.size() - base) - n, std::uint32_t(base),
+                       nullptr, tile, counts, covered.data() + base);
+    }
+    EXPECT_TRUE(keys == expectedKeys);
+    EXPECT_EQ(counts.tested, expectedCounts.tested);
+    EXPECT_GT(expectedCounts.tested, 5000u); // most entries cover much of the tile
+    int hits = 0;
+    for (std::size_t k = 0; k < bin.size(); ++k) {
+        // Every candidate box leaves the tile: 2 where it covers a centre.
+        EXPECT_EQ(int(covered[k]), expectedCovered[k] ? 2 : 0) << "entry " << k;
+        hits += expectedCovered[k] ? 1 : 0;
+    }
+    EXPECT_GT(hits, 100);
 }
 
 #endif
