@@ -325,7 +325,8 @@ struct ChunkSetUp {
 // Four consecutive int fields of 16 records (at `field` ints into each; records 16 ints apart),
 // one field per register, lane i record i's: 128-bit loads and a transpose (cheaper than
 // gathers) for a full 16, gathers of the live lanes (no read past them) otherwise.
-void fourFields(const BinRecord* first, int field, __mmask16 live, __m512i (&out)[4]) {
+[[gnu::always_inline]] inline void fourFields(const BinRecord* first, int field, __mmask16 live,
+                                              __m512i (&out)[4]) {
     const int* base = reinterpret_cast<const int*>(first) + field;
     static_assert(sizeof(BinRecord) == 16 * sizeof(int));
     if (live == 0xFFFF) {
