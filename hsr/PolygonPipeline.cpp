@@ -185,7 +185,7 @@ bool throughEye(double d) {
 
 template <class Body>
 void PolygonPipeline::parallelFor(std::size_t count, const Body& body) {
-    parallelForIn(m_arena.get(), count, body);
+    parallelForIn(m_sharedArena != nullptr ? m_sharedArena : m_arena.get(), count, body);
 }
 
 void PolygonPipeline::corners(std::uint32_t t, Vec3d c[3]) const {

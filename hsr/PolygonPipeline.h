@@ -149,6 +149,10 @@ public:
     void setTriangles(const Scene& scene, std::vector<SceneTriangle> triangles);
     // Threads for run()'s stages (≤ 0: every hardware thread); 1 (the default) runs inline.
     void setThreads(int threads);
+    // run()'s stages in `arena` (the method's own, which must outlive the runs) instead of an
+    // arena of the pipeline's: one arena for the whole frame (core/render/TileScheduler.h says
+    // why). Null: back to setThreads' choice.
+    void runIn(tbb::task_arena* arena) { m_sharedArena = arena; }
     // false: classify triangles one at a time even where the SIMD loop is compiled in (the
     // same result; for tests and timing).
     void setSimd(bool simd) { m_simd = simd; }
@@ -271,6 +275,7 @@ private:
     std::vector<ProjectedTriangle> m_projected;
     std::vector<std::uint32_t> m_sources;
     std::unique_ptr<tbb::task_arena> m_arena; // null: run inline
+    tbb::task_arena* m_sharedArena = nullptr; // runIn's, in place of m_arena
     FilmMapping m_film;
     int m_width = 1, m_height = 1;
     double m_sideX = 1, m_sideY = 1; // guard-band planes |x| <= sideX·z, |y| <= sideY·z

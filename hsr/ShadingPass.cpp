@@ -33,9 +33,9 @@ void ShadingPass::setScene(const Scene& scene, const RenderSettings& settings,
     }
     // Tiles of at least 64 pixels a side: a pixel's shading is independent of the tiling, and
     // smaller tiles cost more in scheduling and partial cache lines than they balance.
-    m_tiles = std::make_unique<TileScheduler>(settings.threads,
-                                              std::max(settings.tileSize, kMinShadingTile));
-    m_vertexTiles = std::make_unique<TileScheduler>(settings.threads, 1024);
+    m_tiles = std::make_unique<TileScheduler>(
+        settings.threads, std::max(settings.tileSize, kMinShadingTile), m_sharedArena);
+    m_vertexTiles = std::make_unique<TileScheduler>(settings.threads, 1024, m_sharedArena);
 }
 
 std::uint64_t ShadingPass::bytes() const {

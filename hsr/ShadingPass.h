@@ -69,6 +69,10 @@ public:
     // draw the same polygons).
     void setScene(const Scene& scene, const RenderSettings& settings,
                   const ShadingOptions& options = {}, const TessellationPolicy& policy = {});
+    // The pass's parallel loops in `arena` (the method's own, which must outlive the pass's
+    // use of it) from the next setScene on, instead of arenas of their own; null: their own
+    // (TileScheduler says why one arena is better).
+    void runIn(tbb::task_arena* arena) { m_sharedArena = arena; }
     // Writes every pixel of `target` (sized like `visible`); times itself as "shading".
     void shade(const Camera& camera, const PolygonPipeline& pipeline,
                const VisibilityBuffer& visible, Framebuffer& target, FrameStats& stats);
@@ -176,6 +180,7 @@ private:
     bool m_anyTransparent = false;
     TransparencyBuffer m_transparency;
     std::optional<std::array<double, 4>> m_section;
+    tbb::task_arena* m_sharedArena = nullptr;
     std::unique_ptr<TileScheduler> m_tiles;
     std::unique_ptr<TileScheduler> m_vertexTiles; // over scene triangles, for shadeVertices
 };

@@ -22,6 +22,14 @@ ZBufferFastRenderer::ZBufferFastRenderer(ZBufferFastOptions options) : m_options
 }
 
 void ZBufferFastRenderer::setScene(const Scene& scene, const RenderSettings& settings) {
+    m_threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
+    m_arena = std::make_unique<tbb::task_arena>(m_threads);
+    // One arena for the frame's every parallel loop, the pipeline's and the shading pass's
+    // too: a frame that moves the threads between arenas pays for each move (the bunny's
+    // binning 0.36 → 0.23 ms: docs/performance.md, "#10: one task arena for the fast
+    // Z-buffer"). One thread: the pipeline inline, as before.
+    m_pipeline.runIn(m_threads > 1 ? m_arena.get() : nullptr);
+    m_shading.runIn(m_arena.get());
     m_pipeline.setScene(scene, m_options.tessellation);
     m_pipeline.setThreads(settings.threads); // the same triangles, in the same order, for any
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
@@ -29,8 +37,6 @@ void ZBufferFastRenderer::setScene(const Scene& scene, const RenderSettings& set
     // the shading pass's transparent pieces: without them the pipeline does not write it
     // (peak_bytes: the 1M soup's frame 211 -> 99 MB).
     m_pipeline.setStoreTriangles(m_shading.readsProjectedTriangles());
-    m_threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
-    m_arena = std::make_unique<tbb::task_arena>(m_threads);
     m_scratch.resize(std::size_t(m_threads));
 }
 

@@ -7,14 +7,18 @@
 
 namespace sightline {
 
-TileScheduler::TileScheduler(int threads, int tileSize)
-    : m_threads(threads > 0 ? threads : tbb::info::default_concurrency()),
-      m_tileSize(std::max(1, tileSize)), m_arena(std::make_unique<tbb::task_arena>(m_threads)) {}
+TileScheduler::TileScheduler(int threads, int tileSize, tbb::task_arena* shared)
+    : m_threads(shared != nullptr ? shared->max_concurrency()
+                : threads > 0     ? threads
+                                  : tbb::info::default_concurrency()),
+      m_tileSize(std::max(1, tileSize)),
+      m_arena(shared != nullptr ? nullptr : std::make_unique<tbb::task_arena>(m_threads)),
+      m_run(shared != nullptr ? shared : m_arena.get()) {}
 
 void TileScheduler::run(int width, int height, const std::function<void(const Tile&)>& body) {
     const int tilesX = (width + m_tileSize - 1) / m_tileSize;
     const int tilesY = (height + m_tileSize - 1) / m_tileSize;
-    m_arena->execute([&] {
+    m_run->execute([&] {
         // Grain 1 in tiles: a tile is already the unit of work.
         tbb::parallel_for(tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1),
                           [&](const tbb::blocked_range2d<int>& r) {

@@ -16,8 +16,12 @@ struct Tile {
 
 class TileScheduler {
 public:
-    // threads ≤ 0: every hardware thread.
-    TileScheduler(int threads, int tileSize);
+    // threads ≤ 0: every hardware thread. With `shared`, the tiles run in that arena (which
+    // must outlive this scheduler; its thread count then counts): a method whose stages
+    // already run in an arena of its own keeps one arena, since moving the threads from one
+    // arena to another costs a tenth of a millisecond or more a switch on this machine
+    // (docs/performance.md, "#10: one task arena for the fast Z-buffer").
+    TileScheduler(int threads, int tileSize, tbb::task_arena* shared = nullptr);
 
     int threads() const { return m_threads; }
     int tileSize() const { return m_tileSize; }
@@ -27,7 +31,8 @@ public:
 private:
     int m_threads;
     int m_tileSize;
-    std::unique_ptr<tbb::task_arena> m_arena;
+    std::unique_ptr<tbb::task_arena> m_arena; // null with a shared arena
+    tbb::task_arena* m_run;                   // the arena the tiles run in
 };
 
 } // namespace sightline
