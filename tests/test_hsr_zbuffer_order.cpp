@@ -205,6 +205,17 @@ BinRecord record(const Triangle& t) {
     return r;
 }
 
+// A whole bin through drawStampChunk, chunk after chunk as the fast path draws it (ids: the
+// bin positions).
+void drawInChunks(const std::vector<BinRecord>& bin, const TileTarget& tile, KernelCounts& counts,
+                  std::vector<std::uint8_t>& covered) {
+    for (std::size_t base = 0; base < bin.size(); base += kStampChunk) {
+        const int n = int(std::min<std::size_t>(kStampChunk, bin.size() - base));
+        drawStampChunk(bin.data() + base, n, int(bin.size() - base) - n, std::uint32_t(base),
+                       nullptr, tile, counts, covered.data() + base);
+    }
+}
+
 // The bin [large, small]: the grouping draws the small box (4 wide, one stamp) before the
 // strips of the large one, yet the large one (position 0) keeps the tie, and "written" counts
 // both in that order.
@@ -274,11 +285,7 @@ TEST(HsrZBufferOrder, ChunksEqualTheStampKernelInBinOrder) {
             expectedCovered[k] = drawTriangleStamp(bin[k].snapped, bin[k].invZ, std::uint32_t(k),
                                                    expectedTile, expectedCounts);
         }
-        for (std::size_t base = 0; base < bin.size(); base += kStampChunk) {
-            const int n = int(std::min<std::size_t>(kStampChunk, bin.size() - base));
-            drawStampChunk(bin.data() + base, n, int(bin.size() - base) - n, std::uint32_t(base),
-                           nullptr, tile, counts, covered.data() + base);
-        }
+        drawInChunks(bin, tile, counts, covered);
         EXPECT_TRUE(keys == expectedKeys) << "run " << run;
         // The answers, and 2 where the candidate box leaves the tile.
         for (std::size_t k = 0; k < bin.size(); ++k) {
@@ -342,11 +349,7 @@ TEST(HsrZBufferOrder, ChunksDrawTrianglesTooLargeForStampsExactly) {
         expectedCovered[k] = drawTriangleScalar(bin[k].snapped, bin[k].invZ, std::uint32_t(k),
                                                 expectedTile, expectedCounts);
     }
-    for (std::size_t base = 0; base < bin.size(); base += kStampChunk) {
-        const int n = int(std::min<std::size_t>(kStampChunk, bin.size() - base));
-        drawStampChunk(bin.data() + base, n, int(bin.size() - base) - n, std::uint32_t(base),
-                       nullptr, tile, counts, covered.data() + base);
-    }
+    drawInChunks(bin, tile, counts, covered);
     EXPECT_TRUE(keys == expectedKeys);
     EXPECT_EQ(counts.tested, expectedCounts.tested);
     EXPECT_GT(expectedCounts.tested, 5000u); // most entries cover much of the tile
