@@ -153,12 +153,6 @@ void storeHalf(std::uint64_t* at, std::size_t row0, std::size_t row1, __mmask8 m
     }
 }
 
-// The box [x0, x1) × [y0, y1) (x1 − x0 ≤ kCols) in stamps of kCols × 16 / kCols pixels.
-// Each step's two halves of eight lanes are divided, compared and stored apart (no merge of
-// the halves' keys); the held keys are loaded with the box's lanes (masked-off lanes are not
-// accessed), independent of the coverage and depth chains.
-// Forced inline: with a second call site g++ stops inlining it, and the edges then pass
-// through memory (docs/performance.md, "#10: the visibility kernels, part 5").
 // The edge functions of StampEdges, each edge's value in every lane: E at the box's first
 // centre and its per-pixel steps a and b.
 struct StampBroadcasts {
@@ -177,6 +171,12 @@ inline StampBroadcasts broadcastsOf(const StampEdges& e) {
     return out;
 }
 
+// The box [x0, x1) × [y0, y1) (x1 − x0 ≤ kCols) in stamps of kCols × 16 / kCols pixels.
+// Each step's two halves of eight lanes are divided, compared and stored apart (no merge of
+// the halves' keys); the held keys are loaded with the box's lanes (masked-off lanes are not
+// accessed), independent of the coverage and depth chains.
+// Forced inline: with a second call site g++ stops inlining it, and the edges then pass
+// through memory (docs/performance.md, "#10: the visibility kernels, part 5").
 template <int kCols>
 [[gnu::always_inline]] inline bool
 drawStamps(const StampBroadcasts& e, const InverseDepthPlane& invZ, std::uint32_t t,
