@@ -27,11 +27,12 @@ void ZBufferFastRenderer::setScene(const Scene& scene, const RenderSettings& set
     // One arena for the frame's every parallel loop, the pipeline's and the shading pass's
     // too: a frame that moves the threads between arenas pays for each move (the bunny's
     // binning 0.36 → 0.23 ms: docs/performance.md, "#10: one task arena for the fast
-    // Z-buffer"). One thread: the pipeline inline, as before.
+    // Z-buffer"). One thread: the pipeline inline, as before. (No arena of the pipeline's own:
+    // the same triangles, in the same order, for any thread count.)
+    m_pipeline.setThreads(1);
     m_pipeline.runIn(m_threads > 1 ? m_arena.get() : nullptr);
     m_shading.runIn(m_arena.get());
     m_pipeline.setScene(scene, m_options.tessellation);
-    m_pipeline.setThreads(settings.threads); // the same triangles, in the same order, for any
     m_shading.setScene(scene, settings, m_options.shading, m_options.tessellation);
     // The bins take every triangle during "project", so the projected array is needed only by
     // the shading pass's transparent pieces: without them the pipeline does not write it

@@ -216,6 +216,15 @@ void drawInChunks(const std::vector<BinRecord>& bin, const TileTarget& tile, Ker
     }
 }
 
+// The oracle side: a bin drawn entry by entry in bin order by `kernel` (ids: the bin
+// positions), its answers in `covered`.
+void drawEachEntry(const Kernel& kernel, const std::vector<BinRecord>& bin, const TileTarget& tile,
+                   KernelCounts& counts, std::vector<std::uint8_t>& covered) {
+    for (std::size_t k = 0; k < bin.size(); ++k) {
+        covered[k] = kernel(bin[k].snapped, bin[k].invZ, std::uint32_t(k), tile, counts);
+    }
+}
+
 // The bin [large, small]: the grouping draws the small box (4 wide, one stamp) before the
 // strips of the large one, yet the large one (position 0) keeps the tie, and "written" counts
 // both in that order.
@@ -281,10 +290,7 @@ TEST(HsrZBufferOrder, ChunksEqualTheStampKernelInBinOrder) {
         }
         KernelCounts expectedCounts, counts;
         std::vector<std::uint8_t> expectedCovered(bin.size()), covered(bin.size());
-        for (std::size_t k = 0; k < bin.size(); ++k) {
-            expectedCovered[k] = drawTriangleStamp(bin[k].snapped, bin[k].invZ, std::uint32_t(k),
-                                                   expectedTile, expectedCounts);
-        }
+        drawEachEntry(drawTriangleStamp, bin, expectedTile, expectedCounts, expectedCovered);
         drawInChunks(bin, tile, counts, covered);
         EXPECT_TRUE(keys == expectedKeys) << "run " << run;
         // The answers, and 2 where the candidate box leaves the tile.
@@ -345,10 +351,7 @@ TEST(HsrZBufferOrder, ChunksDrawTrianglesTooLargeForStampsExactly) {
     const TileTarget expectedTile = target(expectedKeys), tile = target(keys);
     KernelCounts expectedCounts, counts;
     std::vector<std::uint8_t> expectedCovered(bin.size()), covered(bin.size());
-    for (std::size_t k = 0; k < bin.size(); ++k) {
-        expectedCovered[k] = drawTriangleScalar(bin[k].snapped, bin[k].invZ, std::uint32_t(k),
-                                                expectedTile, expectedCounts);
-    }
+    drawEachEntry(drawTriangleScalar, bin, expectedTile, expectedCounts, expectedCovered);
     drawInChunks(bin, tile, counts, covered);
     EXPECT_TRUE(keys == expectedKeys);
     EXPECT_EQ(counts.tested, expectedCounts.tested);
