@@ -23,3 +23,5 @@ endif()
 # docs/hsr-characterization.md's generator (bench/char_page.py): its arithmetic on synthetic
 # timings, in Debian's python (the page's generator runs there too).
 add_test(NAME char_page_arithmetic COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_char_page.py)
+# bench/llvmpipe_series.py's summary (docs/performance.md's run-distribution figures).
+add_test(NAME llvmpipe_series_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_llvmpipe_series.py)
