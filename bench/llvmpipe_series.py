@@ -2,11 +2,11 @@
 """Back-to-back runs of the #10 commands against llvmpipe, and their distribution.
 
 The machine's speed moves from minute to minute, and it does not move our frame and llvmpipe's
-alike (docs/performance.md, "Hidden-surface methods against llvmpipe": "Fifteen minutes of
-back-to-back runs"), so a ratio read from one run, or from three, says little about the next. This runs the two commands of
-docs/performance.md, "Hidden-surface methods against llvmpipe" (zbuffer --shading gouraud,
-1280x720, 2 threads, by default --aov rgba,z: the planes llvmpipe writes), the bunny and the 1M
-soup in turn, for a given time or number of rounds, one JSON line per run, and summarises them:
+alike, so a ratio read from one run, or from three, says little about the next
+(docs/performance.md, "Hidden-surface methods against llvmpipe", "Fifteen minutes of
+back-to-back runs"). This runs that section's two commands (zbuffer --shading gouraud, 1280x720,
+2 threads, by default --aov rgba,z: the planes llvmpipe writes), the bunny and the 1M soup in
+turn, for a given time or number of rounds, one JSON line per run, and summarises them:
 
     bench/llvmpipe_series.py --seconds 900 --out series.jsonl   # run, then summarise
     bench/llvmpipe_series.py --summarise series.jsonl           # summarise earlier runs
@@ -16,6 +16,7 @@ runs below the target (5x bunny, 10x soup), our frame's and llvmpipe's median, a
 of our frame the mean over the fastest quarter of its runs against the slowest tenth.
 """
 import argparse
+import contextlib
 import json
 import os
 import statistics
@@ -32,6 +33,10 @@ SCENES = {
     "bunny": ("scenes/bunny.json", 15, 2, 5.0),
     "soup": ("gen:triangles:1000000", 5, 1, 10.0),
 }
+
+
+# The fields of one run's line.
+RUN_FIELDS = ("scene", "time", "ours_ms", "llvmpipe_ms", "ratio", "stages_ms")
 
 
 def run_once(binary, scene, aov, json_path):
@@ -97,6 +102,37 @@ def summarise(runs, out=sys.stdout):
               f"ms; stages {', '.join(parts)}", file=out)
 
 
+def summarise_file(path):
+    """summarise() of a file this script wrote; a bad file gets one line naming the file, the
+    line and the problem, and exit status 2."""
+    runs = []
+    try:
+        with open(path, encoding="utf-8") as f:
+            for number, line in enumerate(f, 1):
+                if not line.strip():
+                    continue
+                problem = None
+                try:
+                    run = json.loads(line)
+                except json.JSONDecodeError as e:
+                    problem = f"not JSON ({e})"
+                else:
+                    if not isinstance(run, dict):
+                        problem = "not a JSON object"
+                    else:
+                        missing = [k for k in RUN_FIELDS if k not in run]
+                        problem = f"no {', '.join(missing)}" if missing else None
+                if problem:
+                    print(f"{path}:{number}: {problem}", file=sys.stderr)
+                    return 2
+                runs.append(run)
+    except OSError as e:
+        print(f"{path}: {e.strerror}", file=sys.stderr)
+        return 2
+    summarise(runs)
+    return 0
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--binary", default=os.path.join(ROOT, "build/cli/sightline"))
@@ -110,15 +146,13 @@ def main():
     parser.add_argument("--summarise", metavar="JSONL", help="only summarise this file")
     args = parser.parse_args()
     if args.summarise:
-        with open(args.summarise, encoding="utf-8") as f:
-            summarise([json.loads(line) for line in f if line.strip()])
-        return 0
+        return summarise_file(args.summarise)
     if args.seconds <= 0 and args.rounds <= 0:
         parser.error("give --seconds or --rounds (or --summarise)")
     runs = []
     end = time.monotonic() + args.seconds
-    out = open(args.out, "a", encoding="utf-8") if args.out else None
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, (
+            open(args.out, "a", encoding="utf-8") if args.out else contextlib.nullcontext()) as out:
         json_path = os.path.join(tmp, "run.json")
         rounds = 0
         while (args.rounds > 0 and rounds < args.rounds) or (
@@ -132,8 +166,6 @@ def main():
                     out.write(json.dumps(r) + "\n")
                     out.flush()
             rounds += 1
-    if out:
-        out.close()
     summarise(runs)
     return 0
 

@@ -4,11 +4,15 @@
 
 The soup's 101 runs have ratios 5.0, 5.1, ..., 15.0 (so the p-th percentile is 5 + p/10 and 50
 of them are below 10x) and our frame 200 / ratio ms against llvmpipe's 200 ms; the fastest
-quarter of our frames are then the 25 highest ratios, the slowest tenth the 10 lowest.
+quarter of our frames are then the 25 highest ratios, the slowest tenth the 10 lowest. A file
+with a bad line gets one message naming the file and the line, exit status 2, and no summary.
 """
+import contextlib
 import io
+import json
 import os
 import sys
+import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench"))
@@ -46,6 +50,23 @@ class Summary(unittest.TestCase):
         self.assertIn(f"frame {fast:.2f} -> {slow:.2f} ms", text)
         self.assertIn(f"visibility {fast / 2:.2f} -> {slow / 2:.2f}", text)
         self.assertIn("shading 1.00 -> 1.00", text)
+
+    def test_a_bad_line_is_named_and_nothing_is_summarised(self):
+        good = json.dumps(soup_runs()[0])
+        cases = [('{"scene": "soup", "time": "10:00:00"}', "2: no ours_ms, llvmpipe_ms, ratio, "
+                  "stages_ms"), ("[1, 2]", "2: not a JSON object"), ("{", "2: not JSON")]
+        for bad, message in cases:
+            with tempfile.TemporaryDirectory() as tmp:
+                path = os.path.join(tmp, "runs.jsonl")
+                with open(path, "w", encoding="utf-8") as f:
+                    f.write(good + "\n" + bad + "\n")
+                out, err = io.StringIO(), io.StringIO()
+                with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                    status = llvmpipe_series.summarise_file(path)
+                self.assertEqual(status, 2)
+                self.assertEqual(out.getvalue(), "")
+                self.assertTrue(err.getvalue().startswith(f"{path}:{message}"), err.getvalue())
+                self.assertEqual(err.getvalue().count("\n"), 1)
 
 
 if __name__ == "__main__":
