@@ -89,7 +89,9 @@ def summarise(runs, out=sys.stdout):
         fast = by_frame[: max(1, len(by_frame) // 4)]
         slow = by_frame[-max(1, len(by_frame) // 10):]
         parts = []
-        for stage in mine[0]["stages_ms"]:
+        # The stages every run timed (one binary times the same ones).
+        stages = [k for k in mine[0]["stages_ms"] if all(k in r["stages_ms"] for r in mine)]
+        for stage in stages:
             f = statistics.mean(r["stages_ms"][stage] for r in fast)
             s = statistics.mean(r["stages_ms"][stage] for r in slow)
             parts.append(f"{stage} {f:.2f} -> {s:.2f}")
@@ -151,12 +153,15 @@ def main():
         parser.error("give --seconds or --rounds (or --summarise)")
     runs = []
     end = time.monotonic() + args.seconds
+
+    def more(rounds):
+        return rounds < args.rounds if args.rounds > 0 else time.monotonic() < end
+
     with tempfile.TemporaryDirectory() as tmp, (
             open(args.out, "a", encoding="utf-8") if args.out else contextlib.nullcontext()) as out:
         json_path = os.path.join(tmp, "run.json")
         rounds = 0
-        while (args.rounds > 0 and rounds < args.rounds) or (
-                args.rounds <= 0 and time.monotonic() < end):
+        while more(rounds):
             for scene in SCENES:
                 r = run_once(args.binary, scene, args.aov, json_path)
                 if r is None:

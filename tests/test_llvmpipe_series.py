@@ -51,6 +51,14 @@ class Summary(unittest.TestCase):
         self.assertIn(f"visibility {fast / 2:.2f} -> {slow / 2:.2f}", text)
         self.assertIn("shading 1.00 -> 1.00", text)
 
+    def test_a_stage_some_runs_lack_is_left_out_of_the_stage_means(self):
+        runs = soup_runs()
+        runs[0]["stages_ms"]["binning"] = 2.0  # timed in one run only
+        out = io.StringIO()
+        llvmpipe_series.summarise(runs, out)
+        self.assertNotIn("binning", out.getvalue())
+        self.assertIn("shading 1.00 -> 1.00", out.getvalue())
+
     def test_a_bad_line_is_named_and_nothing_is_summarised(self):
         good = json.dumps(soup_runs()[0])
         cases = [('{"scene": "soup", "time": "10:00:00"}', "2: no ours_ms, llvmpipe_ms, ratio, "
